@@ -1,0 +1,307 @@
+"""Arm models as data: load and validate the YAML files in ``casadi_models/arms``.
+
+An arm file is a DH table with explicit units. Every length is converted to metres
+and every angle to radians once, here; the rest of the pipeline works in SI units.
+Table entries (geometry or joint limits) may name a design variable instead of a
+number, so one arm file describes a whole family of candidate designs.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+import yaml
+
+ARMS_DIR = Path(__file__).resolve().parent / "arms"
+
+CONVENTIONS = ("standard", "modified")
+JOINT_TYPES = ("R", "P")
+COLUMNS = ("type", "a", "alpha", "d", "theta", "lower", "upper")
+LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
+ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
+TOP_LEVEL = {
+    "name", "description", "source", "convention", "units", "columns", "joints",
+    "design_variables", "mount", "tool", "end_effector_length", "notes",
+}
+REQUIRED = ("name", "convention", "units", "columns", "joints")
+
+
+class ArmFileError(ValueError):
+    """A malformed arm file; the message names the file, the field and what is allowed."""
+
+    def __init__(self, path: Path | str, fieldname: str, problem: str):
+        self.path, self.field, self.problem = str(path), fieldname, problem
+        super().__init__(f"{path}: field '{fieldname}': {problem}")
+
+
+# An entry of the table: a number in SI units or the name of a design variable.
+Entry = float | str
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One DH row in SI units (m, rad).
+
+    For the standard convention ``a, alpha`` are a_i, alpha_i; for the modified
+    (Craig) convention they are a_{i-1}, alpha_{i-1}. For a revolute joint ``theta``
+    is an offset added to q_i; for a prismatic joint ``d`` is an offset added to q_i.
+    """
+
+    type: str
+    a: Entry
+    alpha: Entry
+    d: Entry
+    theta: Entry
+    lower: Entry
+    upper: Entry
+
+
+@dataclass(frozen=True)
+class DesignVariable:
+    """A design parameter: nominal value and bounds, in SI units."""
+
+    name: str
+    value: float
+    lower: float
+    upper: float
+    kind: str  # "length" or "angle"
+
+
+@dataclass(frozen=True)
+class Arm:
+    """A validated arm model (all numbers SI)."""
+
+    name: str
+    convention: str
+    joints: tuple[Joint, ...]
+    design_variables: tuple[DesignVariable, ...]
+    source: str = ""
+    description: str = ""
+    path: str = ""
+    mount_height: float | None = None  # base above ground [m]
+    tool_d: float = 0.0  # extra translation along the last z axis [m]
+    end_effector_length: float | None = None  # [m], informative
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.joints)
+
+    @property
+    def joint_types(self) -> str:
+        return "".join(j.type for j in self.joints)
+
+    @property
+    def design_names(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self.design_variables)
+
+    @property
+    def p0(self) -> np.ndarray:
+        """Nominal design vector (SI units), in the order of ``design_variables``."""
+        return np.array([v.value for v in self.design_variables], dtype=float)
+
+    @property
+    def design_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lo = np.array([v.lower for v in self.design_variables], dtype=float)
+        hi = np.array([v.upper for v in self.design_variables], dtype=float)
+        return lo, hi
+
+    def design_vector(self, values: Mapping[str, float] | Sequence[float] | None = None) -> np.ndarray:
+        """Design vector from a mapping of overrides (SI) or a full sequence; None gives p0."""
+        if values is None:
+            return self.p0
+        if isinstance(values, Mapping):
+            unknown = set(values) - set(self.design_names)
+            if unknown:
+                raise ValueError(f"arm {self.name}: unknown design variable(s) {sorted(unknown)}; "
+                                 f"allowed: {list(self.design_names)}")
+            return np.array([float(values.get(v.name, v.value)) for v in self.design_variables])
+        p = np.asarray(values, dtype=float).reshape(-1)
+        if p.size != len(self.design_variables):
+            raise ValueError(f"arm {self.name}: design vector has {p.size} entries, expected "
+                             f"{len(self.design_variables)} {list(self.design_names)}")
+        return p
+
+    def resolve(self, entry: Entry, p: np.ndarray | None = None) -> float:
+        """Numeric value of a table entry for design vector ``p`` (default p0)."""
+        if isinstance(entry, str):
+            p = self.p0 if p is None else p
+            return float(p[self.design_names.index(entry)])
+        return float(entry)
+
+    def joint_limits(self, p: np.ndarray | Sequence[float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper joint limits (rad or m) for design vector ``p``."""
+        p = self.p0 if p is None else np.asarray(p, dtype=float)
+        lo = np.array([self.resolve(j.lower, p) for j in self.joints])
+        hi = np.array([self.resolve(j.upper, p) for j in self.joints])
+        return lo, hi
+
+
+def arm_path(name_or_path: str | Path) -> Path:
+    """Path of an arm file given its name (``tomato7``) or a path."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return p
+    return ARMS_DIR / f"{name_or_path}.yaml"
+
+
+def available_arms() -> list[str]:
+    """Names of the arm files shipped in ``casadi_models/arms``."""
+    return sorted(p.stem for p in ARMS_DIR.glob("*.yaml"))
+
+
+def load_arm(name_or_path: str | Path) -> Arm:
+    """Load and validate an arm file; raise :class:`ArmFileError` naming the bad field."""
+    path = arm_path(name_or_path)
+    if not path.exists():
+        raise ArmFileError(path, "<file>", f"no such arm file; shipped arms: {available_arms()}")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ArmFileError(path, "<file>", f"not valid YAML: {exc}") from None
+    return parse_arm(data, path)
+
+
+def parse_arm(data: Any, path: Path | str = "<arm>") -> Arm:
+    """Validate a parsed arm mapping and convert it to SI units."""
+    if not isinstance(data, dict):
+        raise ArmFileError(path, "<file>", "must be a mapping of fields")
+    for key in REQUIRED:
+        if key not in data:
+            raise ArmFileError(path, key, f"missing; required fields: {list(REQUIRED)}")
+    unknown = sorted(set(data) - TOP_LEVEL)
+    if unknown:
+        raise ArmFileError(path, unknown[0], f"unknown field; allowed: {sorted(TOP_LEVEL)}")
+    if data["convention"] not in CONVENTIONS:
+        raise ArmFileError(path, "convention", f"got {data['convention']!r}; allowed: {list(CONVENTIONS)}")
+    length_scale, angle_scale = _units(data["units"], path)
+    if list(data["columns"] or []) != list(COLUMNS):
+        raise ArmFileError(path, "columns", f"got {data['columns']!r}; must be {list(COLUMNS)}")
+    dvars = _design_variables(data.get("design_variables") or {}, length_scale, path)
+    kinds = {v.name: v.kind for v in dvars}
+    rows = data["joints"]
+    if not isinstance(rows, list) or not rows:
+        raise ArmFileError(path, "joints", "must be a non-empty list of rows")
+    joints = tuple(_joint(i, row, kinds, length_scale, angle_scale, path) for i, row in enumerate(rows))
+    arm = Arm(
+        name=str(data["name"]), convention=data["convention"], joints=joints,
+        design_variables=dvars, source=str(data.get("source", "")),
+        description=str(data.get("description", "")), path=str(path),
+        mount_height=_opt_length(data.get("mount", {}), "height_above_ground", length_scale, path, "mount"),
+        tool_d=_opt_length(data.get("tool", {}), "d", length_scale, path, "tool") or 0.0,
+        end_effector_length=_scaled(data, "end_effector_length", length_scale, path),
+        notes=tuple(str(s) for s in data.get("notes", []) or []),
+    )
+    _check_limits(arm, path)
+    return arm
+
+
+def _units(units: Any, path) -> tuple[float, float]:
+    if not isinstance(units, dict):
+        raise ArmFileError(path, "units", "must be a mapping {length: ..., angle: ...}")
+    length, angle = units.get("length"), units.get("angle")
+    if length not in LENGTH_UNITS:
+        raise ArmFileError(path, "units.length", f"got {length!r}; allowed: {list(LENGTH_UNITS)}")
+    if angle not in ANGLE_UNITS:
+        raise ArmFileError(path, "units.angle", f"got {angle!r}; allowed: {list(ANGLE_UNITS)}")
+    return LENGTH_UNITS[length], ANGLE_UNITS[angle]
+
+
+def _number(value: Any, path, fieldname: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ArmFileError(path, fieldname, f"got {value!r}; must be a finite number")
+    return float(value)
+
+
+def _scaled(data: Mapping, key: str, scale: float, path) -> float | None:
+    if key not in data or data[key] is None:
+        return None
+    return _number(data[key], path, key) * scale
+
+
+def _opt_length(block: Any, key: str, scale: float, path, name: str) -> float | None:
+    if not isinstance(block, dict):
+        raise ArmFileError(path, name, "must be a mapping")
+    extra = sorted(set(block) - {key})
+    if extra:
+        raise ArmFileError(path, f"{name}.{extra[0]}", f"unknown field; allowed: ['{key}']")
+    if key not in block:
+        return None
+    return _number(block[key], path, f"{name}.{key}") * scale
+
+
+def _design_variables(block: Any, length_scale: float, path) -> tuple[DesignVariable, ...]:
+    if not isinstance(block, dict):
+        raise ArmFileError(path, "design_variables", "must be a mapping name -> {value, lower, upper}")
+    out = []
+    for name, spec in block.items():
+        where = f"design_variables.{name}"
+        if not isinstance(name, str) or not name.isidentifier():
+            raise ArmFileError(path, where, "name must be an identifier")
+        if not isinstance(spec, dict):
+            raise ArmFileError(path, where, "must be a mapping {value, lower, upper[, kind]}")
+        kind = spec.get("kind", "length")
+        if kind != "length":
+            raise ArmFileError(path, f"{where}.kind", f"got {kind!r}; allowed: ['length']")
+        vals = {}
+        for key in ("value", "lower", "upper"):
+            if key not in spec:
+                raise ArmFileError(path, f"{where}.{key}", "missing; required: value, lower, upper")
+            vals[key] = _number(spec[key], path, f"{where}.{key}") * length_scale
+        extra = sorted(set(spec) - {"value", "lower", "upper", "kind"})
+        if extra:
+            raise ArmFileError(path, f"{where}.{extra[0]}", "unknown field; allowed: value, lower, upper, kind")
+        if vals["lower"] >= vals["upper"]:
+            raise ArmFileError(path, f"{where}.lower", f"lower {spec['lower']} must be < upper {spec['upper']}")
+        out.append(DesignVariable(name, vals["value"], vals["lower"], vals["upper"], kind))
+    return tuple(out)
+
+
+def _joint(i: int, row: Any, kinds: Mapping[str, str], ls: float, as_: float, path) -> Joint:
+    where = f"joints[{i}]"
+    if not isinstance(row, list) or len(row) != len(COLUMNS):
+        got = len(row) if isinstance(row, list) else type(row).__name__
+        raise ArmFileError(path, where, f"row has {got} entries; expected {len(COLUMNS)}: {list(COLUMNS)}")
+    jtype = row[0]
+    if jtype not in JOINT_TYPES:
+        raise ArmFileError(path, f"{where}.type", f"got {jtype!r}; allowed: {list(JOINT_TYPES)}")
+    # Scale per column: limits of a prismatic joint are lengths, of a revolute joint angles.
+    limit_scale = ls if jtype == "P" else as_
+    scales = {"a": ls, "alpha": as_, "d": ls, "theta": as_, "lower": limit_scale, "upper": limit_scale}
+    limit_kind = "length" if jtype == "P" else "angle"
+    col_kind = {"a": "length", "alpha": "angle", "d": "length", "theta": "angle",
+                "lower": limit_kind, "upper": limit_kind}
+    vals: dict[str, Entry] = {}
+    for col, value in zip(COLUMNS[1:], row[1:]):
+        fieldname = f"{where}.{col}"
+        if isinstance(value, str):
+            if value not in kinds:
+                raise ArmFileError(path, fieldname, f"got {value!r}; must be a number or a design "
+                                   f"variable {sorted(kinds)}")
+            expected = col_kind[col]
+            if kinds[value] != expected:
+                raise ArmFileError(path, fieldname, f"design variable {value!r} is a {kinds[value]}, "
+                                   f"this column needs a {expected}")
+            vals[col] = value
+        else:
+            vals[col] = _number(value, path, fieldname) * scales[col]
+    if jtype == "R" and isinstance(vals["theta"], str) or jtype == "P" and isinstance(vals["d"], str):
+        raise ArmFileError(path, f"{where}.{'theta' if jtype == 'R' else 'd'}",
+                           "the joint variable's own column must be a constant offset, not a design variable")
+    return Joint(jtype, **vals)
+
+
+def _check_limits(arm: Arm, path) -> None:
+    # Limits that depend on design variables must hold over the whole design box.
+    lo_b, hi_b = arm.design_bounds
+    corners = [arm.p0] + ([lo_b, hi_b] if arm.design_variables else [])
+    for i, joint in enumerate(arm.joints):
+        for p in corners:
+            lo, hi = arm.resolve(joint.lower, p), arm.resolve(joint.upper, p)
+            if lo >= hi:
+                raise ArmFileError(path, f"joints[{i}].lower",
+                                   f"lower limit {joint.lower!r} must be < upper limit {joint.upper!r}")

@@ -1,0 +1,1 @@
+"""Agricultural arm design pipeline: studies, IK, trajectories, FMU check and reports."""

@@ -1,0 +1,124 @@
+"""Workflow configuration: validation with errors that name the file and field.
+
+The Snakefile calls :func:`check_config` before any job is scheduled. It validates
+the merged config against ``config/schema/config.schema.yaml`` (section schemas are
+pulled in by ``$ref``), fills defaults, and checks what a schema cannot: that every
+arm file named in the config loads.
+"""
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any, Iterable
+
+import jsonschema
+import yaml
+from jsonschema import Draft202012Validator, validators
+from referencing import Registry, Resource
+from referencing.jsonschema import DRAFT202012
+
+from casadi_models.arm import ArmFileError, load_arm
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "config" / "schema" / "config.schema.yaml"
+
+
+class ConfigError(ValueError):
+    """Invalid workflow configuration; the message names the file(s) and the field."""
+
+
+def _with_defaults(cls):
+    # Fill "default" values while validating (the jsonschema FAQ recipe).
+    validate_properties = cls.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for name, sub in properties.items():
+                sub = _resolve(validator, sub)
+                if "default" in sub and name not in instance:
+                    instance[name] = copy.deepcopy(sub["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return validators.extend(cls, {"properties": set_defaults})
+
+
+def _resolve(validator, sub: dict) -> dict:
+    if "$ref" in sub:
+        return validator._resolver.lookup(sub["$ref"]).contents
+    return sub
+
+
+def _registry(schema_path: Path) -> Registry:
+    # Section schemas are referenced by file name, relative to the main schema.
+    resources = [
+        (f.name, Resource.from_contents(yaml.safe_load(f.read_text()), default_specification=DRAFT202012))
+        for f in schema_path.parent.glob("*.schema.yaml")
+    ]
+    return Registry().with_resources(resources)
+
+
+def _field(error: jsonschema.ValidationError) -> str:
+    path = ".".join(str(p) for p in error.absolute_path)
+    if error.validator == "required":
+        missing = error.message.split("'")[1] if "'" in error.message else "?"
+        path = f"{path}.{missing}" if path else missing
+    if error.validator == "additionalProperties" and "'" in error.message:
+        extra = error.message.split("'")[1]
+        path = f"{path}.{extra}" if path else extra
+    return path or "<top level>"
+
+
+def _allowed(error: jsonschema.ValidationError) -> str:
+    s = error.schema if isinstance(error.schema, dict) else {}
+    parts = []
+    for key, word in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="),
+                      ("exclusiveMaximum", "<")):
+        if key in s:
+            parts.append(f"{word} {s[key]}")
+    if "enum" in s:
+        parts.append(f"one of {s['enum']}")
+    if "type" in s:
+        parts.append(f"type {s['type']}")
+    if error.validator == "additionalProperties" and "properties" in s:
+        parts.append(f"known fields {sorted(s['properties'])}")
+    return f" (allowed: {', '.join(parts)})" if parts else ""
+
+
+def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
+                 schema_path: Path = SCHEMA) -> dict:
+    """Validate ``config`` in place (filling defaults) and return it.
+
+    Raises :class:`ConfigError` naming the config file(s), the field and the allowed
+    range. Also loads every arm named in ``config['arms']``.
+    """
+    where = " + ".join(str(s) for s in sources)
+    schema = yaml.safe_load(schema_path.read_text())
+    cls = _with_defaults(Draft202012Validator)
+    validator = cls(schema, registry=_registry(schema_path))
+    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
+    if errors:
+        e = errors[0]
+        raise ConfigError(f"config ({where}): field '{_field(e)}': {e.message}{_allowed(e)}")
+    for name in config.get("arms", []):
+        try:
+            load_arm(name)
+        except ArmFileError as exc:
+            raise ConfigError(f"config ({where}): field 'arms': arm {name!r} is invalid: {exc}") from None
+    return config
+
+
+def load_config(*files: str | Path) -> dict:
+    """Merge YAML config files (later ones override earlier ones) and validate them."""
+    merged: dict[str, Any] = {}
+    for f in files:
+        _merge(merged, yaml.safe_load(Path(f).read_text()) or {})
+    return check_config(merged, [str(f) for f in files])
+
+
+def _merge(base: dict, new: dict) -> None:
+    # Same rule as Snakemake's --configfile: nested mappings merge, other values replace.
+    for k, v in new.items():
+        if isinstance(v, dict) and isinstance(base.get(k), dict):
+            _merge(base[k], v)
+        else:
+            base[k] = v

@@ -1,0 +1,73 @@
+"""Figure helpers: one style for every figure, legible in the PDF report."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from casadi_models import build_kinematics, load_arm  # noqa: E402
+from pipeline.sampling import rng_from, sample_joints  # noqa: E402
+
+# One colour per study, used by every figure of that study.
+STUDY_COLOURS = {
+    "arms": "#4d4d4d",
+    "ik": "#7b3294",
+    "tomato_harvest": "#d7301f",
+    "tomato_prune": "#238b45",
+    "apple_pick": "#2171b5",
+    "vine_prune": "#8c510a",
+    "fmu_check": "#e6550d",
+}
+DPI = 200
+
+plt.rcParams.update({
+    "figure.dpi": 100, "savefig.dpi": DPI, "font.size": 9, "axes.titlesize": 10,
+    "axes.labelsize": 9, "legend.fontsize": 8, "axes.grid": True, "grid.alpha": 0.3,
+})
+
+
+def save(fig: plt.Figure, path: str | Path) -> None:
+    """Save a figure at the report's resolution and close it."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+
+
+def set_equal_3d(ax, pts: np.ndarray) -> None:
+    """Equal axis scaling for a 3-D axes around the points ``pts`` (k, 3)."""
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    c, r = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-3)
+    ax.set_xlim(c[0] - r, c[0] + r); ax.set_ylim(c[1] - r, c[1] + r); ax.set_zlim(c[2] - r, c[2] + r)
+
+
+def draw_arm(ax, frames: np.ndarray, colour: str, label: str, axis_len: float) -> None:
+    """Draw the link chain of one posture (frames (k, 4, 4), metres) with its tool axes."""
+    o = frames[:, :3, 3]
+    ax.plot(o[:, 0], o[:, 1], o[:, 2], "-o", color=colour, lw=2, ms=3, label=label)
+    T = frames[-1]
+    for k, c in enumerate(("r", "g", "b")):
+        tip = T[:3, 3] + axis_len * T[:3, k]
+        ax.plot([T[0, 3], tip[0]], [T[1, 3], tip[1]], [T[2, 3], tip[2]], color=c, lw=1)
+
+
+def plot_arm_postures(arm_file: str | Path, out: str | Path, seed: int) -> None:
+    """3-D figure of the arm at its zero posture and one seeded random posture."""
+    arm = load_arm(arm_file)
+    kin = build_kinematics(arm)
+    q_rand = sample_joints(arm, 1, rng_from(seed, "arm_figure", arm.name))[0]
+    F0, F1 = kin.frames(np.zeros(arm.n)), kin.frames(q_rand)
+    pts = np.vstack([F0[:, :3, 3], F1[:, :3, 3]])
+    reach = float(np.ptp(pts, axis=0).max())
+    fig = plt.figure(figsize=(5.5, 5))
+    ax = fig.add_subplot(projection="3d")
+    draw_arm(ax, F0, STUDY_COLOURS["arms"], "zero posture", 0.1 * reach)
+    draw_arm(ax, F1, "#2171b5", "random posture", 0.1 * reach)
+    set_equal_3d(ax, pts)
+    ax.set_xlabel("x [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]")
+    ax.set_title(f"{arm.name} ({arm.convention} DH, joints {arm.joint_types})")
+    ax.legend(loc="upper left")
+    save(fig, out)

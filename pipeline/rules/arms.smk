@@ -1,0 +1,30 @@
+# Arm models: FK spot checks against the independent numpy DH product, arm figures.
+
+
+rule fk_check:
+    input:
+        arm=lambda w: arm_file_relpath(w.arm),
+    output:
+        check="results/arms/{arm}/fk_check.json",
+        figure=report(
+            "results/arms/{arm}/arm.png",
+            caption="../report/arm_figure.rst",
+            category="Arms",
+            subcategory="{arm}",
+            labels={"arm": "{arm}", "figure": "zero and random posture"},
+        ),
+    params:
+        n_random=config["fk_check"]["n_random"],
+        tolerance_m=config["fk_check"]["tolerance_m"],
+        seed=config["seed"],
+    log:
+        "results/logs/fk_check/{arm}.log",
+    benchmark:
+        "results/benchmarks/fk_check/{arm}.tsv"
+    conda:
+        "../envs/pipeline.yaml"
+    script:
+        "../scripts/fk_check.py"
+
+
+TARGETS += expand("results/arms/{arm}/fk_check.json", arm=config["arms"])
