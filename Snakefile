@@ -1,9 +1,11 @@
 # Agricultural robot arm design workflow. Set-up only: config, validation, includes.
 #   snakemake --cores 2                                  # full, paper scale
 #   snakemake --cores 2 --configfile config/smoke.yaml   # small, for CI
+from pathlib import Path
+
 from snakemake.utils import min_version, validate
 
-from pipeline.config import check_config
+from pipeline.config import check_config, section_schemas
 
 min_version("9.0")
 
@@ -15,17 +17,26 @@ configfile: "config/config.yaml"
 # own validation, which also fills the schema defaults.
 check_config(config, ["config/config.yaml"] + [str(f) for f in workflow.overwrite_configfiles])
 validate(config, "config/schema/config.schema.yaml")
+for _section, _schema in section_schemas().items():
+    validate(config.setdefault(_section, {}), str(_schema))
 
 
 report: "pipeline/report/workflow.rst"
 
 
-# Each rule file appends the final outputs of its step to TARGETS.
+# Each rule file appends the final outputs of its step to TARGETS. Rule files refer to
+# each other's outputs by path only, so their order does not matter; a rule that needs
+# every target (the reports) takes TARGETS through a function, evaluated after all includes.
 TARGETS = []
 
 
 include: "pipeline/rules/common.smk"
-include: "pipeline/rules/arms.smk"
+
+
+for _rules in sorted(Path(workflow.basedir, "pipeline/rules").glob("*.smk")):
+    if _rules.name != "common.smk":
+
+        include: str(_rules.relative_to(workflow.basedir))
 
 
 rule all:

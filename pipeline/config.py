@@ -1,9 +1,10 @@
 """Workflow configuration: validation with errors that name the file and field.
 
-The Snakefile calls :func:`check_config` before any job is scheduled. It validates
-the merged config against ``config/schema/config.schema.yaml`` (section schemas are
-pulled in by ``$ref``), fills defaults, and checks what a schema cannot: that every
-arm file named in the config loads.
+The Snakefile calls :func:`check_config` before any job is scheduled. The schema is
+``config/schema/config.schema.yaml`` (top-level fields) plus one file per section,
+``config/schema/<section>.schema.yaml``: a step adds its section by adding its schema
+file, nothing else. Unknown top-level sections are errors. Defaults are filled, and
+what a schema cannot check is checked too: every arm file named in the config loads.
 """
 from __future__ import annotations
 
@@ -84,6 +85,22 @@ def _allowed(error: jsonschema.ValidationError) -> str:
     return f" (allowed: {', '.join(parts)})" if parts else ""
 
 
+def section_schemas(schema_path: Path = SCHEMA) -> dict[str, Path]:
+    """Section name -> schema file, for every ``<section>.schema.yaml`` beside the main one."""
+    return {f.name[: -len(".schema.yaml")]: f for f in sorted(schema_path.parent.glob("*.schema.yaml"))
+            if f != schema_path}
+
+
+def full_schema(schema_path: Path = SCHEMA) -> dict:
+    """The main schema with one ``$ref`` property per section file; unknown sections refused."""
+    schema = yaml.safe_load(schema_path.read_text())
+    props = schema.setdefault("properties", {})
+    for name, f in section_schemas(schema_path).items():
+        props[name] = {"$ref": f.name}
+    schema["additionalProperties"] = False
+    return schema
+
+
 def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
                  schema_path: Path = SCHEMA) -> dict:
     """Validate ``config`` in place (filling defaults) and return it.
@@ -92,7 +109,7 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
     range. Also loads every arm named in ``config['arms']``.
     """
     where = " + ".join(str(s) for s in sources)
-    schema = yaml.safe_load(schema_path.read_text())
+    schema = full_schema(schema_path)
     cls = _with_defaults(Draft202012Validator)
     validator = cls(schema, registry=_registry(schema_path))
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))

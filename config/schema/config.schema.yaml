@@ -1,9 +1,9 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Configuration of the agricultural arm design workflow. Each study or step has
-  its own section, described in a schema file of its own beside this one.
+  Top-level fields of the workflow configuration. Each study or step has its own
+  section, described by <section>.schema.yaml beside this file; pipeline.config adds
+  those as properties and refuses unknown sections.
 type: object
-additionalProperties: false
 required: [run_name, seed, arms]
 properties:
   run_name:
@@ -20,5 +20,3 @@ properties:
     uniqueItems: true
     items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
     description: arm files (casadi_models/arms/<name>.yaml) to build and check
-  fk_check:
-    $ref: fk_check.schema.yaml

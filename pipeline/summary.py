@@ -1,0 +1,64 @@
+"""``results/<study>/summary.json``: one shape for every study.
+
+The reports build their paper-versus-ours tables from these files, so every study
+writes them through :func:`write_summary`.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import Any, Iterable
+
+PACKAGES = ("casadi", "numpy", "scipy", "pandas", "matplotlib", "pymoo", "fmpy", "snakemake")
+
+
+@dataclass(frozen=True)
+class Headline:
+    """One headline number: ours beside the paper's (``paper=None`` if unpublished)."""
+
+    quantity: str
+    unit: str
+    paper: float | None
+    ours: float | None
+    note: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"quantity": self.quantity, "unit": self.unit, "paper": _num(self.paper),
+                "ours": _num(self.ours), "note": self.note}
+
+
+def _num(x: float | None) -> float | None:
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def versions(packages: Iterable[str] = PACKAGES) -> dict[str, str]:
+    """Installed versions of the packages that produced a result."""
+    out = {}
+    for name in packages:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            pass
+    return out
+
+
+def write_summary(path: str | Path, *, study: str, config_name: str, seed: int, runtime_s: float,
+                  headline: Iterable[Headline], details: dict[str, Any],
+                  assumptions: Iterable[str]) -> dict[str, Any]:
+    """Write a study's summary.json in the shape of CONVENTIONS.md and return it."""
+    data = {
+        "study": study, "config": config_name, "seed": int(seed), "runtime_s": round(float(runtime_s), 3),
+        "headline": [h.as_dict() for h in headline],
+        "details": details,
+        "assumptions": [str(a) for a in assumptions],
+        "versions": versions(),
+    }
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(json.dumps(data, indent=2, allow_nan=False) + "\n")
+    return data
