@@ -6,12 +6,13 @@ rule fk_check:
         arm=lambda w: arm_file_relpath(w.arm),
     output:
         check="results/arms/{arm}/fk_check.json",
-        figure=report(
+        figure=figure(
             "results/arms/{arm}/arm.png",
-            caption="../report/arm_figure.rst",
-            category="Arms",
-            subcategory="{arm}",
-            labels={"arm": "{arm}", "figure": "zero and random posture"},
+            "arm_figure.rst",
+            category="arms",
+            subcategory="kinematics",
+            arm="{arm}",
+            figure="zero and random posture",
         ),
     params:
         n_random=config["fk_check"]["n_random"],
@@ -22,7 +23,7 @@ rule fk_check:
     benchmark:
         "results/benchmarks/fk_check/{arm}.tsv"
     conda:
-        "../envs/pipeline.yaml"
+        ENV
     script:
         "../scripts/fk_check.py"
 

@@ -1,14 +1,27 @@
 # Shared helpers for the rule files.
-import json
 from pathlib import Path
 
 from casadi_models.arm import arm_path
 
+ENV = "../envs/pipeline.yaml"  # relative to the rule files, for `conda:`
 
-def arm_file(wildcards):
-    """The arm YAML behind the {arm} wildcard."""
-    return str(arm_path(wildcards.arm))
+# Every figure and table registered for the reports: path pattern (may hold wildcards),
+# caption file (relative to the workflow root), category (study) and subcategory (step).
+# The HTML report gets them through report(); the PDF report reads this list.
+FIGURES = []
+
+
+def figure(path, caption, category, subcategory, **labels):
+    """Register an output for both reports; use in a rule's output: section.
+
+    ``caption`` is the caption file name in pipeline/report/ (e.g. "arm_figure.rst").
+    """
+    FIGURES.append(dict(path=path, caption=f"pipeline/report/{caption}", category=category,
+                        subcategory=subcategory, labels=labels))
+    return report(path, caption=f"../report/{caption}", category=category,
+                  subcategory=subcategory, labels=labels or None)
 
 
 def arm_file_relpath(name):
-    return str(Path(arm_path(name)).relative_to(Path(workflow.basedir)))
+    """The arm YAML of a shipped arm name, relative to the workflow root."""
+    return str(Path(arm_path(name)).resolve().relative_to(Path(workflow.basedir).resolve()))
