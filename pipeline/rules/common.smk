@@ -12,7 +12,7 @@ FIGURES = []
 
 
 def figure(path, caption, category, subcategory, **labels):
-    """Register an output for both reports; use in a rule's output: section.
+    """Register an output for both reports (call it inside an output section).
 
     ``caption`` is the caption file name in pipeline/report/ (e.g. "arm_figure.rst").
     """
