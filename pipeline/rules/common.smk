@@ -3,7 +3,7 @@ from pathlib import Path
 
 from casadi_models.arm import arm_path
 
-ENV = "../envs/pipeline.yaml"  # relative to the rule files, for `conda:`
+ENV = "../envs/pipeline.yaml"  # conda environment file, relative to pipeline/rules
 
 # Every figure and table registered for the reports: path pattern (may hold wildcards),
 # caption file (relative to the workflow root), category (study) and subcategory (step).
