@@ -1,0 +1,157 @@
+"""Checks that the two reports show what the workflow computed.
+
+- every figure registered with ``figure()`` (listed in ``results/report/figures.json`` by
+  the report_pdf rule) is in Snakemake's HTML report, and nothing else is;
+- the PDF has one section per study that ran, and every number of its paper-versus-ours
+  tables equals the one in ``results/<study>/summary.json``.
+
+Run after ``snakemake --report``:  ``python -m pipeline.report_check [results]``
+(exit 1 and one line per problem when a check fails).
+"""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+from typing import Any, Mapping
+
+from pipeline.report_pdf import difference, format_number, load_summaries
+
+# Snakemake's HTML report keeps its results as JSON: "<path>": {"name": ..., "filename": ...
+_HTML_RESULT = re.compile(r'"([^"{}]+)": \{"name": "[^"]*", "filename": ')
+
+
+def html_report_files(html: str | Path) -> set[str]:
+    """Paths of the results embedded in a Snakemake HTML report."""
+    return set(_HTML_RESULT.findall(Path(html).read_text(errors="replace")))
+
+
+def check_html_report(html: str | Path, manifest: str | Path) -> list[str]:
+    """Problems: registered figures missing from the HTML report, or extra files in it."""
+    m = json.loads(Path(manifest).read_text())
+    registered = {f["path"] for f in m["figures"]}
+    found = html_report_files(html)
+    problems = [f"{html}: registered figure {p} is missing" for p in sorted(registered - found)]
+    problems += [f"{html}: {p} is in the HTML report but not registered with figure() "
+                 "(so not in the PDF)" for p in sorted(found - registered)]
+    problems += [f"{manifest}: registered pattern {p['path']} matched no file"
+                 for p in m.get("patterns", []) if p["n_files"] == 0]
+    return problems
+
+
+class _Tables(HTMLParser):
+    # Collects the study sections and the numeric cells of their headline tables.
+    def __init__(self) -> None:
+        super().__init__()
+        self.sections: list[str] = []
+        self.cells: dict[str, list[list[dict[str, str]]]] = {}
+        self._table: str | None = None
+        self._cell: dict[str, str] | None = None
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = {k: v or "" for k, v in attrs}
+        if tag == "section" and "study" in a.get("class", "").split():
+            self.sections.append(a["data-study"])
+        elif tag == "table" and "headline" in a.get("class", "").split():
+            self._table = a["data-study"]
+            self.cells[self._table] = []
+        elif tag == "tr" and self._table is not None:
+            self.cells[self._table].append([])
+        elif tag == "td" and self._table is not None and "data-field" in a:
+            self._cell = {"field": a["data-field"], "value": a["data-value"], "text": ""}
+
+    def handle_data(self, data: str) -> None:
+        if self._cell is not None:
+            self._cell["text"] += data
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag == "td" and self._cell is not None and self._table is not None:
+            self.cells[self._table][-1].append(self._cell)
+            self._cell = None
+        elif tag == "table":
+            self._table = None
+
+
+def parse_report_html(html: str | Path) -> _Tables:
+    """Study sections and headline cells of the PDF's HTML source."""
+    p = _Tables()
+    p.feed(Path(html).read_text())
+    return p
+
+
+def expected_cells(summary: Mapping[str, Any]) -> list[dict[str, float | None]]:
+    """paper, ours, difference and relative difference of each headline row, from the JSON."""
+    out = []
+    for h in summary["headline"]:
+        d, rel = difference(h["paper"], h["ours"])
+        out.append({"paper": h["paper"], "ours": h["ours"], "diff": d, "rel": rel})
+    return out
+
+
+def check_pdf_tables(report_html: str | Path, summaries: Mapping[str, Mapping[str, Any]],
+                     digits: int) -> list[str]:
+    """Problems: headline tables whose numbers differ from the summaries (value and print)."""
+    parsed = parse_report_html(report_html)
+    problems = [f"{report_html}: no section for study {s}" for s in summaries if s not in parsed.sections]
+    for study, summary in summaries.items():
+        rows = [r for r in parsed.cells.get(study, []) if r]
+        want = expected_cells(summary)
+        if len(rows) != len(want):
+            problems.append(f"{report_html}: {study}: {len(rows)} headline rows, summary.json has {len(want)}")
+            continue
+        for i, (row, exp) in enumerate(zip(rows, want)):
+            for cell in row:
+                v = exp[cell["field"]]
+                if json.loads(cell["value"]) != v or cell["text"].strip() != format_number(v, digits):
+                    problems.append(f"{report_html}: {study} headline[{i}].{cell['field']}: table shows "
+                                    f"{cell['text'].strip()} ({cell['value']}), summary gives {v}")
+    return problems
+
+
+def pdf_text(pdf: str | Path) -> str:
+    """Text of a PDF (pdftotext from poppler-utils)."""
+    return subprocess.run(["pdftotext", "-layout", str(pdf), "-"], capture_output=True, text=True,
+                          check=True, timeout=120).stdout
+
+
+def check_pdf_text(pdf: str | Path, manifest: str | Path, summaries: Mapping[str, Mapping[str, Any]],
+                   digits: int) -> list[str]:
+    """Problems: studies or headline numbers that the printed PDF does not show."""
+    text = pdf_text(pdf)
+    words = set(text.split())
+    studies = json.loads(Path(manifest).read_text())["studies"]
+    problems = [f"{pdf}: no section for study {s}" for s in studies if s not in words]
+    for study, summary in summaries.items():
+        for i, exp in enumerate(expected_cells(summary)):
+            for k, v in exp.items():
+                shown = format_number(v, digits)
+                if v is not None and shown not in words:
+                    problems.append(f"{pdf}: {study} headline[{i}].{k} = {shown} not printed")
+    return problems
+
+
+def check_reports(results: str | Path = "results", digits: int | None = None) -> list[str]:
+    """All checks on ``results/report/``; the digits come from the manifest by default."""
+    rep = Path(results) / "report"
+    manifest = rep / "figures.json"
+    digits = digits or json.loads(manifest.read_text())["significant_digits"]
+    summaries = load_summaries(results)
+    return (check_html_report(rep / "report.html", manifest)
+            + check_pdf_tables(rep / "report_pdf.html", summaries, digits)
+            + check_pdf_text(rep / "report.pdf", manifest, summaries, digits))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    problems = check_reports(args[0] if args else "results")
+    for p in problems:
+        print(p)
+    print(f"[report_check] {len(problems)} problems")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

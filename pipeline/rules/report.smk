@@ -1,0 +1,36 @@
+# The PDF report: every summary.json and registered figure on printable pages.
+# (The HTML report is Snakemake's own: snakemake --report results/report/report.html.)
+
+PDF_REPORT = "results/report/report.pdf"
+
+
+def _report_inputs(wildcards):
+    # Every other final output: evaluated when the DAG is built, after all rule files.
+    return [t for t in TARGETS if t != PDF_REPORT]
+
+
+rule report_pdf:
+    input:
+        targets=_report_inputs,
+        paper_notes=config["report"]["paper_notes"],
+        workflow_rst="pipeline/report/workflow.rst",
+        template="pipeline/report/templates/report.html.j2",
+        css="pipeline/report/templates/report.css",
+    output:
+        pdf=PDF_REPORT,
+        html="results/report/report_pdf.html",
+        manifest="results/report/figures.json",
+    params:
+        figures=lambda wildcards: FIGURES,
+        results="results",
+    log:
+        "results/logs/report_pdf/report_pdf.log",
+    benchmark:
+        "results/benchmarks/report_pdf/report_pdf.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/report_pdf.py"
+
+
+TARGETS += [PDF_REPORT]
