@@ -1,0 +1,478 @@
+"""Batched inverse kinematics: one engine for full-pose, position and partial-orientation targets.
+
+API
+---
+``solve_ik(kin, T, p=None, q0=None, seed=0, options=None) -> IKResult``
+
+``T`` is either an ``(N, 4, 4)`` array of full-pose targets (metres, base frame) or one
+of the target objects below, each holding a batch of N targets:
+
+* :class:`PoseTarget` ``(T)``: full pose (the same as passing the array).
+* :class:`PositionTarget` ``(x)``: tool position ``(N, 3)`` [m], orientation free.
+* :class:`AxisFreeTarget` ``(T, axis, lower, upper)``: the tool frame must equal
+  ``T @ Rot(axis, phi)`` for some free angle ``phi`` in ``[lower, upper]`` [rad]; ``axis``
+  is a unit vector in the target frame (e.g. ``(0, 0, 1)``: rotation about the tool's own
+  z axis is free within bounds).
+* :class:`ConeTarget` ``(x, direction, lower, upper, tool_axis=(0, 0, 1))``: the tool
+  axis (tool frame) must make an angle ``theta`` in ``[lower, upper]`` [rad] with the
+  world ``direction``; rotation about it is free. ``lower = 0`` is a cone about
+  ``direction``; ``[60 deg, 120 deg]`` about a peduncle vector is tomato_harvest's band of
+  acceptable cutting postures (Peng et al. 2024, Section 2.3.2).
+
+Free target variables are appended to the joint vector as bounded decision variables,
+so every kind goes through the same projected Levenberg-Marquardt iteration. The free
+angles chosen are returned in ``IKResult.free`` (``phi`` for AxisFreeTarget; ``theta`` the
+angle to ``direction`` and ``psi`` its azimuth about it for ConeTarget).
+
+Method
+------
+Residual ``e = [x(q) - x_t; rotation rows]`` where the rotation rows are ``vec(R(q) -
+R_t)`` (nine rows, zero exactly when the rotations agree, no singularity at 180 deg) or
+``R(q) a - d(theta, psi)`` for a cone. CasADi builds ``e`` and its Jacobian from the
+foundation's symbolic FK, generates C, and gcc compiles it with a driver that runs, per
+target, a projected LM iteration (damping proportional to the cost; variables on a bound
+whose descent direction points outward are held) with OpenMP over the batch. One compiled
+library per (arm, target kind) serves every design vector ``p`` (an input). Libraries
+are cached under ``results/_build/ik/<key>/`` (or ``$AGRI_ARM_BUILD_CACHE``), the key
+hashing the arm file, the generated code, the driver, gcc flags and versions.
+
+Joint limits are hard: every iterate is clamped into them (prismatic joints alike).
+A target that fails from the seed posture is retried from up to ``options.restarts``
+random postures drawn uniformly within the limits from a stream keyed by
+``(seed, target index)``: the same seed gives identical results, whatever the thread
+count.
+
+Which solution is returned (redundant arms, e.g. the 7-DOF tomato7 and prubot7)
+------------------------------------------------------------------------------
+The first start is the seed posture ``q0`` (default: the middle of the joint ranges,
+the zero posture for tomato7). LM with Levenberg damping ``lambda I`` takes, at each
+step, the minimum-norm joint correction, so it moves as little as it can in the null
+space and returns a solution near the seed: for a 7-DOF arm that is the solution on
+the seed's branch with small self-motion away from ``q0``, not the global closest one.
+Pass the previous posture as ``q0`` to keep continuity along a path, or mid-range to
+prefer postures far from the limits. Targets solved only after a restart return the
+solution reached from that random start (``IKResult.starts > 1`` flags them).
+
+Units and tolerances
+--------------------
+Success means true position error <= ``tol_pos_m`` (default 1e-5 m = 0.01 mm) and
+rotation error <= ``tol_rot_rad`` (default 1e-5 rad), computed from the final residual:
+position error is the Euclidean distance, rotation error the angle of ``R_t^T R``
+(for partial targets: the angle to the nearest allowed orientation at the chosen free
+angle). The iteration continues to ``polish`` times those tolerances. Unreachable targets
+come back with ``success = False`` and the best attempt's errors, never an exception.
+"""
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import casadi as ca
+import numpy as np
+
+from .codegen import compile_library, default_cache_dir, load_library
+from .ik_driver import C_SOURCE
+from .kinematics import Kinematics
+
+KINDS = ("pose", "position", "axis_free", "cone")
+PSI_RANGE = 2.0 * math.pi  # azimuth of a cone target is free within [-2 pi, 2 pi]
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """Solver options (SI units). Changing them never recompiles."""
+
+    tol_pos_m: float = 1e-5      # success threshold on the position error [m]
+    tol_rot_rad: float = 1e-5    # success threshold on the rotation error [rad]
+    max_iter: int = 40           # LM iterations per start
+    restarts: int = 100          # extra seeded random starts, for failures only
+    polish: float = 0.01         # iterate until the errors are below polish * tolerance
+    w_rot: float = 1.0           # weight of rotation rows against metres [m/rad]
+    mu0: float = 1.0             # initial damping factor (damping = mu * cost)
+    threads: int = 0             # OpenMP threads; 0 = all cores
+    cache_dir: str | None = None  # default: results/_build (or $AGRI_ARM_BUILD_CACHE)
+
+    def __post_init__(self):
+        checks = {
+            "tol_pos_m": (self.tol_pos_m, 1e-14, 1.0), "tol_rot_rad": (self.tol_rot_rad, 1e-14, 1.0),
+            "max_iter": (self.max_iter, 1, 100000), "restarts": (self.restarts, 0, 100000),
+            "polish": (self.polish, 1e-6, 1.0), "w_rot": (self.w_rot, 1e-6, 1e6),
+            "mu0": (self.mu0, 1e-12, 1e12), "threads": (self.threads, 0, 1024),
+        }
+        for name, (v, lo, hi) in checks.items():
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and lo <= v <= hi):
+                raise ValueError(f"IKOptions.{name} = {v!r}; allowed range [{lo}, {hi}]")
+
+
+@dataclass
+class IKResult:
+    """Per-target outcome of a batch of N IK solves.
+
+    ``q`` (N, n) joint values [rad or m]; ``pos_err_mm`` (N,) [mm]; ``rot_err_rad`` (N,)
+    [rad]; ``iterations`` (N,) LM iterations over all starts; ``starts`` (N,) starts used;
+    ``free`` (N, k) chosen free target angles [rad] named by ``free_names``.
+    """
+
+    success: np.ndarray
+    q: np.ndarray
+    pos_err_mm: np.ndarray
+    rot_err_rad: np.ndarray
+    iterations: np.ndarray
+    starts: np.ndarray
+    free: np.ndarray
+    free_names: tuple[str, ...] = ()
+    kind: str = "pose"
+
+    @property
+    def success_rate(self) -> float:
+        return float(np.mean(self.success)) if self.success.size else float("nan")
+
+
+# ----------------------------------------------------------------------------- targets
+
+def _finite(name: str, a, shape_tail: tuple[int, ...]) -> np.ndarray:
+    arr = np.asarray(a, dtype=float)
+    if arr.ndim != 1 + len(shape_tail) or arr.shape[1:] != shape_tail or arr.shape[0] < 1:
+        want = "(N, " + ", ".join(map(str, shape_tail)) + ")"
+        raise ValueError(f"IK target {name}: shape {arr.shape}, expected {want} with N >= 1")
+    bad = ~np.isfinite(arr).reshape(arr.shape[0], -1).all(axis=1)
+    if bad.any():
+        raise ValueError(f"IK target {name}: non-finite values (NaN or inf) in target(s) "
+                         f"{np.flatnonzero(bad)[:10].tolist()}")
+    return arr
+
+
+def _check_pose(name: str, T) -> np.ndarray:
+    T = _finite(name, T, (4, 4))
+    R = T[:, :3, :3]
+    orth = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
+    det = np.linalg.det(R)
+    bad = np.flatnonzero((orth > 1e-6) | (det < 0) | (np.abs(T[:, 3] - [0, 0, 0, 1]).max(axis=1) > 1e-12))
+    if bad.size:
+        raise ValueError(f"IK target {name}: target(s) {bad[:10].tolist()} are not rigid transforms "
+                         "(rotation block must be orthonormal with det +1 within 1e-6, last row [0 0 0 1])")
+    return T
+
+
+def _unit(name: str, v, N: int) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    v = np.broadcast_to(v, (N, 3)) if v.shape == (3,) else _finite(name, v, (3,))
+    if v.shape[0] != N or not np.isfinite(v).all():
+        raise ValueError(f"IK target {name}: expected (3,) or ({N}, 3) finite vectors, got {v.shape}")
+    norm = np.linalg.norm(v, axis=1)
+    if (np.abs(norm - 1.0) > 1e-6).any():
+        raise ValueError(f"IK target {name}: vectors must have unit length (within 1e-6), got norms "
+                         f"in [{norm.min():.6g}, {norm.max():.6g}]")
+    return np.array(v)
+
+
+def _bounds(name: str, lo, hi, N: int, allowed: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    lo = np.broadcast_to(np.asarray(lo, dtype=float), (N,)).copy()
+    hi = np.broadcast_to(np.asarray(hi, dtype=float), (N,)).copy()
+    ok = np.isfinite(lo) & np.isfinite(hi) & (lo <= hi) & (lo >= allowed[0]) & (hi <= allowed[1])
+    if not ok.all():
+        raise ValueError(f"IK target {name}: bounds must be finite with lower <= upper within "
+                         f"[{allowed[0]:.6g}, {allowed[1]:.6g}] rad; bad target(s) {np.flatnonzero(~ok)[:10].tolist()}")
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class PoseTarget:
+    """Full-pose targets ``T`` (N, 4, 4) [m]."""
+
+    T: np.ndarray
+    kind = "pose"
+    free_names = ()
+
+    def pack(self):
+        T = _check_pose("T", self.T)
+        C = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
+        return C, np.zeros((len(T), 0)), np.zeros((len(T), 0))
+
+
+@dataclass(frozen=True)
+class PositionTarget:
+    """Tool positions ``x`` (N, 3) [m]; orientation free."""
+
+    x: np.ndarray
+    kind = "position"
+    free_names = ()
+
+    def pack(self):
+        x = _finite("x", self.x, (3,))
+        return x.copy(), np.zeros((len(x), 0)), np.zeros((len(x), 0))
+
+
+@dataclass(frozen=True)
+class AxisFreeTarget:
+    """Pose ``T @ Rot(axis, phi)`` with ``phi`` free in ``[lower, upper]`` [rad].
+
+    ``axis`` (3,) or (N, 3): unit vector in the target frame.
+    """
+
+    T: np.ndarray
+    axis: Sequence[float] | np.ndarray = (0.0, 0.0, 1.0)
+    lower: float | np.ndarray = -math.pi
+    upper: float | np.ndarray = math.pi
+    kind = "axis_free"
+    free_names = ("phi",)
+
+    def pack(self):
+        T = _check_pose("T", self.T)
+        N = len(T)
+        k = _unit("axis", self.axis, N)
+        lo, hi = _bounds("lower/upper", self.lower, self.upper, N, (-2 * math.pi, 2 * math.pi))
+        C = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9), k], axis=1)
+        return C, lo[:, None], hi[:, None]
+
+
+@dataclass(frozen=True)
+class ConeTarget:
+    """Position ``x`` (N, 3) [m] with the tool axis at an angle in ``[lower, upper]`` to ``direction``.
+
+    ``direction`` (3,) or (N, 3) unit vectors (base frame); ``tool_axis`` unit vector in
+    the tool frame; ``0 <= lower <= upper <= pi`` [rad]. Rotation about the tool axis is free.
+    """
+
+    x: np.ndarray
+    direction: Sequence[float] | np.ndarray
+    lower: float | np.ndarray
+    upper: float | np.ndarray
+    tool_axis: Sequence[float] = (0.0, 0.0, 1.0)
+    kind = "cone"
+    free_names = ("theta", "psi")
+
+    def pack(self):
+        x = _finite("x", self.x, (3,))
+        N = len(x)
+        d = _unit("direction", self.direction, N)
+        a = _unit("tool_axis", self.tool_axis, N)
+        lo, hi = _bounds("lower/upper", self.lower, self.upper, N, (0.0, math.pi))
+        e1, e2 = _orthonormal_pair(d)
+        C = np.concatenate([x, a, d, e1, e2], axis=1)
+        slo = np.stack([lo, np.full(N, -PSI_RANGE)], axis=1)
+        shi = np.stack([hi, np.full(N, PSI_RANGE)], axis=1)
+        return C, slo, shi
+
+
+def _orthonormal_pair(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing each row of ``d`` to a right-handed frame."""
+    helper = np.where(np.abs(d[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    e1 = np.cross(d, helper)
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    return e1, np.cross(d, e1)
+
+
+Target = PoseTarget | PositionTarget | AxisFreeTarget | ConeTarget
+
+
+# ----------------------------------------------------------------------------- residuals
+
+def _rodrigues(k: ca.SX, phi: ca.SX) -> ca.SX:
+    K = ca.skew(k)
+    return ca.SX.eye(3) + ca.sin(phi) * K + (1 - ca.cos(phi)) * ca.mtimes(K, K)
+
+
+def residual(kin: Kinematics, kind: str) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, float]:
+    """Symbolic residual of one target kind.
+
+    Returns ``(z, p, c, e, rot_norm)``: decision vector (joints, then free variables),
+    design vector, target parameters, residual (3 position rows [m] first) and the
+    norm scale of the rotation rows (see :mod:`casadi_models.ik_driver`).
+    """
+    if kind not in KINDS:
+        raise ValueError(f"unknown IK target kind {kind!r}; allowed: {list(KINDS)}")
+    n = kin.n
+    nf = {"pose": 0, "position": 0, "axis_free": 1, "cone": 2}[kind]
+    nc = {"pose": 12, "position": 3, "axis_free": 15, "cone": 15}[kind]
+    z = ca.SX.sym("z", n + nf)
+    p = ca.SX.sym("p", kin.p.numel())
+    c = ca.SX.sym("c", nc)
+    T = kin.fk_fn(z[:n], p)
+    x, R = T[:3, 3], T[:3, :3]
+    e_pos = x - c[:3]
+    if kind == "position":
+        return z, p, c, e_pos, 1.0
+    if kind in ("pose", "axis_free"):
+        Rt = ca.reshape(c[3:12], 3, 3)
+        if kind == "axis_free":
+            Rt = ca.mtimes(Rt, _rodrigues(c[12:15], z[n]))
+        return z, p, c, ca.vertcat(e_pos, ca.reshape(R - Rt, 9, 1)), math.sqrt(8.0)
+    a, d, e1, e2 = c[3:6], c[6:9], c[9:12], c[12:15]
+    theta, psi = z[n], z[n + 1]
+    want = ca.cos(theta) * d + ca.sin(theta) * (ca.cos(psi) * e1 + ca.sin(psi) * e2)
+    return z, p, c, ca.vertcat(e_pos, ca.mtimes(R, a) - want), 2.0
+
+
+def residual_function(kin: Kinematics, kind: str) -> tuple[ca.Function, float]:
+    """``resjac(z, p, c) -> (e, J)`` with a dense Jacobian, and the rotation norm scale."""
+    z, p, c, e, rot_norm = residual(kin, kind)
+    J = ca.densify(ca.jacobian(e, z))
+    return ca.Function("resjac", [z, p, c], [e, J], ["z", "p", "c"], ["e", "J"], {"cse": True}), rot_norm
+
+
+# ----------------------------------------------------------------------------- compiled engine
+
+class _Opts(ctypes.Structure):
+    _fields_ = [("max_iter", ctypes.c_int), ("restarts", ctypes.c_int), ("tol_pos", ctypes.c_double),
+                ("tol_rot", ctypes.c_double), ("polish", ctypes.c_double), ("w_rot", ctypes.c_double),
+                ("mu0", ctypes.c_double)]
+
+
+@dataclass(frozen=True)
+class Engine:
+    """A compiled IK library for one arm and target kind."""
+
+    kind: str
+    nq: int
+    nf: int
+    nc: int
+    np_: int
+    path: str
+    fn: object = field(repr=False, compare=False)
+
+
+def _sources(kin: Kinematics, kind: str) -> dict[str, str]:
+    f, rot_norm = residual_function(kin, kind)
+    cg = ca.CodeGenerator("resjac.c", {"with_header": False, "with_export": False})
+    cg.add(f)
+    gen = cg.dump()
+    nq, nz = kin.n, f.size1_in(0)
+    defines = {"NQ": nq, "NF": nz - nq, "NZ": nz, "NE": f.size1_out(0), "NC": f.size1_in(2),
+               "SZ_ARG": f.sz_arg(), "SZ_RES": f.sz_res(), "SZ_IW": f.sz_iw(), "SZ_W": f.sz_w(),
+               "ROT_NORM": repr(float(rot_norm))}
+    head = "".join(f"#define {k} {v}\n" for k, v in defines.items())
+    return {"resjac.c": gen, "ik.c": head + '#include "resjac.c"\n' + C_SOURCE}
+
+
+def _arm_text(kin: Kinematics) -> str:
+    path = Path(kin.arm.path)
+    return path.read_text() if path.exists() else repr(kin.arm)
+
+
+_ENGINES: dict[tuple[int, str, str], tuple[Kinematics, Engine]] = {}
+
+
+def _build_engine(kin: Kinematics, kind: str, cache_dir: str) -> Engine:
+    sources = _sources(kin, kind)
+    arm_hash = hashlib.sha256(_arm_text(kin).encode()).hexdigest()
+    lib = compile_library(sources, "ik.c", group="ik", cache_dir=cache_dir, extra_key=(arm_hash, kind))
+    dll = load_library(str(lib))
+    fn = dll.ik_solve
+    dp, i8, i32 = (np.ctypeslib.ndpointer(t, flags="C_CONTIGUOUS") for t in (np.float64, np.int8, np.int32))
+    fn.argtypes = [ctypes.c_long, dp, dp, dp, dp, dp, dp, dp, ctypes.c_uint64, ctypes.POINTER(_Opts),
+                   ctypes.c_int, dp, i8, dp, dp, i32, i32]
+    fn.restype = ctypes.c_int
+    nf = {"pose": 0, "position": 0, "axis_free": 1, "cone": 2}[kind]
+    nc = {"pose": 12, "position": 3, "axis_free": 15, "cone": 15}[kind]
+    return Engine(kind, kin.n, nf, nc, kin.p.numel(), str(lib), fn)
+
+
+def engine(kin: Kinematics, kind: str = "pose", cache_dir: str | os.PathLike | None = None) -> Engine:
+    """The compiled engine of ``kin`` for ``kind`` (compiled on first use, then cached on disk)."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown IK target kind {kind!r}; allowed: {list(KINDS)}")
+    cache = str(Path(cache_dir) if cache_dir is not None else default_cache_dir())
+    key = (id(kin), kind, cache)
+    if key not in _ENGINES:  # the Kinematics is kept with its engine, so its id stays unique
+        _ENGINES[key] = (kin, _build_engine(kin, kind, cache))
+    return _ENGINES[key][1]
+
+
+# ----------------------------------------------------------------------------- public entry point
+
+def _as_target(T) -> Target:
+    if isinstance(T, (PoseTarget, PositionTarget, AxisFreeTarget, ConeTarget)):
+        return T
+    if isinstance(T, (np.ndarray, list, tuple)):
+        return PoseTarget(np.asarray(T, dtype=float))
+    raise ValueError(f"IK target: got {type(T).__name__}; pass an (N, 4, 4) array or a "
+                     "PoseTarget / PositionTarget / AxisFreeTarget / ConeTarget")
+
+
+def _seed_postures(kin: Kinematics, q0, N: int, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    n = kin.n
+    if q0 is None:
+        return np.broadcast_to((lo + hi) / 2, (N, n)).copy()
+    Q = np.asarray(q0, dtype=float)
+    if Q.shape == (n,):
+        Q = np.broadcast_to(Q, (N, n))
+    if Q.shape != (N, n):
+        raise ValueError(f"IK q0: shape {Q.shape}, expected ({n},) or ({N}, {n}) for arm {kin.arm.name}")
+    if not np.isfinite(Q).all():
+        raise ValueError("IK q0: non-finite values (NaN or inf)")
+    out = (Q < lo - 1e-12) | (Q > hi + 1e-12)
+    if out.any():
+        r, j = np.argwhere(out)[0]
+        raise ValueError(f"IK q0[{r}, {j}] = {Q[r, j]:.6g} outside the joint limits "
+                         f"[{lo[j]:.6g}, {hi[j]:.6g}] of arm {kin.arm.name} joint {j + 1}")
+    return np.clip(Q, lo, hi)
+
+
+def _seed_free(kin: Kinematics, target: Target, Q: np.ndarray, p: np.ndarray, C: np.ndarray,
+               slo: np.ndarray, shi: np.ndarray) -> np.ndarray:
+    """Initial free variables: the values that fit the seed posture best, within bounds."""
+    if slo.shape[1] == 0:
+        return np.zeros((len(Q), 0))
+    if isinstance(target, ConeTarget):
+        R = kin.fk(Q, p)[:, :3, :3]
+        v = np.einsum("nij,nj->ni", R, C[:, 3:6])
+        d, e1, e2 = C[:, 6:9], C[:, 9:12], C[:, 12:15]
+        theta = np.arccos(np.clip(np.einsum("ni,ni->n", v, d), -1, 1))
+        psi = np.arctan2(np.einsum("ni,ni->n", v, e2), np.einsum("ni,ni->n", v, e1))
+        return np.clip(np.stack([theta, psi], axis=1), slo, shi)
+    return (slo + shi) / 2
+
+
+def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOptions | None = None) -> IKResult:
+    """Solve a batch of IK targets for one arm and one design vector.
+
+    Parameters
+    ----------
+    kin : Kinematics of the arm.
+    T : (N, 4, 4) full-pose targets [m, base frame], or a target object (module docstring).
+    p : design vector (SI); None = ``arm.p0``.
+    q0 : (n,) or (N, n) seed postures within the joint limits [rad or m]; None = mid-range.
+    seed : integer seed of the restart postures.
+    options : :class:`IKOptions`.
+
+    Returns
+    -------
+    IKResult ; unreachable targets have ``success = False`` (no exception).
+
+    Raises
+    ------
+    ValueError for non-finite or wrongly shaped targets, seeds or design vectors.
+    """
+    opts = options or IKOptions()
+    target = _as_target(T)
+    pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
+    if not np.isfinite(pv).all():
+        raise ValueError(f"IK design vector p: non-finite values {pv.tolist()}")
+    if not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"IK seed: {seed!r}; must be a non-negative integer")
+    C, slo, shi = target.pack()
+    N = C.shape[0]
+    lo, hi = kin.arm.joint_limits(pv)
+    Q = _seed_postures(kin, q0, N, lo, hi)
+    S = _seed_free(kin, target, Q, pv, C, slo, shi)
+    eng = engine(kin, target.kind, opts.cache_dir)
+    Z0 = np.ascontiguousarray(np.concatenate([Q, S], axis=1))
+    nz = eng.nq + eng.nf
+    Z = np.empty((N, nz))
+    succ, pe, re = np.empty(N, np.int8), np.empty(N), np.empty(N)
+    its, starts = np.empty(N, np.int32), np.empty(N, np.int32)
+    o = _Opts(opts.max_iter, opts.restarts, opts.tol_pos_m, opts.tol_rot_rad, opts.polish, opts.w_rot, opts.mu0)
+    c64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731
+    pbuf = c64(pv) if pv.size else np.zeros(1)
+    eng.fn(N, pbuf, c64(C), c64(lo), c64(hi), c64(slo) if slo.size else np.zeros(1),
+           c64(shi) if shi.size else np.zeros(1), Z0, int(seed) & (2**64 - 1), ctypes.byref(o),
+           int(opts.threads), Z, succ, pe, re, its, starts)
+    return IKResult(success=succ.astype(bool), q=Z[:, :eng.nq].copy(), pos_err_mm=pe * 1e3, rot_err_rad=re,
+                    iterations=its.astype(int), starts=starts.astype(int), free=Z[:, eng.nq:].copy(),
+                    free_names=tuple(target.free_names), kind=target.kind)
