@@ -10,3 +10,11 @@ arms: [tomato7, prrpr, apple6, prubot7, prubot_arm4]
 fk_check:
   n_random: 200          # random joint vectors per arm compared against the numpy DH product
   tolerance_m: 1.0e-9    # largest allowed difference of any pose entry [m or 1]
+
+# PDF report (results/report/report.pdf), built after every other target.
+report:
+  title: "Agricultural robot arm design: papers versus ours"
+  study_order: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, ik, fmu_check]
+  significant_digits: 6           # of every number in the report's tables
+  max_table_rows: 40              # rows of a registered CSV table printed (the file keeps all)
+  paper_notes: config/paper_notes.yaml   # papers per study and the inconsistencies found in them

@@ -23,6 +23,7 @@ import math
 import platform
 import re
 import subprocess
+import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
@@ -181,8 +182,10 @@ def render_rst(text: str, source: str, config: Mapping[str, Any],
     except jinja2.TemplateError as exc:
         raise ReportError(f"{source}: caption template fails for the PDF "
                           f"(only snakemake.config and snakemake.wildcards exist there): {exc}") from None
-    parts = publish_parts(text, writer_name="html",
-                          settings_overrides={"report_level": 5, "halt_level": 5, "input_encoding": "unicode"})
+    with warnings.catch_warnings():  # writer_name, as Snakemake's report uses it
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        parts = publish_parts(text, writer_name="html",
+                              settings_overrides={"report_level": 5, "halt_level": 5})
     return parts["html_body" if whole else "body"]
 
 

@@ -1,0 +1,194 @@
+"""The PDF report built from summaries, figures and tables made in a temporary folder."""
+import json
+import shutil
+from pathlib import Path
+
+import matplotlib
+import pytest
+from snakemake.utils import validate
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from pipeline.config import ROOT, ConfigError, load_config  # noqa: E402
+from pipeline.report_check import (check_html_report, check_pdf_tables, check_pdf_text,  # noqa: E402
+                                   parse_report_html, pdf_text)
+from pipeline.report_pdf import (ReportError, build_report, difference, format_number,  # noqa: E402
+                                 load_paper_notes, match_pattern, pattern_regex, render_rst)
+from pipeline.summary import Headline, write_summary  # noqa: E402
+
+pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None, reason="needs poppler-utils (bin/system-deps)")
+
+HEADLINES = {
+    "apple_pick": [Headline("cycle time per fruit", "s", 7.59, 9.123456789, "slower joints"),
+                   Headline("workspace x extent", "mm", 1200.0, 1187.25),
+                   Headline("success rate", "%", 0.0, 0.5, "paper value zero"),
+                   Headline("max joint speed", "rad/s", None, 1.75)],
+    "fmu_check": [Headline("trajectories passed", "1", None, 12)],
+}
+
+
+def _config(tmp: Path) -> dict:
+    cfg = load_config(ROOT / "config" / "config.yaml", ROOT / "config" / "smoke.yaml")
+    validate(cfg["report"], str(ROOT / "config" / "schema" / "report.schema.yaml"))  # as the Snakefile
+    cfg["report"]["paper_notes"] = str(ROOT / "config" / "paper_notes.yaml")
+    return cfg
+
+
+def _figure(path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot([0, 1, 2], [0, 1, 4])
+    ax.set_xlabel("t [s]"), ax.set_ylabel("q [rad]")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=200, bbox_inches="tight")
+    plt.close(fig)
+
+
+def _project(tmp: Path) -> list[dict]:
+    """Summaries, two figures of one pattern, one CSV table, captions; the FIGURES list."""
+    for study, rows in HEADLINES.items():
+        write_summary(tmp / "results" / study / "summary.json", study=study, config_name="smoke", seed=7,
+                      runtime_s=1.5, headline=rows,
+                      details={"method": f"Method text of {study}.", "n": 3, "nested": {"a": 0.25}},
+                      assumptions=[f"assumption of {study}"])
+    for arm in ("apple6", "prrpr"):
+        _figure(tmp / "results" / "apple_pick" / arm / "speed.png")
+    table = tmp / "results" / "fmu_check" / "checks.csv"
+    table.write_text("trajectory,max_error_rad,passed\nt1,1.5e-07,True\nt2,0.31,False\n")
+    captions = tmp / "pipeline" / "report"
+    captions.mkdir(parents=True)
+    (captions / "speed.rst").write_text(
+        "Joint speed of arm ``{{ snakemake.wildcards.arm }}``, seed {{ snakemake.config['seed'] }}.\n")
+    (captions / "checks.rst").write_text("FMU checks of run {{ snakemake.config.run_name }}.\n")
+    bench = tmp / "results" / "benchmarks" / "fk_check"
+    bench.mkdir(parents=True)
+    (bench / "prrpr.tsv").write_text("s\th:m:s\n2.5\t0:00:02\n")
+    return [dict(path="results/apple_pick/{arm}/speed.png", caption="pipeline/report/speed.rst",
+                 category="apple_pick", subcategory="trajectories", labels={"arm": "{arm}"}),
+            dict(path="results/fmu_check/checks.csv", caption="pipeline/report/checks.rst",
+                 category="fmu_check", subcategory="co-simulation", labels={})]
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("report")
+    figures = _project(tmp)
+    config = _config(tmp)
+    out = tmp / "results" / "report"
+    context = build_report(config=config, figures=figures, root=tmp, results=tmp / "results",
+                           paper_notes=config["report"]["paper_notes"], pdf=out / "report.pdf",
+                           html=out / "report_pdf.html", manifest=out / "figures.json")
+    summaries = {s: json.loads((tmp / "results" / s / "summary.json").read_text()) for s in HEADLINES}
+    return tmp, out, context, summaries, config
+
+
+def test_pdf_has_one_section_per_study(built):
+    tmp, out, context, summaries, _ = built
+    assert (out / "report.pdf").read_bytes()[:5] == b"%PDF-"
+    assert parse_report_html(out / "report_pdf.html").sections == ["apple_pick", "fmu_check"]
+    text = pdf_text(out / "report.pdf")
+    assert "Apple picking arm" in text and "FMU co-simulation check" in text
+    assert "Method text of apple_pick." in text and "assumption of fmu_check" in text
+    assert json.loads((out / "figures.json").read_text())["studies"] == ["apple_pick", "fmu_check"]
+
+
+def test_every_number_in_the_tables_equals_the_summary(built):
+    tmp, out, context, summaries, config = built
+    digits = config["report"]["significant_digits"]
+    assert check_pdf_tables(out / "report_pdf.html", summaries, digits) == []
+    assert check_pdf_text(out / "report.pdf", out / "figures.json", summaries, digits) == []
+    text = pdf_text(out / "report.pdf")
+    assert "9.12346" in text and "-12.75" in text  # ours; 1187.25 - 1200
+
+
+def test_table_check_catches_a_changed_number(built):
+    tmp, out, context, summaries, config = built
+    changed = json.loads(json.dumps(summaries))
+    changed["apple_pick"]["headline"][1]["ours"] = 1187.3
+    problems = check_pdf_tables(out / "report_pdf.html", changed, config["report"]["significant_digits"])
+    assert any("apple_pick headline[1].ours" in p for p in problems)
+    assert any("headline[1].diff" in p for p in problems)
+
+
+def test_figures_and_tables_with_rendered_captions(built):
+    tmp, out, context, summaries, _ = built
+    html = (out / "report_pdf.html").read_text()
+    text = pdf_text(out / "report.pdf")
+    for arm in ("apple6", "prrpr"):
+        assert f"results/apple_pick/{arm}/speed.png" in html
+        assert f"Joint speed of arm {arm}, seed 7." in text
+    assert "FMU checks of run smoke." in text
+    assert '<td class="fail">False</td>' in html and '<td class="pass">True</td>' in html
+    assert "1.5e-07" in text  # table cells printed like the headline numbers
+
+
+def test_title_page_facts(built):
+    tmp, out, context, summaries, _ = built
+    first_page = pdf_text(out / "report.pdf").split("\f")[0]
+    assert "smoke" in first_page and "git revision" in first_page
+    assert "2.5 s wall-clock over 1 jobs" in first_page and "3 s reported" in first_page
+    assert "weasyprint" in first_page and "casadi" in first_page
+
+
+def test_closing_table_lists_paper_notes_and_assumptions(built):
+    tmp, out, context, summaries, config = built
+    notes = load_paper_notes(config["report"]["paper_notes"])["notes"]
+    text = " ".join(pdf_text(out / "report.pdf").split())
+    assert "left-handed frame" in text and "assumption of apple_pick" in text
+    assert len(context["notes"]) == len(notes)
+
+
+def test_repository_paper_notes_cover_every_paper():
+    data = load_paper_notes(ROOT / "config" / "paper_notes.yaml")
+    studies = {n["study"] for n in data["notes"]}
+    assert {"tomato_harvest", "tomato_prune", "apple_pick", "vine_prune"} <= studies
+    assert all(s in data["studies"] for s in studies)
+
+
+def test_bad_paper_notes_name_file_and_field(tmp_path):
+    bad = tmp_path / "notes.yaml"
+    bad.write_text("notes:\n  - {study: x, issue: y}\n")
+    with pytest.raises(ReportError, match=r"notes.yaml: field 'notes\[0\]'"):
+        load_paper_notes(bad)
+
+
+def test_caption_with_unknown_fields_is_an_error():
+    with pytest.raises(ReportError, match="pipeline/report/x.rst"):
+        render_rst("{{ snakemake.params.n }}", "pipeline/report/x.rst", {"seed": 1})
+
+
+def test_report_config_is_validated(tmp_path):
+    override = tmp_path / "bad.yaml"
+    override.write_text("report:\n  significant_digits: 2\n")
+    with pytest.raises(ConfigError, match=r"report.significant_digits.*>= 3"):
+        load_config(ROOT / "config" / "config.yaml", override)
+
+
+def test_path_patterns_match_like_snakemake(tmp_path):
+    for rel in ("results/a/x/f.png", "results/a/y/f.png", "results/a/x/sub/f.png", "results/a/x/g.png"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text("")
+    hits = match_pattern("results/a/{arm}/f.png", tmp_path)
+    assert hits == [("results/a/x/f.png", {"arm": "x"}), ("results/a/y/f.png", {"arm": "y"})]
+    assert match_pattern("results/a/{arm,y}/f.png", tmp_path) == [("results/a/y/f.png", {"arm": "y"})]
+    assert pattern_regex("r/{a}/{a}.png").match("r/x/x.png") and not pattern_regex("r/{a}/{a}.png").match("r/x/y.png")
+    assert match_pattern("results/a/x/g.png", tmp_path) == [("results/a/x/g.png", {})]
+
+
+def test_numbers_and_differences():
+    assert difference(7.59, 9.0) == pytest.approx((1.41, 100 * 1.41 / 7.59))
+    assert difference(0.0, 0.5) == (0.5, None)
+    assert difference(None, 3.0) == (None, None)
+    assert format_number(None) == "–" and format_number(12) == "12"
+    assert format_number(9.123456789, 6) == "9.12346"
+
+
+def test_html_report_check_finds_missing_and_extra_files(tmp_path):
+    manifest = tmp_path / "figures.json"
+    manifest.write_text(json.dumps({"studies": [], "patterns": [{"path": "r/{x}.png", "n_files": 1}],
+                                    "figures": [{"path": "r/a.png"}, {"path": "r/b.png"}]}))
+    html = tmp_path / "report.html"
+    html.write_text('{"r/a.png": {"name": "a.png", "filename": "a.png"}, '
+                    '"r/c.png": {"name": "c.png", "filename": "c.png"}}')
+    problems = check_html_report(html, manifest)
+    assert len(problems) == 2 and "r/b.png is missing" in problems[0] and "r/c.png" in problems[1]

@@ -1,0 +1,90 @@
+"""Both reports from a real Snakemake run: the workflow's set-up, common.smk and
+report.smk, copied into a temporary folder with one small demo study."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pipeline.config import ROOT
+from pipeline.report_check import check_reports, html_report_files, parse_report_html
+
+pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None, reason="needs poppler-utils (bin/system-deps)")
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+DEMO = '''
+rule demo_plot:
+    output:
+        figure=figure("results/demo/{arm}/plot.png", "demo.rst", category="demo",
+                      subcategory="plots", arm="{arm}"),
+    run:
+        import matplotlib; matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(3, 2))
+        ax.plot([0, 1], [0, len(wildcards.arm)]); ax.set_xlabel("t [s]"); ax.set_ylabel("q [rad]")
+        fig.savefig(output.figure, dpi=200, bbox_inches="tight")
+
+
+rule demo_summary:
+    input:
+        expand("results/demo/{arm}/plot.png", arm=["prrpr", "apple6"]),
+    output:
+        "results/demo/summary.json",
+    run:
+        from pipeline.summary import Headline, write_summary
+        write_summary(output[0], study="demo", config_name=config["run_name"], seed=config["seed"],
+                      runtime_s=0.25, headline=[Headline("plots", "1", 3.0, float(len(input)), "one arm less")],
+                      details={"method": "Two plots of a straight line."}, assumptions=["none really"])
+
+
+TARGETS += ["results/demo/summary.json"]
+'''
+
+
+@pytest.fixture(scope="module")
+def workflow(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("workflow")
+    shutil.copy(ROOT / "Snakefile", tmp)
+    shutil.copytree(ROOT / "config", tmp / "config")
+    shutil.copytree(ROOT / "pipeline" / "report", tmp / "pipeline" / "report")
+    shutil.copytree(ROOT / "pipeline" / "envs", tmp / "pipeline" / "envs")
+    (tmp / "pipeline" / "rules").mkdir()
+    (tmp / "pipeline" / "scripts").mkdir()
+    for f in ("rules/common.smk", "rules/report.smk", "scripts/report_pdf.py"):
+        shutil.copy(ROOT / "pipeline" / f, tmp / "pipeline" / f)
+    (tmp / "pipeline" / "rules" / "demo.smk").write_text(DEMO)
+    (tmp / "pipeline" / "report" / "demo.rst").write_text(
+        "Demo plot of ``{{ snakemake.wildcards.arm }}`` (run {{ snakemake.config['run_name'] }}).\n")
+    args = ["--cores", "2", "--configfile", "config/smoke.yaml"]
+    run = subprocess.run(SNAKEMAKE + args, cwd=tmp, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-3000:]
+    rep = subprocess.run(SNAKEMAKE + args + ["--report", "results/report/report.html"],
+                         cwd=tmp, capture_output=True, text=True)
+    assert rep.returncode == 0, rep.stderr[-3000:]
+    return tmp
+
+
+def test_default_target_builds_the_pdf_after_the_studies(workflow):
+    assert (workflow / "results" / "report" / "report.pdf").stat().st_size > 10_000
+    assert parse_report_html(workflow / "results" / "report" / "report_pdf.html").sections == ["demo"]
+
+
+def test_both_reports_pass_their_checks(workflow):
+    assert check_reports(workflow / "results") == []
+
+
+def test_every_registered_figure_is_in_the_html_report(workflow):
+    found = html_report_files(workflow / "results" / "report" / "report.html")
+    assert found == {"results/demo/prrpr/plot.png", "results/demo/apple6/plot.png"}
+    html = (workflow / "results" / "report" / "report.html").read_text()
+    assert "rulegraph_spec" in html and "runtimes_spec" in html  # Snakemake's own statistics
+
+
+def test_check_fails_when_a_figure_is_missing_from_the_html_report(workflow, tmp_path):
+    shutil.copytree(workflow / "results", tmp_path / "results")
+    html = tmp_path / "results" / "report" / "report.html"
+    html.write_text(html.read_text().replace('"results/demo/prrpr/plot.png": {"name"', '"x": {"name"'))
+    problems = check_reports(tmp_path / "results")
+    assert any("results/demo/prrpr/plot.png is missing" in p for p in problems)
