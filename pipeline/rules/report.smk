@@ -4,14 +4,10 @@
 PDF_REPORT = "results/report/report.pdf"
 
 
-def _report_inputs(wildcards):
-    # Every other final output: evaluated when the DAG is built, after all rule files.
-    return [t for t in TARGETS if t != PDF_REPORT]
-
-
 rule report_pdf:
     input:
-        targets=_report_inputs,
+        # Every other final output: evaluated when the DAG is built, after all rule files.
+        targets=lambda wildcards: [t for t in TARGETS if t != PDF_REPORT],
         paper_notes=config["report"]["paper_notes"],
         workflow_rst="pipeline/report/workflow.rst",
         template="pipeline/report/templates/report.html.j2",
@@ -22,7 +18,7 @@ rule report_pdf:
         manifest="results/report/figures.json",
     params:
         figures=lambda wildcards: FIGURES,
-        results="results",
+        results=lambda wildcards, output: str(Path(output.pdf).parents[1]),
     log:
         "results/logs/report_pdf/report_pdf.log",
     benchmark:
