@@ -1,0 +1,125 @@
+"""Co-simulate trajectories through an arm_servo FMU with fmpy.
+
+The FMU is extracted and instantiated once; every further run calls ``reset()`` and
+passes the same instance to :func:`fmpy.simulate_fmu` (fresh instantiations leak).
+An FMU error status (e.g. a NaN input) is returned as a failed :class:`SimResult`
+with the FMU's own message, never raised.
+"""
+from __future__ import annotations
+
+import logging
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.simulation import instantiate_fmu
+
+from pipeline.fmu.model import FLAGS, POSE_NAMES
+
+log = logging.getLogger("pipeline.fmu.simulate")
+
+
+@dataclass
+class SimResult:
+    """Outcome of one co-simulation.
+
+    ``ok`` is False when the FMU returned an error status; ``message`` is then the
+    FMU's log message and ``t_fail`` [s] the last communication point reached.
+    ``t`` (k,), ``q``, ``qd``, ``qdd`` (k, n), ``pose`` (k, 12: position [m], rotation
+    column by column), ``flags`` name -> (k, n) bool (``pos_limit``, ``vel_limit``,
+    ``acc_limit``; raised if the condition held during the step ending at ``t``).
+    """
+
+    ok: bool
+    message: str = ""
+    t_fail: float | None = None
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    q: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    qd: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    qdd: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    pose: np.ndarray = field(default_factory=lambda: np.zeros((0, 12)))
+    flags: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def input_signals(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """The structured input array of fmpy (``time``, ``q1_ref``, ``qd1_ref``, ... ) from (k, n) arrays."""
+    n = q.shape[1]
+    names = ["time"] + [f"{v}{k}_ref" for k in range(1, n + 1) for v in ("q", "qd", "qdd")]
+    sig = np.zeros(t.size, dtype=[(nm, np.float64) for nm in names])
+    sig["time"] = t
+    for i in range(n):
+        sig[f"q{i + 1}_ref"], sig[f"qd{i + 1}_ref"], sig[f"qdd{i + 1}_ref"] = q[:, i], qd[:, i], qdd[:, i]
+    return sig
+
+
+class ServoFMU:
+    """One extracted, instantiated arm_servo FMU, reused for many simulations.
+
+    Use as a context manager (or call :meth:`close`) so that the instance is freed and
+    the extraction folder removed.
+    """
+
+    def __init__(self, fmu_path: str | Path):
+        self.path = str(fmu_path)
+        self.model_description = read_model_description(self.path, validate=True)
+        self.n = sum(1 for v in self.model_description.modelVariables if v.name.endswith("_ref")) // 3
+        self._dir = tempfile.mkdtemp(prefix="arm_servo_")
+        extract(self.path, unzipdir=self._dir)
+        self.messages: list[str] = []
+        self.fmu = instantiate_fmu(self._dir, self.model_description, "CoSimulation", logger=self._logger)
+        self._used = False
+        self._last_t = 0.0
+        self.outputs = ([f"{v}{k}" for v in ("q", "qd", "qdd") for k in range(1, self.n + 1)]
+                        + list(POSE_NAMES) + [f"{f}{k}" for f in FLAGS for k in range(1, self.n + 1)])
+
+    def _logger(self, env, instance, status, category, message) -> None:
+        text = message.decode(errors="replace") if isinstance(message, bytes) else str(message)
+        self.messages.append(text)
+
+    def _step_finished(self, time: float, recorder) -> bool:
+        self._last_t = float(time)
+        return True
+
+    def simulate(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+                 start_values: dict[str, float | int], step: float) -> SimResult:
+        """Co-simulate reference arrays (k,), (k, n) x 3 from t[0] to t[-1] at communication step ``step`` [s]."""
+        if q.shape[1] != self.n:
+            raise ValueError(f"{self.path}: FMU has {self.n} joints, trajectory has {q.shape[1]}")
+        if self._used:
+            self.fmu.reset()
+        self._used, self._last_t = True, float(t[0])
+        self.messages.clear()
+        try:
+            res = simulate_fmu(self.path, validate=False, start_time=float(t[0]), stop_time=float(t[-1]),
+                               output_interval=step, start_values=dict(start_values),
+                               input=input_signals(t, q, qd, qdd), output=self.outputs,
+                               model_description=self.model_description, fmu_instance=self.fmu,
+                               step_finished=self._step_finished)
+        except FMICallException as exc:
+            msg = "; ".join(self.messages) or str(exc)
+            log.warning("FMU error at t = %.6g s: %s", self._last_t, msg)
+            return SimResult(ok=False, message=msg, t_fail=self._last_t)
+        return self._unpack(res)
+
+    def _unpack(self, res: np.ndarray) -> SimResult:
+        cols = lambda v: np.column_stack([res[f"{v}{k}"] for k in range(1, self.n + 1)])  # noqa: E731
+        return SimResult(ok=True, t=np.asarray(res["time"], dtype=float), q=cols("q"), qd=cols("qd"),
+                         qdd=cols("qdd"), pose=np.column_stack([res[p] for p in POSE_NAMES]),
+                         flags={f: cols(f).astype(bool) for f in FLAGS})
+
+    def close(self) -> None:
+        """Free the instance, unload the library, remove the extracted files."""
+        if getattr(self, "fmu", None) is not None:
+            self.fmu.freeInstance()
+            self.fmu = None
+        shutil.rmtree(self._dir, ignore_errors=True)
+
+    def __enter__(self) -> "ServoFMU":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
