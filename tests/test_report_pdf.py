@@ -192,3 +192,13 @@ def test_html_report_check_finds_missing_and_extra_files(tmp_path):
                     '"r/c.png": {"name": "c.png", "filename": "c.png"}}')
     problems = check_html_report(html, manifest)
     assert len(problems) == 2 and "r/b.png is missing" in problems[0] and "r/c.png" in problems[1]
+
+
+def test_summary_of_another_run_is_flagged(built):
+    tmp, out, context, summaries, config = built
+    from pipeline.report_pdf import build_context
+    other = {"apple_pick": dict(summaries["apple_pick"], config="full")}
+    ctx = build_context(config=config, figures=[], summaries=other, notes={"studies": {}, "notes": []},
+                        runtime={"total_s": 0.0, "n_jobs": 0, "per_rule": {}}, revision="x", workflow_html="")
+    assert [s["stale"] for s in ctx["studies"]] == [True]
+    assert [s["stale"] for s in context["studies"]] == [False, False]
