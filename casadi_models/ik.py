@@ -476,3 +476,18 @@ def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOpti
     return IKResult(success=succ.astype(bool), q=Z[:, :eng.nq].copy(), pos_err_mm=pe * 1e3, rot_err_rad=re,
                     iterations=its.astype(int), starts=starts.astype(int), free=Z[:, eng.nq:].copy(),
                     free_names=tuple(target.free_names), kind=target.kind)
+
+
+def pose_errors(kin: Kinematics, q: np.ndarray, T: np.ndarray, p=None) -> tuple[np.ndarray, np.ndarray]:
+    """True errors of postures ``q`` (N, n) against full-pose targets ``T`` (N, 4, 4).
+
+    Independent of the compiled engine (uses the CasADi FK through ``kin.fk``). Returns
+    the position error [m] and the rotation angle of ``R_t^T R`` [rad], each (N,).
+    """
+    F = kin.fk(np.atleast_2d(q), p)
+    pos = np.linalg.norm(F[:, :3, 3] - T[:, :3, 3], axis=1)
+    M = np.einsum("nji,njk->nik", T[:, :3, :3], F[:, :3, :3])
+    # angle from the skew part and the trace together: accurate near 0 and near pi
+    w = np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], axis=1)
+    rot = np.arctan2(np.linalg.norm(w, axis=1) / 2, (np.trace(M, axis1=1, axis2=2) - 1) / 2)
+    return pos, rot

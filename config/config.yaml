@@ -18,3 +18,20 @@ report:
   significant_digits: 6           # of every number in the report's tables
   max_table_rows: 40              # rows of a registered CSV table printed (the file keeps all)
   paper_notes: config/paper_notes.yaml   # papers per study and the inconsistencies found in them
+
+# Batched IK engine and its benchmark (issue 3). Targets are FK of random joint vectors
+# within the limits (reachable by construction). Assumption: seed 000's PSO fitness
+# (Eq. 10) adds position in metres to RPY angles in radians; the paper states no unit.
+ik:
+  arms: [tomato7, apple6]
+  n_targets: 1000
+  pso_targets: 1000
+  ipopt_targets: 1000
+  rtb_targets: 1000
+  repeats: 5
+  tol_pos_m: 1.0e-5      # 0.01 mm
+  tol_rot_rad: 1.0e-5
+  max_iter: 40
+  restarts: 100
+  table3_poses: 5
+  table3_iterations: [50, 100, 200, 500, 1000, 5000]

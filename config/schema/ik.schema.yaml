@@ -1,0 +1,78 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Batched IK engine benchmark against seed 000's PSO, per-pose IPOPT and roboticstoolbox.
+type: object
+additionalProperties: false
+default: {}
+properties:
+  arms:
+    type: array
+    items: {type: string, enum: [tomato7, prrpr, apple6, prubot7, prubot_arm4]}
+    minItems: 1
+    default: [tomato7, apple6]
+    description: arms benchmarked (the issue asks for tomato7 and apple6)
+  n_targets:
+    type: integer
+    minimum: 10
+    maximum: 1000000
+    default: 1000
+    description: reachable full-pose targets per arm, FK of seeded random joint vectors
+  pso_targets:
+    type: integer
+    minimum: 1
+    maximum: 100000
+    default: 1000
+    description: first targets also solved by the PSO baseline (about 50 ms each)
+  ipopt_targets:
+    type: integer
+    minimum: 1
+    maximum: 100000
+    default: 1000
+    description: first targets also solved by per-pose IPOPT (about 10 ms each)
+  rtb_targets:
+    type: integer
+    minimum: 0
+    maximum: 1000000
+    default: 1000
+    description: first targets also solved by roboticstoolbox ik_LM (0 = skip the peer)
+  repeats:
+    type: integer
+    minimum: 1
+    maximum: 100
+    default: 5
+    description: timed repetitions of the engine's batch (median reported)
+  tol_pos_m:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1.0e-2
+    default: 1.0e-5
+    description: success threshold on the true position error [m]
+  tol_rot_rad:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1.0e-1
+    default: 1.0e-5
+    description: success threshold on the true rotation error [rad]
+  max_iter:
+    type: integer
+    minimum: 1
+    maximum: 10000
+    default: 40
+    description: engine LM iterations per start
+  restarts:
+    type: integer
+    minimum: 0
+    maximum: 10000
+    default: 100
+    description: engine seeded random restarts, for failures only
+  table3_poses:
+    type: integer
+    minimum: 1
+    maximum: 1000
+    default: 5
+    description: poses of the Table 3 reproduction (the paper uses five)
+  table3_iterations:
+    type: array
+    items: {type: integer, minimum: 1, maximum: 100000}
+    minItems: 1
+    default: [50, 100, 200, 500, 1000, 5000]
+    description: PSO iteration caps of Table 3

@@ -1,0 +1,13 @@
+"""Rule ik_benchmark: run the IK benchmark and write its tables, figure and summary."""
+import time
+
+from pipeline.ik_baselines import plot_table3, run_benchmark, write_benchmark
+from pipeline.logs import redirect_log
+
+with redirect_log(snakemake.log[0]) as log:
+    t0 = time.perf_counter()
+    p, out = snakemake.params, snakemake.output
+    result = run_benchmark(p.ik["arms"], p.ik, p.seed, log=log.info)
+    plot_table3(result["table3"], out.figure)
+    write_benchmark(result, out.csv, out.json, out.table3, out.summary, config_name=p.config_name,
+                    seed=p.seed, runtime_s=time.perf_counter() - t0)
