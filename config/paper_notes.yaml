@@ -31,7 +31,7 @@ notes:
     handling: "A rotation matrix needs Y_e = Z_e x X_e; the pipeline uses the right-handed frame."
   - study: tomato_harvest
     issue: "The text's arm length L = 403.3507 mm does not equal the sum of the links 122.3 + 363.3 + 600 + 287 = 1372.6 mm; Table 4 says 1372.9 mm."
-    handling: "Lengths are recomputed from the link parameters; the printed values are reported beside ours, not used."
+    handling: "Link lengths come from the link parameters (sum 1372.6 mm); the printed 403.3507 mm and 1372.9 mm are shown beside ours, not used as inputs."
   - study: tomato_harvest
     issue: "The workspace Z range 497-977 mm is stated without its reference."
     handling: "Read as the ripe-fruit band 1150-1630 mm above the ground minus the 653 mm base height."
@@ -40,10 +40,10 @@ notes:
     handling: "The optimum is taken as d1max = 953.149 mm, d4max = 632.320 mm, consistent with the optimisation result."
   - study: tomato_prune
     issue: "Both 89.94 % and 89.98 % are quoted for the same success rate."
-    handling: "Ours is compared with both; the summary note names the one used in the table."
+    handling: "The headline row's note names which of the two quoted values it is compared with."
   - study: apple_pick
     issue: "The workspace extents reported from the closed-form position (Eq. 3) are not derived in the text."
     handling: "Eq. 3 is checked against the DH product of Table 2 and the extents against our own Monte Carlo; differences are explained, not tuned away."
   - study: vine_prune
     issue: "Eq. 15 gives the globalised manipulability as a closed form without derivation (garbled in the text copy)."
-    handling: "The pipeline derives it from the Jacobian and integrates it numerically instead of copying it."
+    handling: "Derived from the manipulability definition on the Jacobian of the arm model, not copied; the vine_prune summary states how it is evaluated."
