@@ -35,3 +35,26 @@ ik:
   restarts: 100
   table3_poses: 5
   table3_iterations: [50, 100, 200, 500, 1000, 5000]
+
+fmu_check:
+  # Planned motions co-simulated through the arm_servo FMU (one manifest per study).
+  manifests: [results/apple_pick/trajectories/manifest.json]
+  communication_step_s: 0.01      # fmpy communication and output step [s]
+  servo:                          # cascade P position / P velocity servo per joint (fmus/arm_servo/README.md)
+    kp_per_s: 20.0                # position-loop gain [1/s]
+    kv_per_s: 80.0                # velocity-loop gain [1/s]; poles at -kp and -kv (no overshoot)
+    internal_step_s: 5.0e-4       # largest internal RK4 step [s]
+  limits:
+    # Assumption: Guo et al. 2023 give no joint speed or acceleration limits (only a 1.5 m/s
+    # arm speed in the picking test); these are typical small-arm servo values.
+    revolute: {velocity: 2.0, acceleration: 8.0}     # [rad/s], [rad/s^2]
+    prismatic: {velocity: 0.5, acceleration: 2.0}    # [m/s], [m/s^2]
+  tolerances:
+    # Assumption: a 72 mm apple is clamped reliably within 2 mm of the planned pick point.
+    joint_rad: 0.01               # largest revolute-joint tracking error [rad]
+    joint_m: 0.005                # largest prismatic-joint tracking error [m]
+    tool_position_m: 0.01         # largest tool position error during the motion [m]
+    pick_position_m: 0.002        # largest tool position error at a pick event [m]
+  verify:
+    n_fk: 100                     # random postures per design: FMU FK vs the pipeline's FK
+    fk_tolerance_m: 1.0e-9        # largest pose-entry difference [m or 1]

@@ -10,3 +10,6 @@ ik:
   repeats: 2
   table3_poses: 2
   table3_iterations: [50, 100, 200, 500]
+fmu_check:
+  verify:
+    n_fk: 10
