@@ -429,6 +429,16 @@ def _seed_free(kin: Kinematics, target: Target, Q: np.ndarray, p: np.ndarray, C:
     return (slo + shi) / 2
 
 
+MIN_TARGETS_PER_THREAD = 128  # below this, waking OpenMP threads costs more than it saves
+
+
+def threads_for(requested: int, N: int) -> int:
+    """OpenMP threads used for a batch of N targets when ``requested`` (0 = all cores) are asked for."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    want = requested or cores
+    return max(1, min(want, N // MIN_TARGETS_PER_THREAD))
+
+
 def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOptions | None = None) -> IKResult:
     """Solve a batch of IK targets for one arm and one design vector.
 
@@ -472,7 +482,7 @@ def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOpti
     pbuf = c64(pv) if pv.size else np.zeros(1)
     eng.fn(N, pbuf, c64(C), c64(lo), c64(hi), c64(slo) if slo.size else np.zeros(1),
            c64(shi) if shi.size else np.zeros(1), Z0, int(seed) & (2**64 - 1), ctypes.byref(o),
-           int(opts.threads), Z, succ, pe, re, its, starts)
+           threads_for(opts.threads, N), Z, succ, pe, re, its, starts)
     return IKResult(success=succ.astype(bool), q=Z[:, :eng.nq].copy(), pos_err_mm=pe * 1e3, rot_err_rad=re,
                     iterations=its.astype(int), starts=starts.astype(int), free=Z[:, eng.nq:].copy(),
                     free_names=tuple(target.free_names), kind=target.kind)

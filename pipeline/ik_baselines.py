@@ -22,7 +22,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from casadi_models.ik import IKOptions, IKResult, pose_errors, residual
+from casadi_models.ik import IKOptions, IKResult, pose_errors, residual, threads_for
 from casadi_models.kinematics import Kinematics
 from pipeline.sampling import rng_from
 
@@ -245,8 +245,9 @@ def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *
     for threads in (0, 1):
         o = replace(opts, threads=threads)
         res, secs = time_engine(kin, T, seed, o, repeats)
-        rows.append(_row(arm, "engine (C LM)", threads or _cores(), res, secs, len(T)))
-        log(f"{arm}: engine threads={threads or _cores()}: {rows[-1]['solves_per_s']:.0f} solves/s, "
+        used = threads_for(threads, len(T))
+        rows.append(_row(arm, "engine (C LM)", used, res, secs, len(T)))
+        log(f"{arm}: engine threads={used}: {rows[-1]['solves_per_s']:.0f} solves/s, "
             f"success {rows[-1]['success_rate']:.4f}")
     pso = PSOOptions()
     Tp = T[:pso_targets]
@@ -331,7 +332,7 @@ def plot_table3(rows: list[dict], path: str | Path) -> None:
     from pipeline.plotting import STUDY_COLOURS, plt, save
 
     it = [r["max_iterations"] for r in rows]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 3.2))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
     a1.loglog(it, [r["duration_s"] for r in rows], "o-", color=STUDY_COLOURS["ik"], label="ours")
     a2.loglog(it, [r["fitness_mean"] for r in rows], "o-", color=STUDY_COLOURS["ik"], label="ours (mean)")
     a2.loglog(it, [r["fitness_min"] for r in rows], "^--", color=STUDY_COLOURS["ik"], alpha=0.6, label="ours (best pose)")
@@ -342,7 +343,11 @@ def plot_table3(rows: list[dict], path: str | Path) -> None:
     a2.axhline(PSOOptions().threshold, color="grey", lw=0.8, ls=":", label="threshold 1e-5")
     a1.set(xlabel="maximum PSO iterations [-]", ylabel="time per IK solve [s]", title="PSO duration (tomato7)")
     a2.set(xlabel="maximum PSO iterations [-]", ylabel="fitness, Eq. 10 [m + rad]", title="PSO fitness (tomato7)")
-    a1.legend(), a2.legend()
+    for ax in (a1, a2):
+        ax.set_xticks(it, [str(m) for m in it])
+        ax.minorticks_off()
+    a1.legend(), a2.legend(fontsize=7)
+    fig.tight_layout()
     save(fig, path)
 
 
@@ -360,9 +365,9 @@ ASSUMPTIONS = (
 )
 
 
-def _find(rows: list[dict], arm: str, method: str, threads: int | None = None) -> dict | None:
+def _find(rows: list[dict], arm: str, method: str) -> dict | None:
     for r in rows:
-        if r["arm"] == arm and r["method"].startswith(method) and (threads is None or r["threads"] == threads):
+        if r["arm"] == arm and r["method"].startswith(method):
             return r
     return None
 
@@ -384,10 +389,11 @@ def headlines(result: dict) -> list:
                      "reachable poses; 60 particles in 7 dimensions stall far from the threshold"),
         ]
     for arm in result.get("arms", ["tomato7", "apple6"]):
-        e, e1 = _find(rows, arm, "engine", result["cores"]), _find(rows, arm, "engine", 1)
-        pso, rtb = _find(rows, arm, "PSO"), _find(rows, arm, "roboticstoolbox")
-        if e is None:
+        engines = [r for r in rows if r["arm"] == arm and r["method"].startswith("engine")]
+        if not engines:
             continue
+        e, e1 = engines[0], engines[-1]  # all cores first, then one thread (benchmark_arm)
+        pso, rtb = _find(rows, arm, "PSO"), _find(rows, arm, "roboticstoolbox")
         out += [
             Headline(f"engine success rate, reachable full poses ({arm}, errors <= 1e-5 m and 1e-5 rad)", "-",
                      None, e["success_rate"], ""),
