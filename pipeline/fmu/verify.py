@@ -86,14 +86,12 @@ def verify_reference(fmu: ServoFMU, case: ReferenceCase = REFERENCE_CASE) -> tup
 
 def verify_fmu(fmu_path: str | Path, arm_name: str, servo: ServoSettings, n_fk: int, seed: int,
                fk_tolerance: float) -> dict[str, Any]:
-    """All checks of one built FMU as a JSON-ready record (reference case only for its arm)."""
+    """fmpy validation and the FK comparison of one built FMU, as a JSON-ready record."""
     problems = validate_fmu(str(fmu_path))
     with ServoFMU(fmu_path) as fmu:
         fk_err = verify_fk(fmu, arm_name, servo, n_fk, seed)
-        ref = verify_reference(fmu)[0] if arm_name == REFERENCE_CASE.arm else None
     rec = {"arm": arm_name, "fmu": str(fmu_path), "validate_fmu_problems": problems,
-           "fk_max_error": fk_err, "fk_tolerance": fk_tolerance, "fk_postures": n_fk, "reference": ref}
-    rec["passed"] = bool(not problems and fk_err <= fk_tolerance and (ref is None or ref["passed"]))
-    log.info("%s: validate_fmu %d problems, FK error %.3g, reference %s", arm_name, len(problems), fk_err,
-             "n/a" if ref is None else ref["passed"])
+           "fk_max_error": fk_err, "fk_tolerance": fk_tolerance, "fk_postures_per_design": n_fk}
+    rec["passed"] = bool(not problems and fk_err <= fk_tolerance)
+    log.info("%s: validate_fmu %d problems, FK error %.3g", arm_name, len(problems), fk_err)
     return rec

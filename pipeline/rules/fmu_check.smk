@@ -1,0 +1,173 @@
+# FMU-wrapped arm check: build the arm_servo co-simulation FMU of every arm from
+# fmus/arm_servo, verify it, and co-simulate every planned trajectory through it.
+
+FMU_SRC = "fmus/arm_servo"
+FMU_BUILD = "results/_build/fmus"
+FMU_CFG = config["fmu_check"]
+# results/<study>/.../manifest.json -> study
+FMU_MANIFESTS = {m.split("/")[1]: m for m in FMU_CFG["manifests"]}
+
+
+def fmu_available_studies():
+    """Studies whose manifest exists or is produced by some rule (evaluated at DAG time)."""
+    return [s for s, m in FMU_MANIFESTS.items()
+            if Path(m).exists() or any(r.is_producer(m) for r in workflow.rules)]
+
+
+def fmu_unavailable_manifests(wildcards):
+    """Listed manifests that nothing produces yet; recorded in the summary."""
+    ok = fmu_available_studies()
+    return [m for s, m in FMU_MANIFESTS.items() if s not in ok]
+
+
+rule fmu_codegen:
+    input:
+        kinematics="casadi_models/kinematics.py",
+        codegen="pipeline/fmu/codegen.py",
+    output:
+        c=f"{FMU_BUILD}/arm_servo/arm_servo_fk.c",
+        h=f"{FMU_BUILD}/arm_servo/arm_servo_fk.h",
+    log:
+        "results/logs/fmu_check/codegen.log",
+    benchmark:
+        "results/benchmarks/fmu_check/codegen.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/fmu_codegen.py"
+
+
+rule fmu_build:
+    input:
+        sources=expand(f"{FMU_SRC}/{{f}}", f=["model.h", "model.c", "fmi2Functions.c", "modelDescription.xml.j2"]),
+        fk_c=rules.fmu_codegen.output.c,
+        fk_h=rules.fmu_codegen.output.h,
+        arm=lambda w: arm_file_relpath(w.arm),
+    output:
+        fmu=f"{FMU_BUILD}/arm_servo_{{arm}}.fmu",
+    params:
+        # only what the FMU's start values depend on, so other settings do not rebuild it
+        section={k: FMU_CFG[k] for k in ("servo", "limits", "communication_step_s")},
+        source_dir=FMU_SRC,
+    log:
+        "results/logs/fmu_check/build_{arm}.log",
+    benchmark:
+        "results/benchmarks/fmu_check/build_{arm}.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/fmu_build.py"
+
+
+rule fmu_verify:
+    input:
+        fmu=rules.fmu_build.output.fmu,
+    output:
+        json="results/fmu_check/verify/{arm}.json",
+    params:
+        section=FMU_CFG,
+        seed=config["seed"],
+    log:
+        "results/logs/fmu_check/verify_{arm}.log",
+    benchmark:
+        "results/benchmarks/fmu_check/verify_{arm}.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/fmu_verify.py"
+
+
+rule fmu_reference:
+    input:
+        fmu=f"{FMU_BUILD}/arm_servo_apple6.fmu",
+        reference=[f"{FMU_SRC}/arm_servo_in.csv", f"{FMU_SRC}/arm_servo_ref.csv"],
+    output:
+        json="results/fmu_check/reference.json",
+        figure=figure(
+            "results/fmu_check/reference.png",
+            "fmu_reference.rst",
+            category="fmu_check",
+            subcategory="verification",
+            figure="FMU vs scipy reference result",
+        ),
+    log:
+        "results/logs/fmu_check/reference.log",
+    benchmark:
+        "results/benchmarks/fmu_check/reference.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/fmu_reference.py"
+
+
+rule fmu_check:
+    input:
+        manifest=lambda w: FMU_MANIFESTS[w.study],
+        fmus=expand(f"{FMU_BUILD}/arm_servo_{{arm}}.fmu", arm=config["arms"]),
+    output:
+        json="results/fmu_check/{study}/checks.json",
+        simulated="results/fmu_check/{study}/simulated.csv",
+        joints=figure(
+            "results/fmu_check/{study}/joints.png",
+            "fmu_joints.rst",
+            category="fmu_check",
+            subcategory="co-simulation",
+            study="{study}",
+            figure="reference vs simulated joints",
+        ),
+        tool_path=figure(
+            "results/fmu_check/{study}/tool_path.png",
+            "fmu_tool_path.rst",
+            category="fmu_check",
+            subcategory="co-simulation",
+            study="{study}",
+            figure="tool paths",
+        ),
+    params:
+        section=FMU_CFG,
+        arms=config["arms"],
+    wildcard_constraints:
+        study="|".join(FMU_MANIFESTS) or "^$",
+    log:
+        "results/logs/fmu_check/check_{study}.log",
+    benchmark:
+        "results/benchmarks/fmu_check/check_{study}.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/fmu_check.py"
+
+
+rule fmu_summary:
+    input:
+        checks=lambda w: expand("results/fmu_check/{study}/checks.json", study=fmu_available_studies()),
+        # The per-study figures are needed by nothing else; depending on them here builds them.
+        figures=lambda w: expand("results/fmu_check/{study}/{f}.png", study=fmu_available_studies(),
+                                 f=["joints", "tool_path"]),
+        verify=expand("results/fmu_check/verify/{arm}.json", arm=config["arms"]),
+        reference=rules.fmu_reference.output.json,
+    output:
+        summary="results/fmu_check/summary.json",
+        table=figure(
+            "results/fmu_check/pass_fail.csv",
+            "fmu_pass_fail.rst",
+            category="fmu_check",
+            subcategory="co-simulation",
+            figure="pass/fail table",
+        ),
+    params:
+        skipped=fmu_unavailable_manifests,
+        config_name=config["run_name"],
+        seed=config["seed"],
+    log:
+        "results/logs/fmu_check/summary.log",
+    benchmark:
+        "results/benchmarks/fmu_check/summary.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/fmu_summary.py"
+
+
+TARGETS += ["results/fmu_check/summary.json", "results/fmu_check/pass_fail.csv",
+            "results/fmu_check/reference.png"]

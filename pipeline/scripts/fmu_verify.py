@@ -1,0 +1,16 @@
+"""Rule fmu_verify: validate one built FMU and compare its FK with the pipeline's FK."""
+import time
+
+from pipeline.arms_check import write_json
+from pipeline.fmu.model import ServoSettings
+from pipeline.fmu.verify import verify_fmu
+from pipeline.logs import redirect_log
+
+with redirect_log(snakemake.log[0]):
+    start, s = time.perf_counter(), snakemake.params.section
+    rec = verify_fmu(snakemake.input.fmu, snakemake.wildcards.arm, ServoSettings.from_config(s),
+                     n_fk=s["verify"]["n_fk"], seed=snakemake.params.seed, fk_tolerance=s["verify"]["fk_tolerance_m"])
+    rec["runtime_s"] = time.perf_counter() - start
+    write_json(rec, snakemake.output.json)
+    if not rec["passed"]:
+        raise SystemExit(f"FMU verification failed for {snakemake.wildcards.arm}: {rec}")
