@@ -80,6 +80,8 @@ from .ik_driver import C_SOURCE
 from .kinematics import Kinematics
 
 KINDS = ("pose", "position", "axis_free", "cone")
+# free target variables and target parameters per kind
+SIZES = {"pose": (0, 12), "position": (0, 3), "axis_free": (1, 15), "cone": (2, 15)}
 PSI_RANGE = 2.0 * math.pi  # azimuth of a cone target is free within [-2 pi, 2 pi]
 
 
@@ -181,6 +183,11 @@ def _bounds(name: str, lo, hi, N: int, allowed: tuple[float, float]) -> tuple[np
     return lo, hi
 
 
+def pose_params(T: np.ndarray) -> np.ndarray:
+    """Target parameters of full poses (N, 4, 4): position, then the rotation column by column (N, 12)."""
+    return np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
+
+
 @dataclass(frozen=True)
 class PoseTarget:
     """Full-pose targets ``T`` (N, 4, 4) [m]."""
@@ -190,9 +197,8 @@ class PoseTarget:
     free_names = ()
 
     def pack(self):
-        T = _check_pose("T", self.T)
-        C = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
-        return C, np.zeros((len(T), 0)), np.zeros((len(T), 0))
+        C = pose_params(_check_pose("T", self.T))
+        return C, np.zeros((len(C), 0)), np.zeros((len(C), 0))
 
 
 @dataclass(frozen=True)
@@ -227,7 +233,7 @@ class AxisFreeTarget:
         N = len(T)
         k = _unit("axis", self.axis, N)
         lo, hi = _bounds("lower/upper", self.lower, self.upper, N, (-2 * math.pi, 2 * math.pi))
-        C = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9), k], axis=1)
+        C = np.concatenate([pose_params(T), k], axis=1)
         return C, lo[:, None], hi[:, None]
 
 
@@ -288,8 +294,7 @@ def residual(kin: Kinematics, kind: str) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, fl
     if kind not in KINDS:
         raise ValueError(f"unknown IK target kind {kind!r}; allowed: {list(KINDS)}")
     n = kin.n
-    nf = {"pose": 0, "position": 0, "axis_free": 1, "cone": 2}[kind]
-    nc = {"pose": 12, "position": 3, "axis_free": 15, "cone": 15}[kind]
+    nf, nc = SIZES[kind]
     z = ca.SX.sym("z", n + nf)
     p = ca.SX.sym("p", kin.p.numel())
     c = ca.SX.sym("c", nc)
@@ -368,8 +373,7 @@ def _build_engine(kin: Kinematics, kind: str, cache_dir: str) -> Engine:
     fn.argtypes = [ctypes.c_long, dp, dp, dp, dp, dp, dp, dp, ctypes.c_uint64, ctypes.POINTER(_Opts),
                    ctypes.c_int, dp, i8, dp, dp, i32, i32]
     fn.restype = ctypes.c_int
-    nf = {"pose": 0, "position": 0, "axis_free": 1, "cone": 2}[kind]
-    nc = {"pose": 12, "position": 3, "axis_free": 15, "cone": 15}[kind]
+    nf, nc = SIZES[kind]
     return Engine(kind, kin.n, nf, nc, kin.p.numel(), str(lib), fn)
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from casadi_models.ik import IKOptions, IKResult, pose_errors, residual, threads_for
+from casadi_models.ik import IKOptions, IKResult, pose_errors, pose_params, residual, threads_for
 from casadi_models.kinematics import Kinematics
 from pipeline.sampling import rng_from
 
@@ -119,8 +119,7 @@ class IpoptSolver:
         lo, hi = kin.arm.joint_limits(pv)
         Q0 = np.broadcast_to((lo + hi) / 2 if q0 is None else np.asarray(q0, float), (len(T), kin.n))
         Q, its = np.empty((len(T), kin.n)), np.empty(len(T), dtype=int)
-        for k, Tk in enumerate(T):
-            c = np.concatenate([Tk[:3, 3], Tk[:3, :3].T.reshape(-1)])
+        for k, c in enumerate(pose_params(T)):
             sol = self.solver(x0=Q0[k], p=np.concatenate([pv, c]), lbx=lo, ubx=hi)
             Q[k] = np.asarray(sol["x"]).ravel()
             its[k] = self.solver.stats()["iter_count"]
