@@ -58,3 +58,64 @@ fmu_check:
   verify:
     n_fk: 100                     # random postures per design: FMU FK vs the pipeline's FK
     fk_tolerance_m: 1.0e-9        # largest pose-entry difference [m or 1]
+
+apple_pick:
+  # Guo et al., INMATEH 71 (2023), seed 002. Lengths m, angles deg, times s.
+  arm: apple6
+  # Assumption (not stated in the paper): base frame 1.5 m above the ground, so the
+  # shoulder (base + d1 = 0.09 m) sits near the middle of the fruit band 0.6-2.6 m.
+  base_height_m: 1.5
+  workspace:
+    n_samples: 300000            # Monte Carlo FK samples (paper: "Rand function", count not given)
+    n_samples_hypothesis: 300000
+    plot_points: 20000
+    paper_span_m: {x: 1.4, y: 1.8, z: 2.0}   # Fig. 5 text, "about"
+    # Readings of the paper's set-up that could explain its spans; none is used to tune anything.
+    hypotheses:
+      - {name: "Table 2 ranges"}
+      - {name: "theta1 in [-90, 90] deg", joint_limits_deg: {"1": [-90, 90]}}
+      - {name: "theta1 in [-90, 90] deg + 0.1 m gripper", joint_limits_deg: {"1": [-90, 90]}, tool_length_m: 0.1}
+      - {name: "theta2 in [0, 180] deg", joint_limits_deg: {"2": [0, 180]}}
+      - {name: "Table 2 ranges + 0.1 m gripper", tool_length_m: 0.1}
+  dexterous:
+    # Our definition (the paper shows Fig. 6 without one): reachable with all 9 approach
+    # directions: horizontal into the crown and 8 tilted 15 deg around it; roll free.
+    grid_step_m: 0.05
+    cone_half_angle_deg: 15
+    n_ring: 8
+    min_directions: 9
+  orchard:
+    n_apples: 40
+    # Assumption: crown face 0.4 m from the arm axis, crown centre 0.3 m ahead of the base
+    # along the row (horizontal approaches are reachable only on the +x side of the base).
+    base_to_canopy_m: 0.4
+    crown_centre_x_m: 0.3
+    crown_base_height_m: 0.5     # assumption: crown starts below the lowest fruit (0.6 m)
+    tree_height_m: [2.5, 3.0]
+    row_spacing_m: [3.0, 4.0]
+    crown_width_m: [1.0, 1.5]
+    crown_thickness_m: [0.5, 1.0]
+    fruit_height_m: [0.6, 2.6]
+    fruit_depth_m: [0.0, 0.4]
+    gripper_horizontal_m: [0.0, 1.5]   # read as the span along the row (= largest crown width)
+    gripper_vertical_m: [0.5, 2.8]
+    approach_cone_deg: 30        # candidate approach directions within 30 deg of horizontal
+    approach_rings: 2
+    pre_pick_clearance_m: 0.1    # Pr lies 0.1 m outside the crown face along the approach
+    safe_clearance_m: 0.15       # H lies on the plane 0.15 m outside the crown face
+    keep_out_margin_m: 0.0
+  two_apple:
+    apples: [[0.5, 0.1, 1.2], [0.45, 0.15, 1.9]]   # [x, depth, height] m; two heights as in Fig. 9
+  trajectory:
+    segment_duration_s: 2.0      # jtraj default in the paper
+    dt_s: 0.01
+  limits:
+    # Assumption: not published; the same typical small-arm values as fmu_check.limits.
+    max_joint_speed_rad_s: [2.0, 2.0, 2.0, 2.0, 2.0, 2.0]
+    max_joint_accel_rad_s2: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0]
+    max_tool_speed_m_s: 1.5      # the paper's arm speed setting in the picking test
+  ik_check:
+    n_poses: 20000
+    n_numeric: 500
+    tolerance_m: 1.0e-9
+    numeric_match_rad: 1.0e-4

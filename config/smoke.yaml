@@ -13,3 +13,15 @@ ik:
 fmu_check:
   verify:
     n_fk: 10
+apple_pick:
+  workspace:
+    n_samples: 20000
+    n_samples_hypothesis: 5000
+    plot_points: 5000
+  dexterous:
+    grid_step_m: 0.1
+  orchard:
+    n_apples: 8
+  ik_check:
+    n_poses: 500
+    n_numeric: 40

@@ -1,0 +1,98 @@
+"""``results/apple_pick/summary.json``: the headline numbers beside the paper's."""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from pipeline.summary import Headline, write_summary
+
+from .study import STUDY, cycle_times
+
+PAPER_CYCLE_S = 7.59     # Guo et al. 2023, Results: mean time per fruit (3.26 s + 4.33 s)
+PAPER_TWO_APPLE_S = 12.0  # Guo et al. 2023, Fig. 9
+
+
+def assumptions(section: Mapping[str, Any]) -> list[str]:
+    """The readings of the paper behind this study's numbers (each also in the config)."""
+    o, tr = section["orchard"], section["trajectory"]
+    return [
+        f"Arm base {section['base_height_m']} m above the ground (not stated): the shoulder (base + d1 = 0.09 m) "
+        "sits near the middle of the fruit band 0.6-2.6 m.",
+        "Workspace extents are the X/Y/Z spans of the Monte Carlo tool points (DH tool point, d6 = 80 mm, no "
+        "gripper length), joints uniform within the Table 2 ranges; the paper's 'travel' is read as span.",
+        "Eq. 4-9 are garbled in places (Eq. 9 and the d6 term of m; n_y in Eq. 3); the closed form is re-derived "
+        "(pipeline/apple/analytic_ik.py) and checked by FK round trips.",
+        f"World frame: x along the row, crown on the -y side with its face {o['base_to_canopy_m']} m from the arm "
+        f"axis and its centre {o['crown_centre_x_m']} m ahead of the base along the row; the arm's zero posture "
+        "(H0) stretches along +x with the gripper facing the crown. Horizontal approaches need |theta1| = "
+        "|theta5| <= 90 deg, so only the +x side of the base is reachable with them.",
+        "The paper's horizontal working space 0-1.5 m is read as the span along the row (it equals the largest "
+        "crown width), centred on the crown; the vertical 0.5-2.8 m as height above the ground.",
+        f"Crown modelled as a box (width, thickness and height drawn in the paper's ranges; crown base "
+        f"{o['crown_base_height_m']} m); fruit uniform over the crown width, 0.6-2.6 m height, 0-0.4 m depth.",
+        f"Pick pose P: the DH tool point at the fruit centre, approach = the first reachable of "
+        f"{1 + 8 * o['approach_rings']} directions within {o['approach_cone_deg']} deg of the horizontal into the "
+        "crown (nominal first); roll about the approach free (joint 6 held). Pre-pick Pr: P backed off along the "
+        f"approach to {o['pre_pick_clearance_m']} m outside the crown face. Safe point H: on the plane "
+        f"{o['safe_clearance_m']} m outside the face, the reachable point nearest the mean of the two Pr.",
+        f"Every segment is a jtraj quintic of {tr['segment_duration_s']} s (paper: 2 s), sampled every "
+        f"{tr['dt_s']} s; no dwell for gripping or placing the fruit in the box (the paper's Fig. 7 plan has none).",
+        "Joint speed and acceleration limits are not published; the config values are typical of small 6R arms. "
+        "The tool speed limit is the paper's arm speed setting of 1.5 m/s.",
+        "Orchard fruits are visited nearest-first from H0; fruits without an admissible IK branch at any via "
+        "point are listed as skipped, not dropped silently.",
+    ]
+
+
+def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]:
+    """Headline rows: extents, dexterous volume, IK branches, cycle times, peaks, violations."""
+    ext, paper = ws["extents_base_frame_m"], ws["paper_span_m"]
+    best = ws["best_hypothesis"]
+    rows = [Headline(f"workspace {a.upper()} extent", "m", paper[a], ext[a]["span"],
+                     f"Monte Carlo span with Table 2 ranges; closest reading of the paper: '{best}' (see details)")
+            for a in ("x", "y", "z")]
+    d = ws["dexterous"]
+    rows.append(Headline("dexterous workspace volume", "m^3", None, d["volume_m3"], d["definition"]))
+    rows.append(Headline("orchard target volume covered by the dexterous workspace", "%", None,
+                         100 * d["target_fraction_dexterous"], "paper shows Fig. 6 but gives no number"))
+    rt = ik["round_trip"]
+    rows.append(Headline("closed-form IK solutions per reachable pose (mean)", "-", None, rt["mean_existing_branches"],
+                         "up to 8 (shoulder, wrist, elbow signs), joint limits not applied"))
+    rows.append(Headline("closed-form IK solutions within the Table 2 ranges (mean)", "-", None,
+                         rt["mean_admissible_branches"], "theta4 in +-30 deg removes most branches"))
+    cyc = cycle_times(manifest)
+    two = next(e for e in manifest["trajectories"] if e["name"] == "two_apple")
+    rows.append(Headline("cycle time per fruit", "s", PAPER_CYCLE_S, cyc["mean_cycle_s"],
+                         "ours: arm motion only between consecutive pick instants P(i-1) -> Pr -> H -> Pr -> P(i), 4 "
+                         "quintic segments; no recognition, gripping, pull-off or placing in the box. The paper's "
+                         "7.59 s is measured: 3.26 s recognise-and-move + 4.33 s pick-and-collect"))
+    rows.append(Headline("two-apple sequence duration", "s", PAPER_TWO_APPLE_S, two["segments"][-1]["t1"],
+                         "6 segments H0 -> Pr0 -> P0 -> Pr0 -> H1 -> Pr1 -> P1 of the configured duration"))
+    o = checks["trajectories"]["orchard"]
+    rows.append(Headline("peak joint speed (orchard sequence)", "rad/s", None, max(o["qd_peak_rad_s"]), ""))
+    rows.append(Headline("peak joint acceleration (orchard sequence)", "rad/s^2", None, max(o["qdd_peak_rad_s2"]), ""))
+    rows.append(Headline("peak tool speed (orchard sequence)", "m/s", 1.5, o["tool_speed_peak_m_s"],
+                         "paper: arm speed set to 1.5 m/s in the test"))
+    rows.append(Headline("trajectory check violations (all trajectories)", "-", None, checks["n_violations"],
+                         ", ".join(f"{k}: {v}" for k, v in checks["violations_by_check"].items()) or "none"))
+    return rows
+
+
+def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ws: dict, ik: dict,
+                        manifest: dict, checks: dict, violations: list[dict]) -> dict:
+    """Write the study's summary.json (runtime = the sum of the steps' runtimes)."""
+    cyc = cycle_times(manifest)
+    skipped = manifest["scene"]["orchard_skipped"]
+    details = {
+        "workspace": {k: ws[k] for k in ("n_samples", "extents_base_frame_m", "paper_span_m", "hypotheses",
+                                         "best_hypothesis", "reachable_volume_m3_occupied_cells", "dexterous")},
+        "ik": {"round_trip": ik["round_trip"], "numeric": {k: v for k, v in ik["numeric"].items() if k != "distances_rad"}},
+        "cycle_times": cyc,
+        "orchard": {"n_sampled": len(manifest["scene"]["orchard_apples"]), "n_picked": cyc["n_picked"],
+                    "n_skipped": len(skipped), "skipped": skipped, "canopy_world_m": manifest["scene"]["canopy_world_m"]},
+        "checks": checks["trajectories"], "limits": checks["limits"],
+        "violations": violations[:100], "n_violations": len(violations),
+    }
+    runtime = sum(x.get("runtime_s", 0.0) for x in (ws, ik, manifest, checks))
+    return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
+                         headline=headline(ws, ik, manifest, checks), details=details,
+                         assumptions=assumptions(section))

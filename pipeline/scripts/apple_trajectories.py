@@ -1,0 +1,26 @@
+"""Rule apple_trajectories: orchard scene, picking plans, quintic tables and manifest."""
+from pathlib import Path
+
+from casadi_models import build_kinematics
+from pipeline.apple.checks import tool_motion
+from pipeline.apple.figures import plot_segment, plot_sequence
+from pipeline.apple.study import TRAJECTORIES, trajectory_study
+from pipeline.arms_check import write_json
+from pipeline.logs import redirect_log
+from pipeline.trajectory import write_trajectory
+
+with redirect_log(snakemake.log[0]):
+    out = snakemake.output
+    manifest, tables, scene = trajectory_study(snakemake.params.section, snakemake.params.seed)
+    folder = Path(out.manifest).parent
+    for name, (file, _) in TRAJECTORIES.items():
+        write_trajectory(tables[name], folder / file)
+    write_json(manifest, out.manifest)
+    entries = {e["name"]: e for e in manifest["trajectories"]}
+    kin = build_kinematics(manifest["arm"])
+    plot_segment(tables["segment"], entries["segment"], out.segment_fig)
+    for name, fig, title in (("two_apple", out.two_apple_fig, "Fig. 9: two-apple picking sequence"),
+                             ("orchard", out.orchard_fig, "N-apple sequence in the sampled orchard")):
+        P, _ = tool_motion(tables[name], kin, scene.orchard.base_offset)
+        labels = None if name == "two_apple" else ("H0",) + tuple(e["label"] for e in entries[name]["events"])
+        plot_sequence(tables[name], entries[name], scene, kin, P, scene.apples[name], fig, title, labels)
