@@ -22,6 +22,17 @@ from pipeline.fmu.model import FLAGS, POSE_NAMES
 
 log = logging.getLogger("pipeline.fmu.simulate")
 
+# fmpy's native logger proxy keeps ONE global pointer to the most recently registered
+# Python logger. If that callback is freed (its FMU instance closed) and an older instance
+# logs, the process segfaults. So every instance logs through one module-level sink, and
+# the callback structures are never freed.
+_MESSAGES: list[str] = []
+_KEEP_ALIVE: list = []
+
+
+def _log_sink(env, instance, status, category, message) -> None:
+    _MESSAGES.append(message.decode(errors="replace") if isinstance(message, bytes) else str(message))
+
 
 @dataclass
 class SimResult:
@@ -69,16 +80,12 @@ class ServoFMU:
         self.n = sum(1 for v in self.model_description.modelVariables if v.name.endswith("_ref")) // 3
         self._dir = tempfile.mkdtemp(prefix="arm_servo_")
         extract(self.path, unzipdir=self._dir)
-        self.messages: list[str] = []
-        self.fmu = instantiate_fmu(self._dir, self.model_description, "CoSimulation", logger=self._logger)
+        self.fmu = instantiate_fmu(self._dir, self.model_description, "CoSimulation", logger=_log_sink)
+        _KEEP_ALIVE.append(self.fmu.callbacks)
         self._used = False
         self._last_t = 0.0
         self.outputs = ([f"{v}{k}" for v in ("q", "qd", "qdd") for k in range(1, self.n + 1)]
                         + list(POSE_NAMES) + [f"{f}{k}" for f in FLAGS for k in range(1, self.n + 1)])
-
-    def _logger(self, env, instance, status, category, message) -> None:
-        text = message.decode(errors="replace") if isinstance(message, bytes) else str(message)
-        self.messages.append(text)
 
     def _step_finished(self, time: float, recorder) -> bool:
         self._last_t = float(time)
@@ -92,7 +99,7 @@ class ServoFMU:
         if self._used:
             self.fmu.reset()
         self._used, self._last_t = True, float(t[0])
-        self.messages.clear()
+        _MESSAGES.clear()
         try:
             res = simulate_fmu(self.path, validate=False, start_time=float(t[0]), stop_time=float(t[-1]),
                                output_interval=step, start_values=dict(start_values),
@@ -100,7 +107,7 @@ class ServoFMU:
                                model_description=self.model_description, fmu_instance=self.fmu,
                                step_finished=self._step_finished)
         except FMICallException as exc:
-            msg = "; ".join(self.messages) or str(exc)
+            msg = "; ".join(_MESSAGES) or str(exc)
             log.warning("FMU error at t = %.6g s: %s", self._last_t, msg)
             return SimResult(ok=False, message=msg, t_fail=self._last_t)
         return self._unpack(res)
