@@ -200,15 +200,31 @@ def image_width_mm(path: str | Path) -> float:
         return min(TEXT_WIDTH_MM, im.size[0] / dpi * 25.4)
 
 
-def read_table(path: str | Path, digits: int = 6, max_rows: int = 40) -> dict[str, Any]:
-    """A CSV/TSV table, cells printed like the headline numbers, cut at ``max_rows``."""
+def read_table(path: str | Path, digits: int = 6, max_rows: int = 40, max_columns: int = 8) -> dict[str, Any]:
+    """A CSV/TSV table, cells printed like the headline numbers, cut at ``max_rows``.
+
+    Returned as ``blocks`` that fit the page width: a table wider than ``max_columns``
+    is printed transposed (one column per record) when it has few records, otherwise
+    in column groups that each repeat the first column.
+    """
     path = Path(path)
     with path.open(newline="") as fh:
         rows = list(csv.reader(fh, delimiter="\t" if path.suffix == ".tsv" else ","))
     if not rows:
-        return {"columns": [], "rows": [], "n_rows": 0}
-    body = [[_cell(c, digits) for c in r] for r in rows[1:]]
-    return {"columns": rows[0], "rows": body[:max_rows], "n_rows": len(body)}
+        return {"blocks": [], "n_rows": 0, "n_shown": 0}
+    head = [{"text": c, "cls": ""} for c in rows[0]]
+    body = [[_cell(c, digits) for c in r] for r in rows[1:max_rows + 1]]
+    out = {"n_rows": len(rows) - 1, "n_shown": len(body)}
+    if len(head) <= max_columns:
+        return out | {"blocks": [{"columns": rows[0], "rows": body}]}
+    if len(body) < max_columns:
+        cols = ["column"] + [f"row {i + 1}" for i in range(len(body))]
+        return out | {"blocks": [{"columns": cols, "transposed": True, "rows": [[h] + [r[j] if j < len(r) else {"text": "", "cls": ""}
+                                                            for r in body] for j, h in enumerate(head)]}]}
+    step = max_columns - 1
+    blocks = [{"columns": [rows[0][0]] + rows[0][j:j + step], "rows": [[r[0]] + r[j:j + step] for r in body]}
+              for j in range(1, len(head), step)]
+    return out | {"blocks": blocks}
 
 
 def _cell(text: str, digits: int) -> dict[str, str]:

@@ -202,3 +202,20 @@ def test_summary_of_another_run_is_flagged(built):
                         runtime={"total_s": 0.0, "n_jobs": 0, "per_rule": {}}, revision="x", workflow_html="")
     assert [s["stale"] for s in ctx["studies"]] == [True]
     assert [s["stale"] for s in context["studies"]] == [False, False]
+
+
+def test_wide_tables_fit_the_page(tmp_path):
+    from pipeline.report_pdf import read_table
+    wide = tmp_path / "wide.csv"
+    header = ",".join(f"c{j}" for j in range(12))
+    wide.write_text(header + "\n" + "\n".join(",".join(str(i * 100 + j) for j in range(12)) for i in range(3)))
+    t = read_table(wide, max_columns=8)
+    (block,) = t["blocks"]  # 3 records: transposed, one column per record
+    assert block["columns"] == ["column", "row 1", "row 2", "row 3"]
+    assert [c["text"] for c in block["rows"][5]] == ["c5", "5", "105", "205"]
+    long = tmp_path / "long.csv"
+    long.write_text(header + "\n" + "\n".join(",".join(str(i * 100 + j) for j in range(12)) for i in range(50)))
+    t = read_table(long, max_rows=40, max_columns=8)
+    assert [b["columns"][0] for b in t["blocks"]] == ["c0", "c0"]  # first column repeated per group
+    assert sum(len(b["columns"]) - 1 for b in t["blocks"]) == 11 and max(len(b["columns"]) for b in t["blocks"]) <= 8
+    assert t["n_rows"] == 50 and t["n_shown"] == 40 and all(len(b["rows"]) == 40 for b in t["blocks"])
