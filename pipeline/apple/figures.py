@@ -58,12 +58,14 @@ def plot_extents(rows: list[dict], paper: dict, out: str | Path) -> None:
         ax.bar(x + (k + 1) * w, [r[f"{a}_span_m"] for a in AXES], w, label=r["hypothesis"],
                color=plt.cm.Blues(0.35 + 0.6 * k / max(len(rows) - 1, 1)))
     ax.set_xticks(x + w * len(rows) / 2, [f"{a.upper()} span" for a in AXES]); ax.set_ylabel("span [m]")
-    ax.legend(fontsize=7, loc="lower right"); ax.set_title("Workspace extents: ours under each reading vs the paper")
+    ax.set_ylim(0, 1.45 * max(max(paper.values()), *(r[f"{a}_span_m"] for r in rows for a in AXES)))
+    ax.legend(fontsize=7, loc="upper center", ncol=2); ax.set_title("Workspace extents: ours under each reading vs the paper")
     axt.axis("off")
     cells = [["paper", *(f"{paper[a]:.2f}" for a in AXES), ""]]
     cells += [[r["hypothesis"], *(f"{r[f'{a}_span_m']:.3f}" for a in AXES), f"{100 * r['max_abs_rel_diff']:.1f} %"]
               for r in rows]
-    t = axt.table(cellText=cells, colLabels=["", "X [m]", "Y [m]", "Z [m]", "max |rel. diff|"], loc="center")
+    t = axt.table(cellText=cells, colLabels=["reading", "X [m]", "Y [m]", "Z [m]", "max |rel. diff|"], loc="center",
+                  colWidths=[0.44, 0.12, 0.12, 0.12, 0.16], cellLoc="center")
     t.auto_set_font_size(False); t.set_fontsize(8); t.scale(1, 1.3)
     save(fig, out)
 
@@ -200,10 +202,9 @@ def plot_checks(per: dict, limits: dict, motion: dict, out: str | Path) -> None:
     for k, (name, p) in enumerate(per.items()):
         axs[0].bar(j + k * w, p["qd_peak_rad_s"], w, label=name)
         axs[1].bar(j + k * w, p["qdd_peak_rad_s2"], w, label=name)
-    axs[0].step(np.r_[j, 7] - 0.1, np.r_[limits["max_joint_speed_rad_s"], limits["max_joint_speed_rad_s"][-1]],
-                where="post", color="k", label="limit")
-    axs[1].step(np.r_[j, 7] - 0.1, np.r_[limits["max_joint_accel_rad_s2"], limits["max_joint_accel_rad_s2"][-1]],
-                where="post", color="k", label="limit")
+    for ax, key in ((axs[0], "max_joint_speed_rad_s"), (axs[1], "max_joint_accel_rad_s2")):
+        ax.hlines(limits[key], j - 0.1, j + 0.9, color="k", label="limit")
+        ax.set_xticks(j + 0.4, [str(k) for k in j])
     axs[0].set_ylabel("peak |qd| [rad/s]"); axs[1].set_ylabel("peak |qdd| [rad/s$^2$]")
     for ax in axs[:2]:
         ax.set_xlabel("joint [-]"); ax.legend(fontsize=7)

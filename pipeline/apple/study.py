@@ -128,7 +128,7 @@ def ik_round_trip(arm, kin, Q: np.ndarray) -> dict[str, Any]:
     }, T, S, exists, ok
 
 
-def numeric_cross_check(arm, kin, T: np.ndarray, S: np.ndarray, ok: np.ndarray, seed: int,
+def numeric_cross_check(arm, kin, T: np.ndarray, S: np.ndarray, ok: np.ndarray, q_true: np.ndarray, seed: int,
                         match_rad: float) -> dict[str, Any]:
     """Numeric IK (casadi_models.ik.solve_ik, seeded random starts) against the branches.
 
@@ -141,6 +141,10 @@ def numeric_cross_check(arm, kin, T: np.ndarray, S: np.ndarray, ok: np.ndarray, 
     res = solve_ik(kin, T, q0=q0, seed=seed)
     d = np.where(ok, _angle_dist(S, res.q[:, None, :]), np.inf).min(axis=1)
     succ = res.success
+    # A successful numeric solution off every branch: show how close the pose is to a
+    # singularity (smallest singular value of the Jacobian at the generating posture).
+    miss = np.flatnonzero(succ & (d > match_rad))
+    sigma = np.linalg.svd(kin.jacobian(q_true[miss]), compute_uv=False)[:, -1] if miss.size else np.array([])
     return {
         "solver": "casadi_models.ik.solve_ik (projected Levenberg-Marquardt, seeded random starts)",
         "n_targets": int(len(T)), "n_success": int(succ.sum()),
@@ -148,6 +152,8 @@ def numeric_cross_check(arm, kin, T: np.ndarray, S: np.ndarray, ok: np.ndarray, 
         "max_distance_to_nearest_branch_rad": float(d[succ].max()) if succ.any() else None,
         "max_position_error_mm": float(res.pos_err_mm[succ].max()) if succ.any() else None,
         "distances_rad": d[succ].tolist(),
+        "mismatches": [{"target": int(i), "distance_rad": float(d[i]), "position_error_mm": float(res.pos_err_mm[i]),
+                        "min_singular_value_jacobian": float(sv)} for i, sv in zip(miss, sigma)],
     }
 
 
@@ -163,7 +169,7 @@ def ik_study(section: Mapping[str, Any], seed: int) -> tuple[dict, dict]:
                           and trip["max_rotation_error"] <= c["tolerance_m"] and trip["fraction_original_recovered"] == 1.0)
     log.info("round trips: %s", {k: v for k, v in trip.items() if not isinstance(v, (list, dict))})
     m = min(c["n_numeric"], len(T))
-    numeric = numeric_cross_check(arm, kin, T[:m], S[:m], ok[:m], seed, c["numeric_match_rad"])
+    numeric = numeric_cross_check(arm, kin, T[:m], S[:m], ok[:m], Q[:m], seed, c["numeric_match_rad"])
     log.info("numeric cross-check: %d/%d succeeded, %d match a branch", numeric["n_success"], m,
              numeric["n_matching_branch"])
     example = int(np.argmax(exists.sum(1) + 0.5 * ok.sum(1)))

@@ -59,6 +59,10 @@ def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]
                          "up to 8 (shoulder, wrist, elbow signs), joint limits not applied"))
     rows.append(Headline("closed-form IK solutions within the Table 2 ranges (mean)", "-", None,
                          rt["mean_admissible_branches"], "theta4 in +-30 deg removes most branches"))
+    nm = ik["numeric"]
+    rows.append(Headline("numeric IK solutions equal to a closed-form branch", "%", None,
+                         100 * nm["n_matching_branch"] / max(nm["n_success"], 1),
+                         _numeric_note(nm)))
     cyc = cycle_times(manifest)
     two = next(e for e in manifest["trajectories"] if e["name"] == "two_apple")
     rows.append(Headline("cycle time per fruit", "s", PAPER_CYCLE_S, cyc["mean_cycle_s"],
@@ -75,6 +79,17 @@ def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]
     rows.append(Headline("trajectory check violations (all trajectories)", "-", None, checks["n_violations"],
                          ", ".join(f"{k}: {v}" for k, v in checks["violations_by_check"].items()) or "none"))
     return rows
+
+
+def _numeric_note(nm: dict) -> str:
+    note = f"{nm['n_success']} of {nm['n_targets']} numeric solves succeeded"
+    miss = nm.get("mismatches", [])
+    if miss:
+        worst = max(m["min_singular_value_jacobian"] for m in miss)
+        note += (f"; {len(miss)} off every branch by up to {max(m['distance_rad'] for m in miss):.3g} rad, all at "
+                 f"poses whose Jacobian's smallest singular value is <= {worst:.3g} (near-singular: a pose error "
+                 "within the numeric tolerance allows a joint difference)")
+    return note
 
 
 def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ws: dict, ik: dict,
