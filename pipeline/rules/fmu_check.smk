@@ -1,23 +1,12 @@
 # FMU-wrapped arm check: build the arm_servo co-simulation FMU of every arm from
 # fmus/arm_servo, verify it, and co-simulate every planned trajectory through it.
 
+from pipeline.fmu.workflow import available_studies, manifests_by_study, unavailable_manifests
+
 FMU_SRC = "fmus/arm_servo"
 FMU_BUILD = "results/_build/fmus"
 FMU_CFG = config["fmu_check"]
-# results/<study>/.../manifest.json -> study
-FMU_MANIFESTS = {m.split("/")[1]: m for m in FMU_CFG["manifests"]}
-
-
-def fmu_available_studies():
-    """Studies whose manifest exists or is produced by some rule (evaluated at DAG time)."""
-    return [s for s, m in FMU_MANIFESTS.items()
-            if Path(m).exists() or any(r.is_producer(m) for r in workflow.rules)]
-
-
-def fmu_unavailable_manifests(wildcards):
-    """Listed manifests that nothing produces yet; recorded in the summary."""
-    ok = fmu_available_studies()
-    return [m for s, m in FMU_MANIFESTS.items() if s not in ok]
+FMU_MANIFESTS = manifests_by_study(FMU_CFG["manifests"])
 
 
 rule fmu_codegen:
@@ -48,7 +37,7 @@ rule fmu_build:
     params:
         # only what the FMU's start values depend on, so other settings do not rebuild it
         section={k: FMU_CFG[k] for k in ("servo", "limits", "communication_step_s")},
-        source_dir=FMU_SRC,
+        source_dir=lambda w, input: str(Path(input.sources[0]).parent),
     log:
         "results/logs/fmu_check/build_{arm}.log",
     benchmark:
@@ -140,9 +129,9 @@ rule fmu_check:
 
 rule fmu_summary:
     input:
-        checks=lambda w: expand("results/fmu_check/{study}/checks.json", study=fmu_available_studies()),
+        checks=lambda w: expand("results/fmu_check/{study}/checks.json", study=available_studies(FMU_MANIFESTS, workflow.rules)),
         # The per-study figures are needed by nothing else; depending on them here builds them.
-        figures=lambda w: expand("results/fmu_check/{study}/{f}.png", study=fmu_available_studies(),
+        figures=lambda w: expand("results/fmu_check/{study}/{f}.png", study=available_studies(FMU_MANIFESTS, workflow.rules),
                                  f=["joints", "tool_path"]),
         verify=expand("results/fmu_check/verify/{arm}.json", arm=config["arms"]),
         reference=rules.fmu_reference.output.json,
@@ -156,7 +145,7 @@ rule fmu_summary:
             figure="pass/fail table",
         ),
     params:
-        skipped=fmu_unavailable_manifests,
+        skipped=lambda w: unavailable_manifests(FMU_MANIFESTS, workflow.rules),
         config_name=config["run_name"],
         seed=config["seed"],
     log:
