@@ -19,6 +19,7 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
     rows = check["trajectories"]
     fig, axes = plt.subplots(len(rows), 2, figsize=(10, 2.6 * len(rows) + 0.4), squeeze=False)
     cmap = plt.get_cmap("tab10")
+    unit = {"R": "rad", "P": "m"}.get(arm.joint_types[0], "") if len(set(arm.joint_types)) == 1 else "rad or m"
     for (ax, ax_e), r in zip(axes, rows):
         t, q, _, _ = joint_arrays(read_trajectory(Path(check["manifest"]).parent / r["file"]))
         sim = sims[r["name"]]
@@ -30,9 +31,9 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
                 ax_e.semilogy(sim.t, np.maximum(err, 1e-12), color=cmap(i), lw=1, label=f"joint {i + 1}")
         verdict = "PASS" if r["passed"] else "FAIL"
         ax.set_title(f"{check['study']} / {r['name']}: {verdict}")
-        ax.set_xlabel("t [s]"); ax.set_ylabel("joint position [rad or m]")
+        ax.set_xlabel("t [s]"); ax.set_ylabel(f"joint position [{unit}]")
         ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:60]}")
-        ax_e.set_xlabel("t [s]"); ax_e.set_ylabel("error [rad or m]")
+        ax_e.set_xlabel("t [s]"); ax_e.set_ylabel(f"error [{unit}]")
         for ev in r.get("picks", []):
             for a in (ax, ax_e):
                 a.axvline(ev["t_s"], color="0.5", lw=0.6, ls=":")
