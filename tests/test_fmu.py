@@ -15,7 +15,7 @@ from pipeline.config import ConfigError, load_config
 from pipeline.fmu.build import SOURCE_DIR, build_fmu, fmu_sha256
 from pipeline.fmu.check import ManifestError, Tolerances, check_manifest
 from pipeline.fmu.codegen import generate_fk_c, generic_pose
-from pipeline.fmu.model import ServoSettings, fmu_parameters
+from pipeline.fmu.model import fmu_parameters, pose_rows
 from pipeline.fmu.reference import REFERENCE_CASE, TOLERANCE, compare, compute_reference, read_reference
 from pipeline.fmu.simulate import ServoFMU
 from pipeline.fmu.verify import simulate_reference, verify_fk
@@ -59,8 +59,7 @@ def test_generic_fk_equals_pipeline_fk(name):
     Q = np.random.default_rng(3).uniform(-2, 2, (40, arm.n))
     lo, hi = arm.design_bounds
     for p in [arm.p0] + ([lo, hi] if lo.size else []):
-        T = kin.fk(Q, p)
-        ref = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
+        ref = pose_rows(kin.fk(Q, p))
         assert np.abs(generic_pose(arm, Q, p) - ref).max() < 1e-12
 
 

@@ -19,7 +19,7 @@ import pandas as pd
 
 from casadi_models import build_kinematics, load_arm
 from casadi_models.arm import Arm
-from pipeline.fmu.model import FLAGS, POSE_NAMES, ServoSettings, fmu_parameters
+from pipeline.fmu.model import FLAGS, POSE_NAMES, ServoSettings, fmu_parameters, pose_rows
 from pipeline.fmu.simulate import ServoFMU, SimResult
 from pipeline.trajectory import joint_arrays, read_trajectory
 
@@ -92,10 +92,6 @@ def _interp(t_new: np.ndarray, t: np.ndarray, A: np.ndarray) -> np.ndarray:
     return np.column_stack([np.interp(t_new, t, A[:, i]) for i in range(A.shape[1])])
 
 
-def _pose_rows(T: np.ndarray) -> np.ndarray:
-    return np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
-
-
 def _first_times(t: np.ndarray, flags: dict[str, np.ndarray]) -> dict[str, list[float | None]]:
     out = {}
     for name in FLAGS:
@@ -114,12 +110,12 @@ def assess(sim: SimResult, t: np.ndarray, q: np.ndarray, arm: Arm, p: np.ndarray
     q_ref = _interp(sim.t, t, q)
     err = np.abs(sim.q - q_ref)
     prismatic = np.array([j.type == "P" for j in arm.joints])
-    ref_pose = _pose_rows(kin.fk(q_ref, p))
+    ref_pose = pose_rows(kin.fk(q_ref, p))
     tool_err = np.linalg.norm(sim.pose[:, :3] - ref_pose[:, :3], axis=1)
     picks = []
     for ev in events:
         qe = _interp(np.array([ev["t"]]), t, q)
-        pe = _pose_rows(kin.fk(qe, p))[0, :3]
+        pe = pose_rows(kin.fk(qe, p))[0, :3]
         ps = np.array([np.interp(ev["t"], sim.t, sim.pose[:, k]) for k in range(3)])
         picks.append({"label": str(ev.get("label", "")), "t_s": float(ev["t"]),
                       "tool_position_error_m": float(np.linalg.norm(ps - pe))})

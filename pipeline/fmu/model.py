@@ -61,6 +61,11 @@ class ServoSettings:
                 np.where(P, self.a_max_prismatic, self.a_max_revolute))
 
 
+def pose_rows(T: np.ndarray) -> np.ndarray:
+    """Tool poses (N, 4, 4) as FMU pose rows (N, 12): position [m], then R column by column."""
+    return np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
+
+
 def joint_unit(arm: Arm, i: int) -> str:
     """``rad`` for a revolute joint, ``m`` for a prismatic one (0-based ``i``)."""
     return "m" if arm.joints[i].type == "P" else "rad"

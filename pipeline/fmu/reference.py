@@ -18,7 +18,7 @@ from scipy.integrate import solve_ivp
 
 from casadi_models import kinematics, load_arm
 from pipeline.fmu.build import SOURCE_DIR
-from pipeline.fmu.model import POSE_NAMES, ServoSettings
+from pipeline.fmu.model import POSE_NAMES, ServoSettings, pose_rows
 from pipeline.trajectory import joint_arrays, read_trajectory, via_point_trajectory, write_trajectory
 
 
@@ -91,8 +91,7 @@ def integrate_scipy(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarra
 
 def reference_frame(t: np.ndarray, q: np.ndarray, qd: np.ndarray, arm_name: str) -> pd.DataFrame:
     """Reference-result table: time, q1.., qd1.., tool pose (the pipeline's FK of q)."""
-    T = kinematics(arm_name).fk(q)
-    pose = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
+    pose = pose_rows(kinematics(arm_name).fk(q))
     cols = {"time": t}
     cols.update({f"q{i + 1}": q[:, i] for i in range(q.shape[1])})
     cols.update({f"qd{i + 1}": qd[:, i] for i in range(q.shape[1])})

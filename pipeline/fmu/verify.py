@@ -11,7 +11,7 @@ import pandas as pd
 from fmpy.validation import validate_fmu
 
 from casadi_models import build_kinematics, load_arm
-from pipeline.fmu.model import POSE_NAMES, ServoSettings, fmu_parameters
+from pipeline.fmu.model import POSE_NAMES, ServoSettings, fmu_parameters, pose_rows
 from pipeline.fmu.reference import (REFERENCE_CASE, TOLERANCE, ReferenceCase, compare, compute_reference,
                                     read_reference)
 from pipeline.fmu.simulate import ServoFMU, SimResult
@@ -47,8 +47,7 @@ def verify_fk(fmu: ServoFMU, arm_name: str, servo: ServoSettings, n: int, seed: 
     worst = 0.0
     for p in designs:
         Q = sample_joints(arm, n, rng, p)
-        T = kin.fk(Q, p)
-        ref = np.concatenate([T[:, :3, 3], T[:, :3, :3].transpose(0, 2, 1).reshape(-1, 9)], axis=1)
+        ref = pose_rows(kin.fk(Q, p))
         worst = max(worst, float(np.abs(fmu_poses(fmu, arm_name, Q, p, servo) - ref).max()))
     return worst
 
