@@ -51,10 +51,13 @@ def _resolve(validator, sub: dict) -> dict:
 
 def _registry(schema_path: Path) -> Registry:
     # Section schemas are referenced by file name, relative to the main schema.
-    resources = [
-        (f.name, Resource.from_contents(yaml.safe_load(f.read_text()), default_specification=DRAFT202012))
-        for f in schema_path.parent.glob("*.schema.yaml")
-    ]
+    # Their "$schema" key is dropped: jsonschema would otherwise validate a referenced
+    # resource with the plain class of that dialect and skip our default filling.
+    resources = []
+    for f in schema_path.parent.glob("*.schema.yaml"):
+        contents = yaml.safe_load(f.read_text())
+        contents.pop("$schema", None)
+        resources.append((f.name, Resource.from_contents(contents, default_specification=DRAFT202012)))
     return Registry().with_resources(resources)
 
 

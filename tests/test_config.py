@@ -42,3 +42,9 @@ def test_snakemake_refuses_bad_config_before_any_job(tmp_path: Path):
     assert out.returncode != 0
     text = out.stdout + out.stderr
     assert "field 'fk_check.n_random'" in text and str(bad) in text
+
+
+def test_missing_sections_get_their_schema_defaults():
+    cfg = {"run_name": "t", "seed": 1, "arms": ["apple6"]}
+    check_config(cfg)
+    assert cfg["fk_check"] == {"n_random": 200, "tolerance_m": 1e-9}
