@@ -6,7 +6,7 @@ import pytest
 from casadi_models import kinematics, load_arm
 from pipeline.apple import checks as ck
 from pipeline.apple.orchard import apples_from_config, orchard_from_config, sample_canopy
-from pipeline.apple.picking import UnreachableViaPoint, plan_picks, plan_trajectory
+from pipeline.apple.picking import UnreachableViaPoint, plan_picks
 from pipeline.apple.settings import section_with_defaults, trajectory_settings
 from pipeline.apple.study import trajectory_study
 from pipeline.config import ConfigError, check_config

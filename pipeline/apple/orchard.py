@@ -156,13 +156,19 @@ def pick_pose(apple: Apple) -> np.ndarray:
     return T
 
 
-def pre_pick_pose(apple: Apple, orchard: Orchard, canopy: Canopy) -> np.ndarray:
-    """Pick pose backed off along the approach until ``pre_pick_clearance`` outside the crown face."""
-    T = pick_pose(apple)
-    a = apple.approach
-    s = (apple.position[1] - (canopy.face_y + orchard.pre_pick_clearance)) / a[1]
-    T[:3, 3] = apple.position - s * a
+def back_off(T_pick: np.ndarray, orchard: Orchard, canopy: Canopy) -> np.ndarray:
+    """The pre-pick pose of a pick pose: backed off along its approach axis (z) until
+    ``pre_pick_clearance`` [m] outside the crown face."""
+    a, p = T_pick[:3, 2], T_pick[:3, 3]
+    s = (p[1] - (canopy.face_y + orchard.pre_pick_clearance)) / a[1]
+    T = T_pick.copy()
+    T[:3, 3] = p - s * a
     return T
+
+
+def pre_pick_pose(apple: Apple, orchard: Orchard, canopy: Canopy) -> np.ndarray:
+    """Pre-pick pose Pr of a fruit (see :func:`back_off`)."""
+    return back_off(pick_pose(apple), orchard, canopy)
 
 
 def safe_poses(pr_prev: np.ndarray, pr_next: np.ndarray, orchard: Orchard, canopy: Canopy,

@@ -17,7 +17,8 @@ from casadi_models.kinematics import Kinematics
 from pipeline.trajectory import via_point_trajectory
 
 from .analytic_ik import admissible, analytic_ik, nearest_branch
-from .orchard import Apple, Canopy, Orchard, approach_directions, pick_pose, pre_pick_pose, safe_poses
+from .orchard import (Apple, Canopy, Orchard, approach_directions, back_off, pick_pose, pre_pick_pose,
+                      safe_poses)
 
 
 class UnreachableViaPoint(ValueError):
@@ -106,8 +107,7 @@ def fruit_via_points(arm: Arm, apple: Apple, i: int, prev: ViaPoint, orchard: Or
     base = orchard.base_offset
     head, q_prev = [], prev.q
     if prev.label != "H0":
-        pr_prev = prev.T.copy()
-        pr_prev[:3, 3] = prev.T[:3, 3] - _back_off(prev.T, orchard, canopy)
+        pr_prev = back_off(prev.T, orchard, canopy)
         head.append(solve_via(arm, f"Pr{prev.label[1:]}", pr_prev, base, q_prev))
         q_prev = head[-1].q
     found = []
@@ -132,13 +132,6 @@ def fruit_via_points(arm: Arm, apple: Apple, i: int, prev: ViaPoint, orchard: Or
         return min(plans, key=lambda f: float(np.linalg.norm(f[-1].q - f[-2].q)))
     raise UnreachableViaPoint(f"apple {i}: none of the {len(directions)} approach directions works "
                               f"(last: {found[-1]})")
-
-
-def _back_off(T_pick: np.ndarray, orchard: Orchard, canopy: Canopy) -> np.ndarray:
-    # The same back-off as pre_pick_pose, from a pick pose (approach = its z axis).
-    a, p = T_pick[:3, 2], T_pick[:3, 3]
-    s = (p[1] - (canopy.face_y + orchard.pre_pick_clearance)) / a[1]
-    return s * a
 
 
 def plan_picks(arm: Arm, kin: Kinematics, apples: list[Apple], orchard: Orchard, canopy: Canopy,

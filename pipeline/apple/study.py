@@ -15,8 +15,8 @@ from pipeline.sampling import rng_from, sample_joints
 from . import settings
 from .analytic_ik import BRANCH_NAMES, admissible, analytic_ik
 from .orchard import INTO_CANOPY, Canopy, Orchard, apples_from_config, orchard_from_config, sample_apples, sample_canopy
-from .picking import Plan, ViaPoint, manifest_entry, order_greedy, plan_picks, plan_trajectory
-from .workspace import (AXES, cone_directions, extent_table, extents, grid, in_box, reachable_directions,
+from .picking import Plan, manifest_entry, order_greedy, plan_picks, plan_trajectory
+from .workspace import (AXES, cone_directions, extent_table, extents, grid, reachable_directions,
                         sample_workspace)
 
 log = logging.getLogger("pipeline.apple")
