@@ -6,7 +6,13 @@ rule ik_benchmark:
     input:
         arms=[arm_file_relpath(a) for a in config["ik"]["arms"]],
     output:
-        csv="results/ik/benchmark.csv",
+        csv=figure(
+            "results/ik/benchmark.csv",
+            "ik_benchmark.rst",
+            category="ik",
+            subcategory="benchmark",
+            figure="IK methods on the same reachable targets (table)",
+        ),
         json="results/ik/benchmark.json",
         table3="results/ik/table3.csv",
         figure=figure(
