@@ -32,6 +32,8 @@ rule fmu_build:
         fk_c=rules.fmu_codegen.output.c,
         fk_h=rules.fmu_codegen.output.h,
         arm=lambda w: arm_file_relpath(w.arm),
+        # the model-description generator is part of the FMU's source
+        generator=["pipeline/fmu/build.py", "pipeline/fmu/model.py"],
     output:
         fmu=f"{FMU_BUILD}/arm_servo_{{arm}}.fmu",
     params:
@@ -70,6 +72,7 @@ rule fmu_reference:
     input:
         fmu=f"{FMU_BUILD}/arm_servo_apple6.fmu",
         reference=[f"{FMU_SRC}/arm_servo_in.csv", f"{FMU_SRC}/arm_servo_ref.csv"],
+        equations="pipeline/fmu/reference.py",
     output:
         json="results/fmu_check/reference.json",
         figure=figure(
