@@ -7,6 +7,7 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from fmpy.validation import validate_fmu
 
@@ -18,6 +19,7 @@ from pipeline.fmu.codegen import generate_fk_c, generic_pose
 from pipeline.fmu.model import fmu_parameters, pose_rows
 from pipeline.fmu.reference import REFERENCE_CASE, TOLERANCE, compare, compute_reference, read_reference
 from pipeline.fmu.simulate import ServoFMU
+from pipeline.fmu.summarise import summarise
 from pipeline.fmu.verify import simulate_reference, verify_fk
 from pipeline.trajectory import joint_arrays, quintic, via_point_trajectory, write_trajectory
 
@@ -152,6 +154,24 @@ def test_check_fails_too_fast_trajectory_and_is_deterministic(tmp_path, fmus):
     fast = r1["trajectories"][0]
     assert not fast["passed"] and "velocity limit flag" in fast["reason"]
     assert fast["peak_velocity_ratio"] == pytest.approx(1.0, abs=1e-3)
+
+
+def test_summary_from_checks(tmp_path, fmus):
+    path = _manifest(tmp_path, {"slow": _via(1.0, 1.0), "fast": _via(2.0, 0.8)})
+    check, _ = check_manifest(path, {a: str(p) for a, p in fmus.items()}, SERVO, TOL, STEP)
+    files = {}
+    for name, data in (("checks", check), ("verify", {"arm": "apple6", "fmu": "x.fmu", "fk_max_error": 0.0,
+                                                       "validate_fmu_problems": [], "passed": True}),
+                       ("reference", {"fmu_vs_reference": {"q": 1e-8}, "tolerance": TOLERANCE})):
+        files[name] = tmp_path / f"{name}.json"
+        files[name].write_text(json.dumps(data))
+    s = summarise([files["checks"]], [files["verify"]], files["reference"], [], tmp_path / "summary.json",
+                  tmp_path / "pass_fail.csv", config_name="test", seed=7)
+    head = {h["quantity"]: h for h in s["headline"]}
+    assert head["trajectories passed"]["ours"] == 1.0 and "test/fast" in head["trajectories passed"]["note"]
+    assert all(h["paper"] is None and np.isfinite(h["ours"]) for h in s["headline"])
+    table = pd.read_csv(tmp_path / "pass_fail.csv")
+    assert list(table["passed"]) == [True, False]
 
 
 def test_bad_manifest_names_field(tmp_path, fmus):

@@ -22,6 +22,15 @@ ASSUMPTIONS = [
 ]
 
 
+def _worst(quantity: str, unit: str, rows: list[dict[str, Any]], key: str) -> Headline:
+    """Largest ``key`` over ``rows`` with the trajectory it comes from in the note (ours None if no rows)."""
+    have = [r for r in rows if r.get(key) is not None]
+    if not have:
+        return Headline(quantity, unit, None, None, "")
+    r = max(have, key=lambda r: r[key])
+    return Headline(quantity, unit, None, r[key], f"worst: {r['name']}")
+
+
 def _load(paths) -> list[dict[str, Any]]:
     return [json.loads(Path(p).read_text()) for p in paths]
 
@@ -33,16 +42,19 @@ def summarise(checks: list[str], verifies: list[str], reference: str, skipped: l
     table = pass_fail_table(checks_d)
     Path(out_table).parent.mkdir(parents=True, exist_ok=True)
     table.to_csv(out_table, index=False, float_format="%.6g")
-    rows = [r for c in checks_d for r in c["trajectories"]]
+    rows = [dict(r, name=f"{c['study']}/{r['name']}") for c in checks_d for r in c["trajectories"]]
     ok = [r for r in rows if r["status"] == "ok"]
-    mx = lambda key: max((r[key] for r in ok if r.get(key) is not None), default=None)  # noqa: E731
-    n_pass = sum(r["passed"] for r in rows)
+    passed = [r for r in rows if r["passed"]]
+    failed = [f"{r['name']} ({r.get('reasons', [r['reason']])[0]})" for r in rows if not r["passed"]]
     note_none = "" if rows else "no trajectory manifest available yet: " + ", ".join(skipped)
     headline = [
-        Headline("trajectories passed", "count", None, float(n_pass), f"of {len(rows)} co-simulated. {note_none}".strip()),
-        Headline("max joint tracking error (revolute)", "rad", None, mx("max_joint_error_rad"), ""),
-        Headline("max tool position error during motion", "m", None, mx("max_tool_position_error_m"), ""),
-        Headline("max tool position error at pick points", "m", None, mx("max_pick_position_error_m"), ""),
+        Headline("trajectories passed", "count", None, float(len(passed)),
+                 (f"of {len(rows)} co-simulated. " + (f"Failed: {'; '.join(failed)}. " if failed else "")
+                  + note_none).strip()),
+        _worst("max joint tracking error (revolute), all trajectories", "rad", ok, "max_joint_error_rad"),
+        _worst("max joint tracking error (revolute), passed trajectories", "rad", passed, "max_joint_error_rad"),
+        _worst("max tool position error during motion", "m", ok, "max_tool_position_error_m"),
+        _worst("max tool position error at pick points", "m", ok, "max_pick_position_error_m"),
         Headline("FMU vs scipy reference, max joint difference", "rad", None, ref["fmu_vs_reference"]["q"],
                  f"tolerance {ref['tolerance']['q']:g} rad"),
         Headline("FMU FK vs pipeline FK, max pose difference", "m", None,
