@@ -9,6 +9,7 @@ what a schema cannot check is checked too: every arm file named in the config lo
 from __future__ import annotations
 
 import copy
+import math
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -119,12 +120,28 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
     if errors:
         e = errors[0]
         raise ConfigError(f"config ({where}): field '{_field(e)}': {e.message}{_allowed(e)}")
+    bad = _non_finite(config)
+    if bad:
+        raise ConfigError(f"config ({where}): field '{bad}': must be a finite number (got NaN or infinity)")
     for name in config.get("arms", []):
         try:
             load_arm(name)
         except ArmFileError as exc:
             raise ConfigError(f"config ({where}): field 'arms': arm {name!r} is invalid: {exc}") from None
     return config
+
+
+def _non_finite(node: Any, path: str = "") -> str | None:
+    """Dotted path of the first NaN or infinite number (JSON schema bounds let NaN through)."""
+    if isinstance(node, float) and not math.isfinite(node):
+        return path or "<top level>"
+    items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+    for key, value in items:
+        found = _non_finite(value, f"{path}.{key}" if path and isinstance(key, str) else
+                            f"{path}[{key}]" if path else str(key))
+        if found:
+            return found
+    return None
 
 
 def load_config(*files: str | Path) -> dict:

@@ -48,3 +48,10 @@ def test_missing_sections_get_their_schema_defaults():
     cfg = {"run_name": "t", "seed": 1, "arms": ["apple6"]}
     check_config(cfg)
     assert cfg["fk_check"] == {"n_random": 200, "tolerance_m": 1e-9}
+
+
+def test_nan_is_refused_even_where_a_minimum_would_let_it_through():
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg["fk_check"] = {"tolerance_m": float("nan")}
+    with pytest.raises(ConfigError, match=r"field 'fk_check.tolerance_m': must be a finite number"):
+        check_config(cfg, ["my.yaml"])
