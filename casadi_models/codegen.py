@@ -83,7 +83,15 @@ def compile_library(sources: Mapping[str, str], main: str, *, group: str, cache_
     return lib
 
 
+# libgomp reads this when it is first loaded. Its default makes idle threads spin for
+# ~0.3 s worth of polling; on a machine shared with other jobs that spinning steals the
+# cores the work needs, and a 2-thread batch ran slower than a 1-thread one (measured).
+OMP_ENV_DEFAULTS = {"GOMP_SPINCOUNT": "10000"}
+
+
 @lru_cache(maxsize=None)
 def load_library(path: str) -> ctypes.CDLL:
-    """Load a compiled library once per process."""
+    """Load a compiled library once per process (user-set OpenMP variables are kept)."""
+    for k, v in OMP_ENV_DEFAULTS.items():
+        os.environ.setdefault(k, v)
     return ctypes.CDLL(path)
