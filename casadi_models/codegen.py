@@ -23,7 +23,9 @@ import casadi as ca
 
 ROOT = Path(__file__).resolve().parents[1]
 CACHE_ENV = "AGRI_ARM_BUILD_CACHE"
-CFLAGS = ("-O3", "-fPIC", "-shared", "-fno-math-errno", "-fopenmp")
+# -O2: measured ~10 % faster than -O3 on the IK driver (tomato7, one thread); no -march=native,
+# so a cached library never meets a CPU it was not built for.
+CFLAGS = ("-O2", "-fPIC", "-shared", "-fno-math-errno", "-fopenmp")
 LIB_NAME = "lib.so"
 
 

@@ -379,13 +379,16 @@ def headlines(result: dict) -> list:
     out = []
     if 200 in t3:
         r = t3[200]
+        below = "below" if r["fitness_min"] < PSOOptions().threshold else "above"
         out += [
             Headline("PSO time per IK solve, 200 iterations (tomato7, Table 3)", "s", r["paper_duration_s"],
-                     r["duration_s"], "our vectorised NumPy PSO on this machine; the paper's hardware and "
-                     "implementation are not stated"),
+                     r["duration_s"], f"{r['duration_s'] / r['paper_duration_s']:.2f} x the paper's time: our "
+                     "NumPy swarm (FK of all 60 particles in one CasADi call) on this machine; the paper states "
+                     "neither hardware nor implementation"),
             Headline("PSO mean fitness after 200 iterations (Table 3)", "m + rad", r["paper_fitness"],
-                     r["fitness_mean"], "our faithful swarm does not approach the paper's 8.9e-6 on random "
-                     "reachable poses; 60 particles in 7 dimensions stall far from the threshold"),
+                     r["fitness_mean"], f"best of our poses {r['fitness_min']:.3g}, {below} the 1e-5 threshold: "
+                     "the swarm as specified collapses early on random reachable poses; the paper's poses and "
+                     "fitness units are not given, and its near-identical 8.884e-6 for five poses is unexplained"),
         ]
     for arm in result.get("arms", ["tomato7", "apple6"]):
         engines = [r for r in rows if r["arm"] == arm and r["method"].startswith("engine")]
