@@ -59,7 +59,8 @@ Success means true position error <= ``tol_pos_m`` (default 1e-5 m = 0.01 mm) an
 rotation error <= ``tol_rot_rad`` (default 1e-5 rad), computed from the final residual:
 position error is the Euclidean distance, rotation error the angle of ``R_t^T R``
 (for partial targets: the angle to the nearest allowed orientation at the chosen free
-angle). The iteration continues to ``polish`` times those tolerances. Unreachable targets
+angle). The iteration aims at ``polish`` times those tolerances; a start that stops earlier
+(iteration cap, stalled progress) still counts if it is within them. Unreachable targets
 come back with ``success = False`` and the best attempt's errors, never an exception.
 """
 from __future__ import annotations
