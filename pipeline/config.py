@@ -123,12 +123,26 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
     bad = _non_finite(config)
     if bad:
         raise ConfigError(f"config ({where}): field '{bad}': must be a finite number (got NaN or infinity)")
-    for name in config.get("arms", []):
+    for fieldname, name in _arm_fields(config):
         try:
             load_arm(name)
         except ArmFileError as exc:
-            raise ConfigError(f"config ({where}): field 'arms': arm {name!r} is invalid: {exc}") from None
+            raise ConfigError(f"config ({where}): field '{fieldname}': arm {name!r} is invalid: {exc}") from None
     return config
+
+
+def _arm_fields(node: Any, path: str = "") -> Iterable[tuple[str, str]]:
+    """(field, arm name) for every ``arm: <name>`` or ``arms: [<names>]`` entry, at any depth."""
+    if not isinstance(node, dict):
+        return
+    for key, value in node.items():
+        where = f"{path}.{key}" if path else key
+        if key == "arm" and isinstance(value, str):
+            yield where, value
+        elif key == "arms" and isinstance(value, list):
+            yield from ((where, v) for v in value if isinstance(v, str))
+        elif isinstance(value, dict):
+            yield from _arm_fields(value, where)
 
 
 def _non_finite(node: Any, path: str = "") -> str | None:

@@ -350,6 +350,16 @@ def plot_table3(rows: list[dict], path: str | Path) -> None:
     save(fig, path)
 
 
+METHOD = """
+The same seeded reachable full-pose targets (FK of random joint vectors within the limits) are
+solved for each arm by our batched IK engine (CasADi-generated residual and Jacobian, a C
+Levenberg-Marquardt driver with joint limits clamped at every step, OpenMP over the batch, seeded
+restarts for failures only), by the particle swarm of Peng et al. 2024 (60 particles, Eq. 7-10),
+by per-pose IPOPT and by roboticstoolbox's ik_LM. Success is judged for every method from the
+true position and rotation error of the returned joints. Table 3 of Peng et al. (PSO time and
+fitness against the iteration cap) is re-run on seeded poses.
+"""
+
 ASSUMPTIONS = (
     "PSO fitness (Peng et al. 2024, Eq. 10): position difference in metres plus the difference of the "
     "Eq. 9 RPY angles in radians, both as 2-norms; the paper gives no units.",
@@ -427,4 +437,4 @@ def write_benchmark(result: dict, csv_path, json_path, table3_path, summary_path
     write_summary(summary_path, study="ik", config_name=config_name, seed=seed, runtime_s=runtime_s,
                   headline=headlines(result), details={k: result[k] for k in ("rows", "table3", "load_before",
                                                                                "load_after", "cores", "options")},
-                  assumptions=ASSUMPTIONS)
+                  assumptions=ASSUMPTIONS, method=METHOD)

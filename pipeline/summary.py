@@ -50,8 +50,15 @@ def versions(packages: Iterable[str] = PACKAGES) -> dict[str, str]:
 
 def write_summary(path: str | Path, *, study: str, config_name: str, seed: int, runtime_s: float,
                   headline: Iterable[Headline], details: dict[str, Any],
-                  assumptions: Iterable[str]) -> dict[str, Any]:
-    """Write a study's summary.json in the shape of CONVENTIONS.md and return it."""
+                  assumptions: Iterable[str], method: str) -> dict[str, Any]:
+    """Write a study's summary.json in the shape of CONVENTIONS.md and return it.
+
+    ``method`` is a few plain sentences on what the study computes; it is stored as
+    ``details["method"]`` and printed at the head of the study's section in the PDF.
+    """
+    if not method.strip():
+        raise ValueError(f"summary of {study}: method text is empty")
+    details = {"method": " ".join(method.split()), **details}
     data = {
         "study": study, "config": config_name, "seed": int(seed), "runtime_s": round(float(runtime_s), 3),
         "headline": [h.as_dict() for h in headline],

@@ -55,3 +55,10 @@ def test_nan_is_refused_even_where_a_minimum_would_let_it_through():
     cfg["fk_check"] = {"tolerance_m": float("nan")}
     with pytest.raises(ConfigError, match=r"field 'fk_check.tolerance_m': must be a finite number"):
         check_config(cfg, ["my.yaml"])
+
+
+def test_arm_named_in_any_section_is_loaded_before_any_job():
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg.setdefault("apple_pick", {})["arm"] = "apple7"
+    with pytest.raises(ConfigError, match=r"field 'apple_pick.arm': arm 'apple7' is invalid"):
+        check_config(cfg, ["my.yaml"])

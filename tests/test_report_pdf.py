@@ -49,8 +49,8 @@ def _project(tmp: Path) -> list[dict]:
     for study, rows in HEADLINES.items():
         write_summary(tmp / "results" / study / "summary.json", study=study, config_name="smoke", seed=7,
                       runtime_s=1.5, headline=rows,
-                      details={"method": f"Method text of {study}.", "n": 3, "nested": {"a": 0.25}},
-                      assumptions=[f"assumption of {study}"])
+                      details={"n": 3, "nested": {"a": 0.25}},
+                      assumptions=[f"assumption of {study}"], method=f"Method text of {study}.")
     for arm in ("apple6", "prrpr"):
         _figure(tmp / "results" / "apple_pick" / arm / "speed.png")
     table = tmp / "results" / "fmu_check" / "checks.csv"

@@ -36,7 +36,7 @@ rule demo_summary:
         from pipeline.summary import Headline, write_summary
         write_summary(output[0], study="demo", config_name=config["run_name"], seed=config["seed"],
                       runtime_s=0.25, headline=[Headline("plots", "1", 3.0, float(len(input)), "one arm less")],
-                      details={"method": "Two plots of a straight line."}, assumptions=["none really"])
+                      details={}, assumptions=["none really"], method="Two plots of a straight line.")
 
 
 TARGETS += ["results/demo/summary.json"]

@@ -9,7 +9,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from casadi_models import build_kinematics, load_arm
+from casadi_models import kinematics, load_arm
 from pipeline.sampling import rng_from, sample_joints
 
 from . import settings
@@ -53,7 +53,7 @@ def workspace_study(section: Mapping[str, Any], seed: int) -> tuple[dict, Worksp
     """Monte Carlo workspace, extent hypotheses and the dexterous workspace."""
     t0 = time.perf_counter()
     arm = load_arm(section["arm"])
-    kin = build_kinematics(arm)
+    kin = kinematics(section["arm"])
     ws = section["workspace"]
     lo, hi = arm.joint_limits()
     P = sample_workspace(kin, lo, hi, ws["n_samples"], rng_from(seed, STUDY, "workspace"))
@@ -161,7 +161,7 @@ def ik_study(section: Mapping[str, Any], seed: int) -> tuple[dict, dict]:
     """Round trips on random reachable poses and the numeric cross-check."""
     t0 = time.perf_counter()
     arm = load_arm(section["arm"])
-    kin = build_kinematics(arm)
+    kin = kinematics(section["arm"])
     c = section["ik_check"]
     Q = sample_joints(arm, c["n_poses"], rng_from(seed, STUDY, "ik_poses"))
     trip, T, S, exists, ok = ik_round_trip(arm, kin, Q)
@@ -214,7 +214,7 @@ def trajectory_study(section: Mapping[str, Any], seed: int) -> tuple[dict, dict,
     """Plans, trajectory tables and the manifest of the three sequences."""
     t0 = time.perf_counter()
     arm = load_arm(section["arm"])
-    kin = build_kinematics(arm)
+    kin = kinematics(section["arm"])
     ts = settings.trajectory_settings(section["trajectory"])
     scene = _scene(section, seed, kin)
     tables, entries = {}, []
@@ -250,7 +250,7 @@ def checks_study(section: Mapping[str, Any], manifest: dict, tables: dict) -> tu
 
     t0 = time.perf_counter()
     arm = load_arm(section["arm"])
-    kin = build_kinematics(arm)
+    kin = kinematics(section["arm"])
     lim = settings.limits(section["limits"])
     lo, hi = arm.joint_limits()
     base = np.asarray(manifest["scene"]["base_position_world_m"])

@@ -92,6 +92,19 @@ def _numeric_note(nm: dict) -> str:
     return note
 
 
+METHOD = """
+Forward kinematics of the 6R arm from the standard DH table (Guo et al. 2023, Table 2), checked
+against the printed closed form (Eq. 3). The closed-form inverse kinematics (Eq. 4-9, re-derived
+where garbled) returns all eight branches, filtered by the joint ranges and cross-checked against
+the numeric IK engine. The reachable workspace is a seeded Monte Carlo sample of the joint box; the
+dexterous workspace is the set of grid cells reached with every one of a fan of gripper approach
+directions. Apples are sampled in a box-crown orchard model; each is picked by joint-space quintic
+segments (as MATLAB's jtraj) through pre-pick and safe via points, choosing at every via point the
+admissible branch nearest the previous posture, and every trajectory is checked for continuity,
+joint ranges, speed and acceleration limits and canopy keep-out.
+"""
+
+
 def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ws: dict, ik: dict,
                         manifest: dict, checks: dict, violations: list[dict]) -> dict:
     """Write the study's summary.json (runtime = the sum of the steps' runtimes)."""
@@ -110,4 +123,4 @@ def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed
     runtime = sum(x.get("runtime_s", 0.0) for x in (ws, ik, manifest, checks))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
                          headline=headline(ws, ik, manifest, checks), details=details,
-                         assumptions=assumptions(section))
+                         assumptions=assumptions(section), method=METHOD)

@@ -8,6 +8,17 @@ from typing import Any
 from pipeline.fmu.check import pass_fail_table
 from pipeline.summary import Headline, write_summary
 
+METHOD = """
+Each arm becomes a Co-Simulation FMU (FMI 2.0) compiled with gcc from the sources in
+fmus/arm_servo: per joint a servo with a capped-velocity position loop and a capped-acceleration
+velocity loop, and the tool pose from C code that CasADi generates from the pipeline's own DH
+transforms. The FMU is validated with fmpy, its tool pose compared with the pipeline's FK and its
+response with an independent scipy integration (the stored reference result). Every planned
+trajectory listed in the configured manifests is then co-simulated with fmpy on one instance,
+recording joint and tool tracking errors, the error at every pick instant and the first time each
+limit flag is raised; a trajectory passes when no flag is raised and every error is within tolerance.
+"""
+
 ASSUMPTIONS = [
     "Joint dynamics are a cascade P position / P velocity servo with the velocity command's "
     "derivative as feedforward and saturation of velocity command and acceleration; the papers "
@@ -70,4 +81,4 @@ def summarise(checks: list[str], verifies: list[str], reference: str, skipped: l
     }
     runtime = sum(c.get("runtime_s", 0.0) for c in checks_d) + sum(v.get("runtime_s", 0.0) for v in ver_d)
     return write_summary(out_json, study="fmu_check", config_name=config_name, seed=seed, runtime_s=runtime,
-                         headline=headline, details=details, assumptions=ASSUMPTIONS)
+                         headline=headline, details=details, assumptions=ASSUMPTIONS, method=METHOD)
