@@ -109,6 +109,9 @@ apple_pick:
   trajectory:
     segment_duration_s: 2.0      # jtraj default in the paper
     dt_s: 0.01
+    # Beyond the paper: the *_timed sequences stretch each segment until its peaks stay
+    # within this fraction of `limits` (the paper's 2 s segments exceed them).
+    limit_margin: 0.95
   limits:
     # Assumption: not published; the same typical small-arm values as fmu_check.limits.
     max_joint_speed_rad_s: [2.0, 2.0, 2.0, 2.0, 2.0, 2.0]

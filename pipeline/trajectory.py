@@ -38,6 +38,40 @@ def quintic(q0, q1, T: float, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return q0[None, :] + dq * pos, dq * vel, dq * acc
 
 
+# Peaks of the unit quintic s(tau): max ds/dtau = 1.875 at tau = 1/2, max d2s/dtau2 = 10/sqrt(3).
+QUINTIC_PEAK_VELOCITY = 1.875
+QUINTIC_PEAK_ACCELERATION = 10.0 / np.sqrt(3.0)
+
+
+def limit_durations(Q: np.ndarray, T_min: float, dt: float, qd_max, qdd_max, margin: float = 1.0,
+                    speed_fn=None, v_max: float | None = None, n_probe: int = 101) -> np.ndarray:
+    """Shortest quintic segment durations through via points ``Q`` (m+1, n) within limits.
+
+    Each segment lasts at least ``T_min`` s and long enough that its peak joint speed stays
+    within ``margin * qd_max`` and its peak acceleration within ``margin * qdd_max``
+    (per joint). With ``speed_fn(q, qd) -> (k,)`` (e.g. the tool speed [m/s]) and ``v_max``,
+    that speed stays within ``margin * v_max`` too. All three scale exactly with 1/T or
+    1/T^2 along a fixed joint path, so one evaluation at ``T_min`` gives the duration.
+    Durations are rounded up to whole multiples of ``dt``.
+    """
+    Q = np.asarray(Q, dtype=float)
+    dQ = np.abs(np.diff(Q, axis=0))
+    qd_max, qdd_max = (np.broadcast_to(np.asarray(x, dtype=float), (Q.shape[1],)) for x in (qd_max, qdd_max))
+    if not (0 < margin <= 1):
+        raise ValueError(f"limit_durations: margin must be in (0, 1], got {margin!r}")
+    ratio = np.maximum.reduce([
+        np.ones(len(dQ)),
+        (QUINTIC_PEAK_VELOCITY * dQ / (T_min * margin * qd_max)).max(axis=1),
+        np.sqrt((QUINTIC_PEAK_ACCELERATION * dQ / (T_min**2 * margin * qdd_max)).max(axis=1)),
+    ])
+    if speed_fn is not None and v_max is not None:
+        t = np.linspace(0.0, T_min, n_probe)
+        for k in range(len(dQ)):
+            q, qd, _ = quintic(Q[k], Q[k + 1], T_min, t)
+            ratio[k] = max(ratio[k], float(np.max(speed_fn(q, qd))) / (margin * v_max))
+    return np.ceil(T_min * ratio / dt - 1e-9) * dt
+
+
 def via_point_trajectory(Q: np.ndarray, durations, dt: float) -> pd.DataFrame:
     """Chain quintic segments through via points ``Q`` (m+1, n) with the given durations.
 

@@ -112,6 +112,15 @@ properties:
     properties:
       segment_duration_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 2.0}
       dt_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01}
+      limit_margin:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.95
+        description: >
+          the *_timed sequences stretch each segment (never below segment_duration_s) until
+          its peak joint speed, acceleration and tool speed are within this fraction of
+          apple_pick.limits
   limits:
     type: object
     additionalProperties: false

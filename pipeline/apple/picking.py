@@ -46,16 +46,22 @@ class Plan:
     def Q(self) -> np.ndarray:
         return np.stack([v.q for v in self.via])
 
-    def segments(self, T: float) -> list[dict]:
-        """One record per segment: id, from/to labels, kind, start and end time [s]."""
+    def segments(self, T) -> list[dict]:
+        """One record per segment: id, from/to labels, kind, start and end time [s].
+
+        ``T`` is one duration for every segment or one per segment [s].
+        """
+        durations = np.broadcast_to(np.asarray(T, dtype=float), (len(self.via) - 1,))
+        t1 = np.cumsum(durations)
         out = []
         for k, (a, b) in enumerate(zip(self.via[:-1], self.via[1:])):
             kind = "approach" if b.label.startswith("P") and not b.label.startswith("Pr") else (
                 "retreat" if a.label.startswith("P") and not a.label.startswith("Pr") else "transfer")
-            out.append({"id": k, "from": a.label, "to": b.label, "kind": kind, "t0": k * T, "t1": (k + 1) * T})
+            out.append({"id": k, "from": a.label, "to": b.label, "kind": kind,
+                        "t0": float(t1[k] - durations[k]), "t1": float(t1[k])})
         return out
 
-    def events(self, T: float) -> list[dict]:
+    def events(self, T) -> list[dict]:
         """Pick instants: the time [s] at which the arm reaches each pick pose P_i."""
         return [{"t": s["t1"], "label": s["to"]} for s in self.segments(T) if s["kind"] == "approach"]
 
@@ -167,14 +173,14 @@ def order_greedy(apples: list[Apple], start: np.ndarray) -> list[int]:
     return order
 
 
-def plan_trajectory(plan: Plan, T: float, dt: float) -> pd.DataFrame:
-    """Joint-space quintic table through the plan's via points, ``T`` s per segment."""
+def plan_trajectory(plan: Plan, T, dt: float) -> pd.DataFrame:
+    """Joint-space quintic table through the plan's via points, ``T`` s per segment (or one each)."""
     if len(plan.via) < 2:
         raise ValueError("plan_trajectory: the plan has fewer than two via points (no fruit reachable)")
     return via_point_trajectory(plan.Q, T, dt)
 
 
-def manifest_entry(name: str, file: str, description: str, plan: Plan, T: float) -> dict:
+def manifest_entry(name: str, file: str, description: str, plan: Plan, T) -> dict:
     """One trajectory record of ``manifest.json`` (events mark the pick instants)."""
     return {"name": name, "file": file, "description": description, "events": plan.events(T),
             "segments": plan.segments(T),

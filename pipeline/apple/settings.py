@@ -26,10 +26,12 @@ def _finite(value: Any, field: str, lower: float | None = None, strict: bool = T
 
 @dataclass(frozen=True)
 class TrajectorySettings:
-    """Segment duration T [s] and sample step dt [s] of every quintic."""
+    """Segment duration T [s] and sample step dt [s] of every quintic; the fraction of the
+    limits the limit-respecting (``*_timed``) sequences may use."""
 
     T: float
     dt: float
+    margin: float = 0.95
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,10 @@ def trajectory_settings(c: Mapping[str, Any]) -> TrajectorySettings:
     dt = _finite(c["dt_s"], "trajectory.dt_s", 0.0, unit="s")
     if dt > T:
         raise ValueError(f"config {SECTION}.trajectory.dt_s: {dt} s is longer than segment_duration_s {T} s")
-    return TrajectorySettings(T, dt)
+    margin = _finite(c.get("limit_margin", 0.95), "trajectory.limit_margin", 0.0)
+    if margin > 1:
+        raise ValueError(f"config {SECTION}.trajectory.limit_margin: got {margin}; allowed: (0, 1]")
+    return TrajectorySettings(T, dt, margin)
 
 
 def limits(c: Mapping[str, Any]) -> Limits:

@@ -11,6 +11,7 @@ import numpy as np
 
 from casadi_models import kinematics, load_arm
 from pipeline.sampling import rng_from, sample_joints
+from pipeline.trajectory import limit_durations
 
 from . import settings
 from .analytic_ik import BRANCH_NAMES, admissible, analytic_ik
@@ -182,7 +183,24 @@ TRAJECTORIES = {
     "segment": ("segment.csv", "Fig. 8: one quintic segment Pr0 -> P0 of the two-apple scene"),
     "two_apple": ("two_apple.csv", "Fig. 9: two apples at different heights, H0 -> Pr0 -> P0 -> Pr0 -> H1 -> Pr1 -> P1"),
     "orchard": ("orchard.csv", "N apples sampled in the orchard model, visited nearest-first"),
+    "two_apple_timed": ("two_apple_timed.csv", "the two-apple plan, each segment stretched until it keeps the "
+                        "joint speed, acceleration and tool speed limits"),
+    "orchard_timed": ("orchard_timed.csv", "the orchard plan, each segment stretched until it keeps the "
+                      "joint speed, acceleration and tool speed limits"),
 }
+TIMED_SUFFIX = "_timed"  # a sequence "<plan>_timed" reuses the via points of <plan>
+
+
+def segment_durations(name: str, plan: Plan, ts, lim, kin) -> np.ndarray | float:
+    """The paper's fixed duration, or for a ``*_timed`` sequence the shortest limit-keeping ones."""
+    if not name.endswith(TIMED_SUFFIX):
+        return ts.T
+
+    def tool_speed(q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        J = kin.jacobian(q)[:, :3, :]
+        return np.linalg.norm(np.einsum("kij,kj->ki", J, qd), axis=1)
+
+    return limit_durations(plan.Q, ts.T, ts.dt, lim.qd_max, lim.qdd_max, ts.margin, tool_speed, lim.v_tool_max)
 
 
 @dataclass
@@ -218,11 +236,14 @@ def trajectory_study(section: Mapping[str, Any], seed: int) -> tuple[dict, dict,
     ts = settings.trajectory_settings(section["trajectory"])
     scene = _scene(section, seed, kin)
     tables, entries = {}, []
+    lim = settings.limits(section["limits"])
     for name, (file, desc) in TRAJECTORIES.items():
-        plan = scene.plans[name]
-        tables[name] = plan_trajectory(plan, ts.T, ts.dt)
-        entries.append(manifest_entry(name, file, desc, plan, ts.T))
-        log.info("%s: %d via points, %d samples", name, len(plan.via), len(tables[name]))
+        plan = scene.plans[name.removesuffix(TIMED_SUFFIX)]
+        durations = segment_durations(name, plan, ts, lim, kin)
+        tables[name] = plan_trajectory(plan, durations, ts.dt)
+        entries.append(manifest_entry(name, file, desc, plan, durations))
+        log.info("%s: %d via points, %d samples, %.2f s", name, len(plan.via), len(tables[name]),
+                 float(np.sum(np.broadcast_to(durations, (len(plan.via) - 1,)))))
     lo, hi = scene.canopy.keep_out(scene.orchard.keep_out_margin)
     manifest = {
         "study": STUDY, "arm": arm.name, "design": {}, "trajectories": entries,
@@ -286,9 +307,9 @@ def _count(violations: list) -> dict[str, int]:
     return out
 
 
-def cycle_times(manifest: dict) -> dict[str, Any]:
-    """Pick instants of the orchard sequence and the time between consecutive picks [s]."""
-    entry = next(e for e in manifest["trajectories"] if e["name"] == "orchard")
+def cycle_times(manifest: dict, name: str = "orchard") -> dict[str, Any]:
+    """Pick instants of an orchard sequence and the time between consecutive picks [s]."""
+    entry = next(e for e in manifest["trajectories"] if e["name"] == name)
     t = np.array([e["t"] for e in entry["events"]])
     gaps = np.diff(t)
     return {"n_picked": int(t.size), "first_pick_s": float(t[0]) if t.size else None,

@@ -35,7 +35,9 @@ def assumptions(section: Mapping[str, Any]) -> list[str]:
         f"approach to {o['pre_pick_clearance_m']} m outside the crown face. Safe point H: on the plane "
         f"{o['safe_clearance_m']} m outside the face, the reachable point nearest the mean of the two Pr.",
         f"Every segment is a jtraj quintic of {tr['segment_duration_s']} s (paper: 2 s), sampled every "
-        f"{tr['dt_s']} s; no dwell for gripping or placing the fruit in the box (the paper's Fig. 7 plan has none).",
+        f"{tr['dt_s']} s; no dwell for gripping or placing the fruit in the box (the paper's Fig. 7 plan has none). "
+        f"The *_timed sequences follow the same via points with each segment stretched until its peaks are within "
+        f"{tr.get('limit_margin', 0.95)} of the limits (our addition: the paper's 2 s segments exceed them).",
         "Joint speed and acceleration limits are not published; the config values are typical of small 6R arms. "
         "The tool speed limit is the paper's arm speed setting of 1.5 m/s.",
         "Orchard fruits are visited nearest-first from H0; fruits without an admissible IK branch at any via "
@@ -71,6 +73,17 @@ def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]
                          "7.59 s is measured: 3.26 s recognise-and-move + 4.33 s pick-and-collect"))
     rows.append(Headline("two-apple sequence duration", "s", PAPER_TWO_APPLE_S, two["segments"][-1]["t1"],
                          "6 segments H0 -> Pr0 -> P0 -> Pr0 -> H1 -> Pr1 -> P1 of the configured duration"))
+    timed = {e["name"]: e for e in manifest["trajectories"] if e["name"].endswith("_timed")}
+    if "orchard_timed" in timed:
+        cyc_t = cycle_times(manifest, "orchard_timed")
+        rows.append(Headline("cycle time per fruit, limit-keeping timing", "s", PAPER_CYCLE_S, cyc_t["mean_cycle_s"],
+                             "the same orchard plan with each segment stretched (never below the configured "
+                             "duration) until its peaks keep the joint speed, acceleration and tool speed limits; "
+                             "arm motion only, as the row above"))
+    if "two_apple_timed" in timed:
+        rows.append(Headline("two-apple sequence duration, limit-keeping timing", "s", PAPER_TWO_APPLE_S,
+                             timed["two_apple_timed"]["segments"][-1]["t1"],
+                             "the Fig. 9 plan with limit-keeping segment durations"))
     o = checks["trajectories"]["orchard"]
     rows.append(Headline("peak joint speed (orchard sequence)", "rad/s", None, max(o["qd_peak_rad_s"]), ""))
     rows.append(Headline("peak joint acceleration (orchard sequence)", "rad/s^2", None, max(o["qdd_peak_rad_s2"]), ""))
@@ -108,14 +121,15 @@ joint ranges, speed and acceleration limits and canopy keep-out.
 def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ws: dict, ik: dict,
                         manifest: dict, checks: dict, violations: list[dict]) -> dict:
     """Write the study's summary.json (runtime = the sum of the steps' runtimes)."""
-    cyc = cycle_times(manifest)
+    cyc = {name: cycle_times(manifest, name) for name in ("orchard", "orchard_timed")
+           if any(e["name"] == name for e in manifest["trajectories"])}
     skipped = manifest["scene"]["orchard_skipped"]
     details = {
         "workspace": {k: ws[k] for k in ("n_samples", "extents_base_frame_m", "paper_span_m", "hypotheses",
                                          "best_hypothesis", "reachable_volume_m3_occupied_cells", "dexterous")},
         "ik": {"round_trip": ik["round_trip"], "numeric": {k: v for k, v in ik["numeric"].items() if k != "distances_rad"}},
         "cycle_times": cyc,
-        "orchard": {"n_sampled": len(manifest["scene"]["orchard_apples"]), "n_picked": cyc["n_picked"],
+        "orchard": {"n_sampled": len(manifest["scene"]["orchard_apples"]), "n_picked": cyc["orchard"]["n_picked"],
                     "n_skipped": len(skipped), "skipped": skipped, "canopy_world_m": manifest["scene"]["canopy_world_m"]},
         "checks": checks["trajectories"], "limits": checks["limits"],
         "violations": violations[:100], "n_violations": len(violations),

@@ -2,8 +2,11 @@
 # and dexterous workspace, orchard picking plans as jtraj quintics, trajectory checks.
 # The trajectories and their manifest are the input of the FMU check.
 
+from pipeline.apple.study import TRAJECTORIES as APPLE_TRAJECTORIES
+
 APPLE = config["apple_pick"]
 APPLE_DIR = "results/apple_pick"
+APPLE_TABLES = [f"{APPLE_DIR}/trajectories/{f}" for f, _ in APPLE_TRAJECTORIES.values()]
 
 
 rule apple_workspace:
@@ -83,9 +86,7 @@ rule apple_trajectories:
         arm=arm_file_relpath(APPLE["arm"]),
     output:
         manifest=f"{APPLE_DIR}/trajectories/manifest.json",
-        segment=f"{APPLE_DIR}/trajectories/segment.csv",
-        two_apple=f"{APPLE_DIR}/trajectories/two_apple.csv",
-        orchard=f"{APPLE_DIR}/trajectories/orchard.csv",
+        tables=APPLE_TABLES,
         segment_fig=figure(
             f"{APPLE_DIR}/segment.png",
             "apple_segment.rst",
@@ -123,7 +124,7 @@ rule apple_trajectories:
 rule apple_checks:
     input:
         manifest=f"{APPLE_DIR}/trajectories/manifest.json",
-        tables=[f"{APPLE_DIR}/trajectories/{n}.csv" for n in ("segment", "two_apple", "orchard")],
+        tables=APPLE_TABLES,
     output:
         result=f"{APPLE_DIR}/checks.json",
         violations=f"{APPLE_DIR}/violations.csv",
