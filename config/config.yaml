@@ -119,3 +119,49 @@ apple_pick:
     n_numeric: 500
     tolerance_m: 1.0e-9
     numeric_match_rad: 1.0e-4
+tomato_prune:
+  # Ma et al., Agriculture 2024, 14, 359 (seed 001). Lengths mm, angles deg.
+  arm: prrpr
+  task_space:
+    n_points: 1000               # "1000 spatial points in the target pruning space" (Section 4)
+    # Assumptions (the paper gives no base position): slide axis on the rail centre line,
+    # stems 457.5 mm away (half the 915 mm row spacing, Section 2.1), cut points within
+    # +-25 mm of the stem line (stem lean; covers the 5 mm cut offset of Section 2.3),
+    # a 1000 mm stretch of row (4 plants at 250 mm) from the slide start, and the arm
+    # base 1000 mm above the ground, so the 1630-1880 mm band is 630-880 mm above the base.
+    row_distance_mm: 457.5
+    stem_band_mm: 25
+    row_span_mm: [0, 1000]
+    height_above_ground_mm: [1630, 1880]
+    base_height_mm: 1000
+    # 210 fixed directions = 7 opening angles 30, 40, ..., 90 deg from the upright stem
+    # (Section 2.2: branches open 30-90 deg) x 30 azimuths every 12 deg (assumption: the
+    # paper states only the count 210).
+    opening_deg: [30, 90]
+    n_opening: 7
+    n_azimuth: 30
+  posture:
+    # Eq. 16: alpha in (90 +- 60) deg. "Maximum alpha" (Eq. 13) is read as the largest
+    # acute angle between tool axis and branch, i.e. alpha closest to 90 deg (assumption).
+    alpha_band_deg: [30, 150]
+    d1_step_mm: 1.0
+    d4_step_mm: 1.0
+    golden_iterations: 30
+  optimisation:
+    # The smallest d1max + d4max keeping v within 0.5 percentage points of v at the
+    # design bounds of the arm file (assumption: the paper's minimax keeps "the highest
+    # reachability" but its plateaus are only resolved to ~0.1-2 pp; 0 pp lands on the bounds).
+    reachability_loss_pct: 0.5
+  baseline:
+    n_forms: 200                 # forms solved by the paper's penalty + golden + Powell method
+    penalty: 1000.0
+  paper:
+    # The text of Fig. 6/7 swaps which length is fixed ("d1 fixed at 632.320", "d4 fixed
+    # at 953.149"); the optimum is d1max = 953.149, d4max = 632.320 (Section 4, abstract).
+    d1max_mm: 953.149
+    d4max_mm: 632.320
+    v_pct: 89.98                 # Fig. 6 plateau and Conclusions; Section 5.3 (Fig. 8) says 89.94
+    v_fig8_pct: 89.94
+    fig7_plateau_pct: 88.15      # Fig. 7 plateau for d1 in 895-970 mm
+    fig7_plateau_from_mm: 895
+    fig7_plateau_to_mm: 970

@@ -25,3 +25,12 @@ apple_pick:
   ik_check:
     n_poses: 500
     n_numeric: 40
+tomato_prune:
+  task_space:
+    n_points: 40
+  posture:
+    d1_step_mm: 4.0
+    d4_step_mm: 2.0
+    golden_iterations: 20
+  baseline:
+    n_forms: 10

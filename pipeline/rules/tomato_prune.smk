@@ -1,0 +1,141 @@
+# Study tomato_prune (Ma et al., Agriculture 2024, 14, 359; seed 001): posture-optimal IK of
+# the PRRPR pruning arm over 210,000 branch growth forms, reachability v(d1max, d4max), the
+# Fig. 6/7 sweeps and the design of the two prismatic lengths.
+
+PRUNE = config["tomato_prune"]
+PRUNE_DIR = "results/tomato_prune"
+
+
+rule tomato_prune_task_space:
+    input:
+        arm=arm_file_relpath(PRUNE["arm"]),
+    output:
+        task=f"{PRUNE_DIR}/task_space.npz",
+    params:
+        section=PRUNE,
+        seed=config["seed"],
+    log:
+        "results/logs/tomato_prune/tomato_prune_task_space.log",
+    benchmark:
+        "results/benchmarks/tomato_prune/tomato_prune_task_space.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/tomato_prune_task_space.py"
+
+
+rule tomato_prune_reach:
+    input:
+        arm=arm_file_relpath(PRUNE["arm"]),
+        task=f"{PRUNE_DIR}/task_space.npz",
+    output:
+        map=f"{PRUNE_DIR}/reach_map.npz",
+        result=f"{PRUNE_DIR}/reach.json",
+    params:
+        section=PRUNE,
+    log:
+        "results/logs/tomato_prune/tomato_prune_reach.log",
+    benchmark:
+        "results/benchmarks/tomato_prune/tomato_prune_reach.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/tomato_prune_reach.py"
+
+
+rule tomato_prune_posture:
+    input:
+        arm=arm_file_relpath(PRUNE["arm"]),
+        task=f"{PRUNE_DIR}/task_space.npz",
+    output:
+        result=f"{PRUNE_DIR}/posture.json",
+        arrays=f"{PRUNE_DIR}/posture.npz",
+        task_fig=figure(
+            f"{PRUNE_DIR}/task_space.png",
+            "tomato_prune_task_space.rst",
+            category="tomato_prune",
+            subcategory="task space",
+            figure="target pruning space and branch directions",
+        ),
+        posture_fig=figure(
+            f"{PRUNE_DIR}/posture.png",
+            "tomato_prune_posture.rst",
+            category="tomato_prune",
+            subcategory="posture IK",
+            figure="posture-optimal IK and the paper's solver",
+        ),
+        direction_fig=figure(
+            f"{PRUNE_DIR}/direction_map.png",
+            "tomato_prune_direction_map.rst",
+            category="tomato_prune",
+            subcategory="reachability",
+            figure="Fig. 8 reachability per branch direction",
+        ),
+    params:
+        section=PRUNE,
+        seed=config["seed"],
+    log:
+        "results/logs/tomato_prune/tomato_prune_posture.log",
+    benchmark:
+        "results/benchmarks/tomato_prune/tomato_prune_posture.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/tomato_prune_posture.py"
+
+
+rule tomato_prune_optimise:
+    input:
+        map=f"{PRUNE_DIR}/reach_map.npz",
+    output:
+        result=f"{PRUNE_DIR}/optimise.json",
+        fig6=f"{PRUNE_DIR}/fig6_sweep.csv",
+        fig7=f"{PRUNE_DIR}/fig7_sweep.csv",
+        sweeps_fig=figure(
+            f"{PRUNE_DIR}/sweeps.png",
+            "tomato_prune_sweeps.rst",
+            category="tomato_prune",
+            subcategory="reachability",
+            figure="Fig. 6 and Fig. 7 sweeps",
+        ),
+        optimisation_fig=figure(
+            f"{PRUNE_DIR}/optimisation.png",
+            "tomato_prune_optimisation.rst",
+            category="tomato_prune",
+            subcategory="optimisation",
+            figure="reachability map and optimum lengths",
+        ),
+    params:
+        section=PRUNE,
+    log:
+        "results/logs/tomato_prune/tomato_prune_optimise.log",
+    benchmark:
+        "results/benchmarks/tomato_prune/tomato_prune_optimise.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/tomato_prune_optimise.py"
+
+
+rule tomato_prune_summary:
+    input:
+        reach=f"{PRUNE_DIR}/reach.json",
+        posture=f"{PRUNE_DIR}/posture.json",
+        optimise=f"{PRUNE_DIR}/optimise.json",
+    output:
+        summary=f"{PRUNE_DIR}/summary.json",
+    params:
+        section=PRUNE,
+        seed=config["seed"],
+        run_name=config["run_name"],
+    log:
+        "results/logs/tomato_prune/tomato_prune_summary.log",
+    benchmark:
+        "results/benchmarks/tomato_prune/tomato_prune_summary.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/tomato_prune_summary.py"
+
+
+TARGETS += [f"{PRUNE_DIR}/summary.json"]

@@ -1,0 +1,14 @@
+"""Rule tomato_prune_summary: results/tomato_prune/summary.json."""
+import json
+from pathlib import Path
+
+from pipeline.logs import redirect_log
+from pipeline.tomato_prune.summary import write_prune_summary
+
+with redirect_log(snakemake.log[0]):
+    i = snakemake.input
+    reach, posture, opt = (json.loads(Path(p).read_text()) for p in (i.reach, i.posture, i.optimise))
+    runtime = reach["runtime_s"] + posture["runtime_s"] + posture["baseline"]["seconds_per_form_paper"] * \
+        posture["baseline"]["n_forms"]
+    write_prune_summary(snakemake.output.summary, snakemake.params.section, snakemake.params.run_name,
+                        snakemake.params.seed, runtime, posture, opt)

@@ -1,0 +1,106 @@
+"""Figures of the tomato_prune study (units on every axis)."""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from casadi_models.kinematics import kinematics
+from pipeline.plotting import STUDY_COLOURS, draw_arm, save, set_equal_3d
+
+from .reachability import ReachMap
+
+C = STUDY_COLOURS["tomato_prune"]
+
+
+def plot_task_space(task: Mapping[str, np.ndarray], arm: str, q: np.ndarray, p: np.ndarray, out: str) -> None:
+    """Cut points in the base frame with the arm at one optimal posture; the direction set."""
+    P, l = task["points"], task["directions"]
+    fig = plt.figure(figsize=(10, 4.5))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    ax.scatter(P[:, 0], P[:, 1], P[:, 2], s=3, color=C, alpha=0.5, label=f"{len(P)} cut points")
+    frames = kinematics(arm).frames(q[None], p)[0]
+    draw_arm(ax, frames, "k", "optimal posture (one form)", 0.08)
+    D = frames[-1][:3, 3]
+    ax.set_xlabel("x across row [m]"); ax.set_ylabel("y along row [m]"); ax.set_zlabel("z above base [m]")
+    set_equal_3d(ax, np.vstack([P, frames[:, :3, 3], D + 0.1]))
+    ax.legend(loc="upper left")
+    ax.set_title("target pruning space (arm base frame)")
+    ax2 = fig.add_subplot(1, 2, 2, projection="3d")
+    ax2.quiver(0, 0, 0, l[:, 0], l[:, 1], l[:, 2], length=1.0, color=C, lw=0.6, arrow_length_ratio=0.05)
+    ax2.set_xlabel("l_x [-]"); ax2.set_ylabel("l_y [-]"); ax2.set_zlabel("l_z [-]")
+    ax2.set_xlim(-1, 1); ax2.set_ylim(-1, 1); ax2.set_zlim(0, 1)
+    ax2.set_title(f"{len(l)} fixed branch directions")
+    save(fig, out)
+
+
+def plot_posture(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], band_deg: tuple[float, float],
+                 out: str) -> None:
+    """Distribution of alpha at the paper's design; the paper's solver against ours."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    alpha = arrays["alpha"][np.isfinite(arrays["alpha"])]
+    a1.hist(alpha, bins=90, range=(0, 180), color=C)
+    for b in band_deg:
+        a1.axvline(b, color="k", ls="--", lw=1)
+    a1.set_xlabel("alpha between tool z axis and branch [deg]"); a1.set_ylabel("branch forms [-]")
+    a1.set_title(f"posture-optimal IK, {100 * result['reachable_share']:.2f} % in band")
+    b = result["baseline"]
+    a2.scatter(b["beta_ours_deg"], b["beta_paper_deg"], s=8, color=C)
+    a2.plot([0, 90], [0, 90], "k-", lw=0.8)
+    a2.axhline(90 - (90 - band_deg[0]), color="k", ls="--", lw=0.8)
+    a2.set_xlabel("line angle beta, batched grid + golden section [deg]")
+    a2.set_ylabel("beta, paper's penalty + golden + Powell [deg]")
+    a2.set_title(f"{b['n_forms']} forms, speed-up x{b['speedup']:.0f}")
+    save(fig, out)
+
+
+def plot_sweeps(rm: ReachMap, opt: Mapping[str, Any], paper: Mapping[str, float], out: str) -> None:
+    """Fig. 6 (d4max varied at d1max = 953.149 mm) and Fig. 7 (d1max varied at d4max = 632.320 mm)."""
+    fig, (a6, a7) = plt.subplots(1, 2, figsize=(10, 3.8))
+    j = int(np.searchsorted(rm.d1, paper["d1max_mm"] * 1e-3 + 1e-12, side="right")) - 1
+    a6.plot(rm.d4 * 1e3, 100 * rm.v[j], color=C, label="v (exact)")
+    a6.plot(rm.d4 * 1e3, 100 * rm.v_cum[j], color=C, ls=":", label="v_cum (optimal posture at bounds)")
+    a6.axhline(paper["v_pct"], color="k", ls="--", lw=1, label=f"paper plateau {paper['v_pct']} %")
+    a6.axvline(paper["d4max_mm"], color="grey", lw=1)
+    a6.set_xlabel(f"d4max [mm] (d1max = {paper['d1max_mm']} mm)"); a6.set_ylabel("reachability v [%]")
+    a6.set_title("Fig. 6"); a6.legend(loc="lower right")
+    k = int(np.searchsorted(rm.d4, paper["d4max_mm"] * 1e-3 + 1e-12, side="right")) - 1
+    a7.plot(rm.d1 * 1e3, 100 * rm.v_d4_fixed, color=C, label="v (exact)")
+    a7.plot(rm.d1 * 1e3, 100 * rm.v_cum[:, k], color=C, ls=":", label="v_cum")
+    a7.axhline(paper["fig7_plateau_pct"], color="k", ls="--", lw=1, label=f"paper plateau {paper['fig7_plateau_pct']} %")
+    a7.axvspan(paper["fig7_plateau_from_mm"], paper["fig7_plateau_to_mm"], color="grey", alpha=0.2)
+    a7.set_xlabel(f"d1max [mm] (d4max = {paper['d4max_mm']} mm)"); a7.set_ylabel("reachability v [%]")
+    a7.set_title("Fig. 7"); a7.legend(loc="lower right")
+    save(fig, out)
+
+
+def plot_direction_map(reach: np.ndarray, opening: np.ndarray, azimuth: np.ndarray, out: str) -> None:
+    """Fig. 8: share of cut points reached, per branch direction, at the paper's design."""
+    go, ga = np.unique(opening), np.unique(azimuth)
+    grid = reach.reshape(go.size, ga.size)
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    im = ax.pcolormesh(np.degrees(ga), 90 - np.degrees(go), 100 * grid, shading="nearest", cmap="Greens",
+                       vmin=0, vmax=100)
+    fig.colorbar(im, ax=ax, label="cut points reached [%]")
+    ax.set_xlabel("branch yaw (azimuth, 0 = away from the arm) [deg]")
+    ax.set_ylabel("branch pitch above horizontal [deg]")
+    ax.set_title("reachability per branch direction (Fig. 8)")
+    save(fig, out)
+
+
+def plot_optimisation(rm: ReachMap, opt: Mapping[str, Any], paper: Mapping[str, float], out: str) -> None:
+    """The map v(d1max, d4max) with the front that keeps the target and both designs."""
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    levels = np.unique(np.round(np.percentile(100 * rm.v, [10, 30, 50, 70, 85, 95, 99]), 2))
+    cs = ax.contour(rm.d1 * 1e3, rm.d4 * 1e3, 100 * rm.v.T, levels=levels, colors="grey", linewidths=0.7)
+    ax.clabel(cs, fmt="%.1f %%", fontsize=7)
+    ax.plot(np.array(opt["front_d1_m"]) * 1e3, np.array(opt["front_d4_m"]) * 1e3, color=C,
+            label=f"smallest d4max keeping v >= {100 * opt['v_target']:.2f} %")
+    d1, d4 = opt["design_m"]
+    ax.plot(d1 * 1e3, d4 * 1e3, "o", color=C, ms=8, label=f"ours {d1 * 1e3:.0f} / {d4 * 1e3:.0f} mm")
+    ax.plot(paper["d1max_mm"], paper["d4max_mm"], "k*", ms=10,
+            label=f"paper {paper['d1max_mm']} / {paper['d4max_mm']} mm")
+    ax.set_xlabel("d1max, slide travel [mm]"); ax.set_ylabel("d4max, telescope extension [mm]")
+    ax.set_title("reachability v(d1max, d4max) [%]"); ax.legend(loc="upper right")
+    save(fig, out)

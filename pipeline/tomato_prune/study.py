@@ -1,0 +1,144 @@
+"""Study functions behind the tomato_prune rules: each takes the config section and files,
+returns plain results (dicts of numbers, arrays) for the rule to write."""
+from __future__ import annotations
+
+import logging
+import time
+from typing import Any, Mapping
+
+import numpy as np
+
+from casadi_models.arm import load_arm
+from casadi_models.kinematics import kinematics
+from pipeline.sampling import rng_from
+
+from .baseline import paper_posture
+from .geometry import prrpr_geometry
+from .optimise import literal_minimax, optimise_lengths, plateau, sweep_d4
+from .posture import assemble, axis_cost, solve_posture
+from .reachability import ReachMap, reach_map, share_at
+from .settings import MM, Settings, settings
+from .task_space import branch_directions, sample_points
+
+log = logging.getLogger(__name__)
+STUDY = "tomato_prune"
+
+
+def study_settings(section: Mapping[str, Any]) -> Settings:
+    """Validated settings; the design bounds come from the arm file."""
+    return settings(section, load_arm(section["arm"]).design_bounds)
+
+
+def paper_design(s: Settings) -> tuple[float, float]:
+    """The paper's optimum (d1max, d4max) [m]."""
+    return s.paper["d1max_mm"] * MM, s.paper["d4max_mm"] * MM
+
+
+def task_space_study(section: Mapping[str, Any], seed: int) -> dict[str, np.ndarray]:
+    """Cut points, branch directions and their angles (arrays for task_space.npz)."""
+    t = study_settings(section).task
+    l, gamma, phi = branch_directions(t)
+    return {"points": sample_points(t, seed), "directions": l, "opening": gamma, "azimuth": phi}
+
+
+def forms(task: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Every (point, direction) pair, point-major: D (N, 3), l (N, 3)."""
+    P, l = task["points"], task["directions"]
+    return np.repeat(P, len(l), axis=0), np.tile(l, (len(P), 1))
+
+
+def reach_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray]) -> ReachMap:
+    """The reachability map over the design bounds of the arm file."""
+    s = study_settings(section)
+    g = prrpr_geometry(load_arm(s.arm))
+    return reach_map(g, task["points"], task["directions"], s.sweep_d1[1], s.sweep_d4[1], s.alpha_band,
+                     s.d1_step, s.d4_step, paper_design(s)[1])
+
+
+def verify_postures(arm_name: str, D: np.ndarray, l: np.ndarray, q: np.ndarray, p: np.ndarray) -> dict[str, float]:
+    """Section 5.1 steps (3)-(4): FK (CasADi, Table 1) of the solutions; worst position error [m],
+    worst alpha mismatch [deg] against acos(l . z5), worst |X5 . l|, limit violations."""
+    arm, ok = load_arm(arm_name), np.all(np.isfinite(q), axis=1)
+    T = kinematics(arm_name).fk(q[ok], p)
+    lo, hi = arm.joint_limits(p)
+    return {"n_checked": int(ok.sum()),
+            "max_position_error_m": float(np.max(np.linalg.norm(T[:, :3, 3] - D[ok], axis=1), initial=0.0)),
+            "max_x5_dot_l": float(np.max(np.abs(np.sum(T[:, :3, 0] * l[ok], axis=1)), initial=0.0)),
+            "limit_violations": int(np.sum((q[ok] < lo - 1e-12) | (q[ok] > hi + 1e-12)))}
+
+
+def posture_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], seed: int) -> tuple[dict, dict]:
+    """Posture-optimal IK of every form at the paper's design, checked by FK, and the paper's
+    solver on a seeded subsample. Returns (result json, arrays)."""
+    s = study_settings(section)
+    g, (d1max, d4max) = prrpr_geometry(load_arm(s.arm)), paper_design(s)
+    D, l = forms(task)
+    t0 = time.perf_counter()
+    r = solve_posture(g, D, l, d1max, d4max, s.alpha_band, s.d1_step, s.iterations)
+    t_ours = time.perf_counter() - t0
+    log.info("posture IK of %d forms: %.1f s", len(D), t_ours)
+    check = verify_postures(s.arm, D, l, r.q, np.array([d1max, d4max]))
+    base = baseline_comparison(s, g, D, l, r, seed)
+    n_dir = len(task["directions"])
+    result = {"design_m": [d1max, d4max], "n_forms": len(D), "reachable_share": float(r.reachable.mean()),
+              "feasible_share": float(r.feasible.mean()), "runtime_s": t_ours,
+              "forms_per_s": len(D) / t_ours, "fk_check": check, "baseline": base,
+              "beta_percentiles_deg": dict(zip(("p5", "p25", "p50", "p75", "p95"),
+                                               np.percentile(r.beta, [5, 25, 50, 75, 95]).tolist()))}
+    arrays = {"q": r.q, "alpha": r.alpha, "beta": r.beta, "reachable": r.reachable,
+              "reach_by_direction": r.reachable.reshape(-1, n_dir).mean(axis=0)}
+    return result, arrays
+
+
+def baseline_comparison(s: Settings, g, D, l, r, seed: int) -> dict[str, Any]:
+    """The paper's penalty + golden section + Powell on ``s.baseline_forms`` seeded forms."""
+    d1max, d4max = paper_design(s)
+    idx = np.sort(rng_from(seed, "tomato_prune/baseline").choice(len(D), size=min(s.baseline_forms, len(D)),
+                                                                  replace=False))
+    t0 = time.perf_counter()
+    d1 = np.array([paper_posture(g, D[i], l[i], d1max, d4max, s.baseline_penalty) for i in idx])
+    t_paper = time.perf_counter() - t0
+    cost = axis_cost(g, D[idx], l[idx], d1, d4max)
+    b = assemble(g, D[idx], l[idx], d1, cost, s.alpha_band)
+    t0 = time.perf_counter()
+    solve_posture(g, D[idx], l[idx], d1max, d4max, s.alpha_band, s.d1_step, s.iterations)
+    t_ours = time.perf_counter() - t0
+    log.info("paper solver on %d forms: %.1f s", len(idx), t_paper)
+    dbeta = r.beta[idx] - b.beta
+    return {"n_forms": int(len(idx)), "index": idx.tolist(), "beta_paper_deg": b.beta.tolist(),
+            "beta_ours_deg": r.beta[idx].tolist(), "reachable_paper": b.reachable.tolist(),
+            "reachable_ours": r.reachable[idx].tolist(),
+            "reach_agreement": float(np.mean(b.reachable == r.reachable[idx])),
+            "ours_better_deg_max": float(dbeta.max()), "paper_better_deg_max": float(-dbeta.min()),
+            "share_paper_worse_1deg": float(np.mean(dbeta > 1.0)),
+            "seconds_per_form_paper": t_paper / len(idx), "seconds_per_form_ours": t_ours / len(idx),
+            "speedup": t_paper / t_ours}
+
+
+def optimise_study(section: Mapping[str, Any], rm: ReachMap) -> dict[str, Any]:
+    """Optimum lengths, the literal minimax, the Fig. 6/7 sweeps and their plateaus, the shortcut check."""
+    s = study_settings(section)
+    d1p, d4p = paper_design(s)
+    best = optimise_lengths(rm, s.loss_pct)
+    others = {f"{x:g}": optimise_lengths(rm, x) for x in (0.0, 0.1, 0.5, 1.0, 2.0)}
+    x6, v6 = sweep_d4(rm, d1p)
+    w7 = (s.paper["fig7_plateau_from_mm"] * MM, s.paper["fig7_plateau_to_mm"] * MM)
+    v_p, vc_p = share_at(rm, d1p, d4p)
+    v_o, vc_o = share_at(rm, best.d1max, best.d4max)
+    lit = literal_minimax(rm)
+    return {
+        "design_m": [best.d1max, best.d4max], "v_design": best.v, "v_target": best.v_target,
+        "loss_pct": s.loss_pct, "v_search_bounds": float(rm.v[-1, -1]),
+        "search_bounds_m": [float(rm.d1[-1]), float(rm.d4[-1])],
+        "designs_by_loss_pct": {k: {"d1max_m": d.d1max, "d4max_m": d.d4max, "v": d.v} for k, d in others.items()},
+        "literal_minimax_m": list(lit),
+        "v_paper_design": v_p, "v_cum_paper_design": vc_p, "v_cum_design": vc_o,
+        "max_shortcut_gap": float(np.max(rm.v - rm.v_cum)),
+        "fig6_plateau": float(v6[-1]), "fig6_first_max_d4_m": float(x6[np.argmax(v6 >= v6[-1] - 1e-12)]),
+        "fig6_v_at_630mm": float(v6[int(np.searchsorted(x6, 0.63 + 1e-12)) - 1]),
+        "fig7_plateau": plateau(rm.d1, rm.v_d4_fixed, w7), "fig7_window_m": list(w7),
+        "fig7_v_end": float(rm.v_d4_fixed[-1]),
+        "fig7_monotone": bool(np.all(np.diff(rm.v_d4_fixed) >= 0)),
+        "fig6_monotone": bool(np.all(np.diff(v6) >= 0)),
+        "front_d1_m": best.front_d1.tolist(), "front_d4_m": best.front_d4.tolist(),
+    }
