@@ -2,8 +2,11 @@
 # the PRRPR pruning arm over 210,000 branch growth forms, reachability v(d1max, d4max), the
 # Fig. 6/7 sweeps and the design of the two prismatic lengths.
 
+from pipeline.tomato_prune.study import study_settings
+
 PRUNE = config["tomato_prune"]
 PRUNE_DIR = "results/tomato_prune"
+study_settings(PRUNE)  # cross-field checks (ValueError naming the field) before any job runs
 
 
 rule tomato_prune_task_space:
