@@ -47,3 +47,15 @@ notes:
   - study: vine_prune
     issue: "Eq. 15 gives the globalised manipulability as a closed form without derivation (garbled in the text copy)."
     handling: "Derived from the manipulability definition on the Jacobian of the arm model, not copied; the vine_prune summary states how it is evaluated."
+  - study: tomato_prune
+    issue: "Both 89.94 % (Section 5.3, Fig. 8) and 89.98 % (Fig. 6, Conclusions) are quoted for the reachability at the optimum; the Fig. 7 plateau (88.15 %) at the same optimum differs from both."
+    handling: "One v is computed at the paper's design and shown beside all three values; the Fig. 7 plateau is read as the mean v for d1max in 895-970 mm."
+  - study: tomato_prune
+    issue: "Fig. 7 shows v falling for d1max > 970 mm, but a longer slide only adds admissible postures, so the true v cannot fall."
+    handling: "v is computed exactly (any admissible posture within the limits) and is monotone; the drop is attributed to the paper's local solver (its penalty + golden + Powell method, run as a baseline, misses reachable postures)."
+  - study: tomato_prune
+    issue: "Eq. 12-13 maximise alpha = acos(l . z) literally (-> 180 deg, tool along the branch), against Eq. 16 (alpha in 90 +- 60 deg) and Section 2.4 (largest angle between shear plane and branch). Eq. 3-4 and 10 are garbled (d3 cos(theta2) for a sine, theta1 for theta2, slide along x)."
+    handling: "The acute line angle 90 - |alpha - 90| is maximised; the posture family is re-derived from the Table 1 DH product (pipeline/tomato_prune/geometry.py) and checked by FK round trips."
+  - study: tomato_prune
+    issue: "No base position, task-space box or list of the 210 branch directions is given."
+    handling: "Assumed (config comments, summary assumptions): stems 457.5 mm from the slide axis, 1000 mm of row, base 1000 mm above the ground, 7 opening angles 30-90 deg x 30 azimuths."

@@ -8,8 +8,8 @@ from pipeline.summary import Headline, write_summary
 from .study import STUDY
 
 METHOD = (
-    "1000 seeded cut points in the target pruning space times 210 fixed branch directions give 210,000 "
-    "branch growth forms. For the PRRPR arm (Table 1) the tool axis is the telescope axis, so a cut point and "
+    "Seeded cut points in the target pruning space (1000 at full scale) times 210 fixed branch directions give "
+    "210,000 branch growth forms. For the PRRPR arm (Table 1) the tool axis is the telescope axis, so a cut point and "
     "a slide position d1 fix the whole posture in closed form; the posture-optimal IK (Eq. 11-13) searches d1 "
     "on a dense grid for all forms at once and refines by golden section, maximising the angle between tool "
     "axis and branch within the joint limits. A running minimum of the telescope extension over the admissible "
