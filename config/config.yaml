@@ -119,3 +119,52 @@ apple_pick:
     n_numeric: 500
     tolerance_m: 1.0e-9
     numeric_match_rad: 1.0e-4
+vine_prune:
+  # Molaei & Ghatrehsamani, AgriEngineering 2022, 4, 606-625 (seed 003). Lengths m, angles deg.
+  arm_section: prubot_arm4     # Table 2 (design l2, l3); Eq. 15-16 are its indices
+  arm: prubot7                 # Table 1 with l1 = 0.45, l2 = l3 = 0.7, l4 = 0.44 m
+  task_space:
+    A_m: 1.0                   # ground to wire 1 (Section 4)
+    B_m: 1.0                   # half the 2 m vine spacing: wire 1 to O2
+    R_m: 0.8                   # shoulder to trunk for the design (Section 4)
+    rounding_m: 0.1            # 1.28 m "~= 1.3" read as rounding up to 0.1 m
+    margin_m: 0.1              # "a little more ... for example 1.4 m"
+  indices:
+    # Joint-box integrals of Eq. 13-14 over joints 2-4 (joint 1 turns the whole arm about
+    # the base axis and leaves the singular values unchanged), composite Gauss-Legendre
+    # split at the singular postures (sin q2 = 0, cos q4 = 0) where cube roots have kinks.
+    nodes_per_interval: 20
+    breakpoints_deg: {"2": [0], "4": [-90, 90]}
+    n_monte_carlo: 400000      # seeded cross-check of the quadrature
+    fit_grid: 7
+    n_ratios: 161
+    # Assumption: |Det J| of the 3x4 J'_T is sqrt(det(J J^T)) (its 3-D volume element).
+    isotropy_weighting: volume
+    # Assumption: Eq. 15 is a degree-6 polynomial, so it is the joint-box mean of
+    # det(J J^T) = w^2 (= Eq. 13's A with P = w, divided by the joint-box volume, not B).
+    manipulability_form: paper
+  optimisation:
+    n_feasible: 1000000        # Fig. 5
+    pop_size: 250              # Section 9
+    n_gen: 150
+    crossover_prob: 0.8        # SBX
+    mutation_prob: 0.5         # polynomial mutation
+    design_bounds_m: [0.1, 1.3]   # Eq. 20
+    near_design_m: [0.7, 0.7]
+    near_tolerance_m: 0.05     # assumption: "approximately" = both lengths within 5 cm
+  evaluation:
+    R_m: 0.96                  # Section 10, with the 0.44 m end-effector
+    shoulder_height_m: 1.0     # h1 = (A + B)/2, Eq. 2
+    link_radius_m: 0.1         # Section 6
+    n_workspace: 300000        # Fig. 10
+    plot_points: 30000
+    n_vines: 100               # seeded vine models (the paper simulates one)
+    trunk_radius_m: 0.05       # assumption
+    head_size_m: 0.15          # assumption: head cut-points in a +-0.15 m box around the head
+    cane_lean_deg: 30          # assumption: kept canes lean at most 30 deg left/right
+    cut_points_per_vine: {trunk: 2, head: 3, cane: 2}   # 7 per side, as the left side of Fig. 12
+    approach_cone_deg: 60      # assumption: shears within 60 deg of the horizontal towards the vine
+    pre_cut_distance_m: 0.1    # Section 10: pre-pruning point 10 cm from the cut point
+    path_steps: 5
+    ik_restarts: 50
+    attempts: 8                # cut-pose solutions tried per point before it counts as failed

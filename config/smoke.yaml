@@ -25,3 +25,19 @@ apple_pick:
   ik_check:
     n_poses: 500
     n_numeric: 40
+vine_prune:
+  indices:
+    nodes_per_interval: 8
+    n_monte_carlo: 20000
+    fit_grid: 4
+    n_ratios: 41
+  optimisation:
+    n_feasible: 20000
+    pop_size: 40
+    n_gen: 20
+    plot_points: 20000
+  evaluation:
+    n_workspace: 20000
+    plot_points: 5000
+    n_vines: 10
+    ik_restarts: 10

@@ -9,11 +9,16 @@ convention: standard
 units: {length: m, angle: deg}
 columns: [type, a, alpha, d, theta, lower, upper]
 joints:
-  # The extracted Table 1 prints the twist of joints 2, 4, 6 as an over-lined pi/2; Table 2
-  # prints joint 2 as +pi/2, so all three are read as +pi/2 (assumption, see notes).
+  # The extracted Table 1 prints the twist of joints 2, 4, 6 as an over-lined pi/2. Joints 4
+  # and 6 are read as +pi/2 (with -pi/2 the forearm or hand folds back at zero and the reach
+  # l2 + l3 of Eq. 3-4 is never attained). Joint 2 is read as -pi/2, against Table 2's +pi/2:
+  # with +pi/2 the upper arm points back through the base (-z0) at zero, i.e. into the wall
+  # the base is fixed to (Section 10); with -pi/2 the zero posture is the straight KUKA iiwa
+  # posture along +z0 and the elbow clears the wall by l1 - l2 sin(30 deg) = 0.10 m = the link
+  # radius at the joint-2 limits +-120 deg, which is the paper's reason for l1 = 0.45 m.
   #  type  a    alpha  d    theta  lower  upper
   - [R,    0,   90,    0.45, 0,    -170,  170]
-  - [R,    0,   90,    0,    0,    -120,  120]
+  - [R,    0,   -90,   0,    0,    -120,  120]
   - [R,    0,   -90,   l2,   0,    -170,  170]
   - [R,    0,   90,    0,    0,    -120,  120]
   - [R,    0,   -90,   l3,   0,    -170,  170]
@@ -24,4 +29,4 @@ design_variables:
   l2: {value: 0.7, lower: 0.1, upper: 1.3}
   l3: {value: 0.7, lower: 0.1, upper: 1.3}
 notes:
-  - "Twist of joints 2, 4 and 6 read as +pi/2: the text extraction shows an over-lined pi/2 and Table 2 shows +pi/2 for joint 2."
+  - "Twist of joints 4 and 6 read as +pi/2 and of joint 2 as -pi/2 (the text extraction shows an over-lined pi/2): only this reading gives a straight zero posture along +z0 and the 0.10 m elbow-to-wall clearance behind l1 = 0.45 m (Section 10). The arm-section indices do not depend on this sign (tests/test_vine_prune.py)."

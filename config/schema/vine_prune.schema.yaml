@@ -1,0 +1,106 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Study vine_prune (Molaei & Ghatrehsamani, AgriEngineering 2022; seed 003): task-space
+  bounds on l2 + l3 (Eq. 2-4), global translational manipulability and isotropy of the
+  4R arm section (Eq. 5-16), NSGA-II design optimisation (Eq. 17-20), workspace and
+  cut-point reachability of the 7R Prubot (Section 10). Lengths in m, angles in deg.
+type: object
+additionalProperties: false
+default: {}
+$defs:
+  range:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+  positive: {type: number, exclusiveMinimum: 0, maximum: 100}
+properties:
+  arm_section:
+    type: string
+    default: prubot_arm4
+    description: the 4R arm section of Table 2 (design variables l2, l3)
+  arm:
+    type: string
+    default: prubot7
+    description: the 7R Prubot of Table 1 (design variables l2, l3)
+  task_space:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      A_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: ground to wire 1}
+      B_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: wire 1 to the cane cut-points O2}
+      R_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.8, description: shoulder to trunk (design)}
+      rounding_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: the lower bound is the reach rounded up to this step}
+      margin_m: {type: number, minimum: 0, maximum: 2, default: 0.1, description: upper bound = lower bound + margin}
+  indices:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      nodes_per_interval: {type: integer, minimum: 2, maximum: 200, default: 20, description: Gauss-Legendre nodes per joint sub-interval}
+      breakpoints_deg:
+        type: object
+        additionalProperties: false
+        default: {"2": [0], "4": [-90, 90]}
+        patternProperties:
+          "^[1-4]$": {type: array, items: {type: number, minimum: -360, maximum: 360}}
+        description: joint (1-4) -> angles where the integrands have kinks (singular postures)
+      n_monte_carlo: {type: integer, minimum: 100, maximum: 100000000, default: 200000}
+      fit_grid: {type: integer, minimum: 3, maximum: 50, default: 7, description: points per axis of the (l2, l3) grid for the Eq. 15 fit}
+      n_ratios: {type: integer, minimum: 5, maximum: 5000, default: 161, description: log-spaced l3/l2 values of the index tables}
+      isotropy_weighting:
+        enum: [volume, uniform]
+        default: volume
+        description: "volume: Eq. 12-14 with |Det J| = sqrt(det(J J^T)); uniform: plain joint-box mean"
+      manipulability_form:
+        enum: [paper, gosselin]
+        default: paper
+        description: "paper: joint-box mean of det(J J^T) (the form of Eq. 15); gosselin: Eq. 12-14 with P = w"
+      paper_a: {type: number, default: 0.216436574907681}
+      paper_b: {type: number, default: 0.365860471299765}
+  optimisation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_feasible: {type: integer, minimum: 100, maximum: 100000000, default: 1000000}
+      pop_size: {type: integer, minimum: 4, maximum: 100000, default: 250}
+      n_gen: {type: integer, minimum: 1, maximum: 100000, default: 150}
+      crossover_prob: {type: number, minimum: 0, maximum: 1, default: 0.8}
+      mutation_prob: {type: number, minimum: 0, maximum: 1, default: 0.5}
+      design_bounds_m: {$ref: "#/$defs/range", default: [0.1, 1.3], description: Eq. 20 bounds on l2 and l3}
+      near_design_m: {$ref: "#/$defs/range", default: [0.7, 0.7], description: the chosen design (l2, l3)}
+      near_tolerance_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "'approximately' l2 = l3 = 0.7: both within this distance"}
+      paper_point1_m: {$ref: "#/$defs/range", default: [0.5553, 0.8442]}
+      paper_point2_m: {$ref: "#/$defs/range", default: [0.8289, 0.5547]}
+      paper_near_count: {type: integer, minimum: 0, default: 40}
+      plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 200000}
+  evaluation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      R_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.96, description: shoulder to trunk with the end-effector (Section 10)}
+      shoulder_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: h1 of Eq. 2}
+      link_radius_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
+      n_workspace: {type: integer, minimum: 1000, maximum: 50000000, default: 300000}
+      plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 30000}
+      n_vines: {type: integer, minimum: 1, maximum: 100000, default: 100}
+      trunk_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05}
+      head_size_m: {type: number, minimum: 0, maximum: 1, default: 0.15, description: half-size of the vine-head box of head cut-points}
+      cane_lean_deg: {type: number, minimum: 0, maximum: 89, default: 30, description: largest left/right lean of a kept cane}
+      cut_points_per_vine:
+        type: object
+        additionalProperties: false
+        default: {trunk: 2, head: 3, cane: 2}
+        properties:
+          trunk: {type: integer, minimum: 0, maximum: 100}
+          head: {type: integer, minimum: 0, maximum: 100}
+          cane: {type: integer, minimum: 0, maximum: 100}
+      approach_cone_deg: {type: number, minimum: 0, maximum: 180, default: 60, description: tool axis within this angle of the horizontal direction towards the vine}
+      pre_cut_distance_m: {type: number, minimum: 0, maximum: 1, default: 0.1, description: pre-pruning point behind the cut point along the tool axis}
+      path_steps: {type: integer, minimum: 1, maximum: 100, default: 5, description: IK poses on the straight pre-cut -> cut segment}
+      ik_restarts: {type: integer, minimum: 0, maximum: 10000, default: 50}
+      attempts: {type: integer, minimum: 1, maximum: 1000, default: 8, description: cut-pose solutions tried per cut-point (first from mid-range, then seeded random postures)}
+      paper_success_pct: {type: number, minimum: 0, maximum: 100, default: 100}

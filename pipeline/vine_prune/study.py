@@ -1,0 +1,152 @@
+"""The study's steps as functions of the validated config section and the run seed."""
+from __future__ import annotations
+
+import logging
+import math
+import time
+from typing import Any, Mapping
+
+import numpy as np
+
+from casadi_models.kinematics import kinematics
+from pipeline.sampling import rng_from
+
+from . import indices as ix
+from .optimisation import DesignSpace, count_near, front_extremes, non_dominated, run_nsga2, sample_feasible
+from .task_space import reach_bounds
+
+log = logging.getLogger("pipeline.vine_prune")
+INTEGRATED_JOINTS = (1, 2, 3)  # 0-based: joints 2-4; joint 1 leaves the singular values unchanged
+
+
+def task_space(section: Mapping[str, Any]) -> dict:
+    """Eq. 2-4 from ``task_space`` (A, B, R, rounding, margin)."""
+    t = section["task_space"]
+    return reach_bounds(t["A_m"], t["B_m"], t["R_m"], t["rounding_m"], t["margin_m"])
+
+
+def grids(section: Mapping[str, Any], seed: int) -> tuple[ix.Evaluator, ix.Grid, ix.Grid]:
+    """Evaluator of the arm section, its Gauss-Legendre grid and seeded Monte Carlo sample."""
+    c = section["indices"]
+    kin = kinematics(section["arm_section"])
+    lo, hi = kin.arm.joint_limits()
+    gl = ix.gauss_legendre_grid(lo, hi, INTEGRATED_JOINTS, c["nodes_per_interval"], c["breakpoints_deg"])
+    mc = ix.monte_carlo_grid(lo, hi, INTEGRATED_JOINTS, c["n_monte_carlo"], rng_from(seed, "vine_prune", "indices_mc"))
+    return ix.Evaluator(kin), gl, mc
+
+
+def ratio_range(section: Mapping[str, Any]) -> tuple[float, float]:
+    """Smallest and largest l3/l2 in the design box of Eq. 20."""
+    lo, hi = section["optimisation"]["design_bounds_m"]
+    return lo / hi, hi / lo
+
+
+def indices_study(section: Mapping[str, Any], seed: int) -> tuple[dict, dict[str, np.ndarray]]:
+    """Eq. 15 fit, quadrature/Monte Carlo cross-check, Eq. 16 check and the ratio tables."""
+    t0 = time.perf_counter()
+    c = section["indices"]
+    ev, gl, mc = grids(section, seed)
+    lo_b, hi_b = section["optimisation"]["design_bounds_m"]
+    log.info("Gauss-Legendre grid: %d nodes; Monte Carlo: %d samples", len(gl.W), len(mc.W))
+    fit = ix.fit_eq15(ev, gl, np.linspace(lo_b, hi_b, c["fit_grid"]))
+    lo, hi = ev.kin.arm.joint_limits()
+    a_exact = ix.exact_a(lo[1], hi[1], lo[3], hi[3])
+    log.info("Eq. 15 fit: a = %.12g (closed form %.12g), b = %.12g, c = %.3g, residual %.3g",
+             fit["a"], a_exact, fit["b"], fit["c_cross"], fit["max_rel_residual"])
+    p0 = tuple(section["optimisation"]["near_design_m"])
+    gl_p0, mc_p0 = ix.global_indices(ev, gl, p0), ix.global_indices(ev, mc, p0)
+    se = ix.monte_carlo_stderr(ev, mc, p0)
+    # Eq. 16: the same ratio at several scales gives the same isotropy
+    scales = [0.5, 1.0, 1.5]
+    iso_scaled = [ix.global_indices(ev, gl, (k * p0[0], k * 0.8 * p0[1])) for k in scales]
+    r0, r1 = ratio_range(section)
+    table = ix.ratio_table(ev, gl, np.geomspace(r0, r1, c["n_ratios"]))
+    result = {
+        "task_space": task_space(section),
+        "grid": {"kind": "composite Gauss-Legendre", "nodes": int(len(gl.W)), "joints_integrated": [2, 3, 4],
+                 "nodes_per_interval": c["nodes_per_interval"], "breakpoints_deg": c["breakpoints_deg"],
+                 "n_monte_carlo": int(len(mc.W))},
+        "eq15_fit": fit, "a_closed_form": a_exact,
+        "paper": {"a": c["paper_a"], "b": c["paper_b"]},
+        "at_design": {"design_m": list(p0), "gauss_legendre": gl_p0, "monte_carlo": mc_p0, "monte_carlo_stderr": se},
+        "eq16_check": {"ratio": 0.8 * p0[1] / p0[0], "scales": scales,
+                       "iso_volume": [d["iso_volume"] for d in iso_scaled],
+                       "iso_uniform": [d["iso_uniform"] for d in iso_scaled],
+                       "w2_mean_over_k6": [d["w2_mean"] / k**6 for d, k in zip(iso_scaled, scales)]},
+        "runtime_s": time.perf_counter() - t0,
+    }
+    return result, table
+
+
+def objectives(section: Mapping[str, Any], fit: Mapping[str, float], table: Mapping[str, np.ndarray]):
+    """Eq. 17-18 as a vectorised function of (l2, l3) [m] from the derived closed forms."""
+    c = section["indices"]
+    sur = ix.Surrogate(table)
+    iso = "iso_volume" if c["isotropy_weighting"] == "volume" else "iso_uniform"
+
+    def f(l2, l3):
+        if c["manipulability_form"] == "paper":
+            w = ix.eq15(fit["a"], fit["b"], l2, l3)
+        else:
+            w = sur("w_gosselin", l2, l3)
+        return np.exp(-w), -sur(iso, l2, l3)
+    return f
+
+
+def optimisation_study(section: Mapping[str, Any], seed: int, indices_result: Mapping[str, Any],
+                       table: Mapping[str, np.ndarray]) -> tuple[dict, dict[str, np.ndarray]]:
+    """Feasible design space (Fig. 5-6), NSGA-II Pareto front (Fig. 7), extremes and counts."""
+    t0 = time.perf_counter()
+    o = section["optimisation"]
+    ts = indices_result["task_space"]
+    space = DesignSpace(ts["lower_m"], ts["upper_m"], *o["design_bounds_m"])
+    f = objectives(section, indices_result["eq15_fit"], table)
+    Xf = sample_feasible(space, o["n_feasible"], rng_from(seed, "vine_prune", "feasible"))
+    F1, F2 = f(Xf[:, 0], Xf[:, 1])
+    Ff = np.column_stack([F1, F2])
+    sampled_front = non_dominated(Ff)
+    log.info("feasible space: %d pairs, %d non-dominated", len(Xf), int(sampled_front.sum()))
+    res = run_nsga2(space, f, o["pop_size"], o["n_gen"], o["crossover_prob"], o["mutation_prob"], seed)
+    ext = front_extremes(res["front_X"], res["front_F"])
+    ext_sampled = front_extremes(Xf[sampled_front], Ff[sampled_front])
+    near = count_near(res["front_X"], tuple(o["near_design_m"]), o["near_tolerance_m"])
+    # the chosen design's objectives, and how far it is from the front
+    d = np.array([o["near_design_m"]])
+    fd = np.column_stack(f(d[:, 0], d[:, 1]))[0]
+    result = {
+        "design_space": {"reach_lower_m": space.reach_lower, "reach_upper_m": space.reach_upper,
+                         "length_bounds_m": o["design_bounds_m"]},
+        "constraint_handling": "inequality constraints g <= 0, pymoo constrained dominance (paper: penalty)",
+        "nsga2": {k: o[k] for k in ("pop_size", "n_gen", "crossover_prob", "mutation_prob")},
+        "n_front": int(len(res["front_X"])), "n_population": int(len(res["X"])),
+        "extremes": ext, "extremes_sampled": ext_sampled,
+        "paper_point1_m": o["paper_point1_m"], "paper_point2_m": o["paper_point2_m"],
+        "n_near_design": near, "near_tolerance_m": o["near_tolerance_m"], "paper_near_count": o["paper_near_count"],
+        "chosen_design": {"l2_m": o["near_design_m"][0], "l3_m": o["near_design_m"][1],
+                          "objective1": float(fd[0]), "objective2": float(fd[1]),
+                          "dominated_by_front_members": int(((res["front_F"] <= fd).all(axis=1)
+                                                             & (res["front_F"] < fd).any(axis=1)).sum())},
+        "n_feasible": int(len(Xf)), "n_sampled_front": int(sampled_front.sum()),
+        "objective_ranges": {"f1": [float(F1.min()), float(F1.max())], "f2": [float(F2.min()), float(F2.max())]},
+        "runtime_s": time.perf_counter() - t0,
+    }
+    data = {"feasible_X": Xf, "feasible_F": Ff, "sampled_front": sampled_front, **res}
+    return result, data
+
+
+def surrogate_check(section: Mapping[str, Any], seed: int, fit, table, n: int = 6) -> dict:
+    """Direct quadrature against the closed forms at seeded random designs (relative errors)."""
+    ev, gl, _ = grids(section, seed)
+    lo, hi = section["optimisation"]["design_bounds_m"]
+    P = rng_from(seed, "vine_prune", "surrogate_check").uniform(lo, hi, (n, 2))
+    sur = ix.Surrogate(table)
+    err_w, err_i = [], []
+    for l2, l3 in P:
+        g = ix.global_indices(ev, gl, (l2, l3))
+        err_w.append(abs(ix.eq15(fit["a"], fit["b"], l2, l3) / g["w2_mean"] - 1))
+        err_i.append(abs(sur("iso_volume", l2, l3) / g["iso_volume"] - 1))
+    return {"n_designs": n, "max_rel_error_eq15": float(max(err_w)), "max_rel_error_isotropy": float(max(err_i))}
+
+
+def angle_deg(x: float) -> float:
+    return math.degrees(x)
