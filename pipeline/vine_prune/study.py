@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import logging
-import math
 import time
 from typing import Any, Mapping
 
@@ -100,7 +99,8 @@ def optimisation_study(section: Mapping[str, Any], seed: int, indices_result: Ma
     o = section["optimisation"]
     ts = indices_result["task_space"]
     space = DesignSpace(ts["lower_m"], ts["upper_m"], *o["design_bounds_m"])
-    f = objectives(section, indices_result["eq15_fit"], table)
+    fit = indices_result["eq15_fit"]
+    f = objectives(section, fit, table)
     Xf = sample_feasible(space, o["n_feasible"], rng_from(seed, "vine_prune", "feasible"))
     F1, F2 = f(Xf[:, 0], Xf[:, 1])
     Ff = np.column_stack([F1, F2])
@@ -126,6 +126,9 @@ def optimisation_study(section: Mapping[str, Any], seed: int, indices_result: Ma
                           "objective1": float(fd[0]), "objective2": float(fd[1]),
                           "dominated_by_front_members": int(((res["front_F"] <= fd).all(axis=1)
                                                              & (res["front_F"] < fd).any(axis=1)).sum())},
+        "eq15_max_on_upper_reach": {"ours": eq15_maximiser(fit["a"], fit["b"], space),
+                                    "paper_ab": eq15_maximiser(section["indices"]["paper_a"],
+                                                               section["indices"]["paper_b"], space)},
         "n_feasible": int(len(Xf)), "n_sampled_front": int(sampled_front.sum()),
         "objective_ranges": {"f1": [float(F1.min()), float(F1.max())], "f2": [float(F2.min()), float(F2.max())]},
         "runtime_s": time.perf_counter() - t0,
@@ -148,5 +151,9 @@ def surrogate_check(section: Mapping[str, Any], seed: int, fit, table, n: int = 
     return {"n_designs": n, "max_rel_error_eq15": float(max(err_w)), "max_rel_error_isotropy": float(max(err_i))}
 
 
-def angle_deg(x: float) -> float:
-    return math.degrees(x)
+def eq15_maximiser(a: float, b: float, space: DesignSpace, n: int = 200001) -> list[float]:
+    """(l2, l3) [m] maximising Eq. 15 on l2 + l3 = the upper reach bound (where point 1 lies)."""
+    s = space.reach_upper
+    l2 = np.linspace(max(space.length_lower, s - space.length_upper), min(space.length_upper, s - space.length_lower), n)
+    k = int(np.argmax(ix.eq15(a, b, l2, s - l2)))
+    return [float(l2[k]), float(s - l2[k])]

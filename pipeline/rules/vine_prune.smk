@@ -1,0 +1,124 @@
+# Study vine_prune (Molaei & Ghatrehsamani, AgriEngineering 2022; seed 003): l2 + l3 bounds
+# from the vine task space, global translational manipulability and isotropy of the 4R arm
+# section (Eq. 15-16 derived), NSGA-II design optimisation, workspace and cut-point
+# reachability of the 7R Prubot.
+
+VINE = config["vine_prune"]
+VINE_DIR = "results/vine_prune"
+
+
+rule vine_indices:
+    input:
+        arm=arm_file_relpath(VINE["arm_section"]),
+    output:
+        result=f"{VINE_DIR}/indices.json",
+        table=f"{VINE_DIR}/ratio_table.csv",
+        figure=figure(
+            f"{VINE_DIR}/indices.png",
+            "vine_prune_indices.rst",
+            category="vine_prune",
+            subcategory="indices",
+            figure="Eq. 15-16 global indices",
+        ),
+    params:
+        section=VINE,
+        seed=config["seed"],
+    log:
+        "results/logs/vine_prune/vine_indices.log",
+    benchmark:
+        "results/benchmarks/vine_prune/vine_indices.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/vine_prune_indices.py"
+
+
+rule vine_optimisation:
+    input:
+        indices=f"{VINE_DIR}/indices.json",
+        table=f"{VINE_DIR}/ratio_table.csv",
+    output:
+        result=f"{VINE_DIR}/optimisation.json",
+        front=f"{VINE_DIR}/pareto_front.csv",
+        feasible_fig=figure(
+            f"{VINE_DIR}/feasible_space.png",
+            "vine_prune_feasible.rst",
+            category="vine_prune",
+            subcategory="optimisation",
+            figure="Fig. 5 feasible space",
+        ),
+        zoom_fig=figure(
+            f"{VINE_DIR}/feasible_space_zoom.png",
+            "vine_prune_feasible_zoom.rst",
+            category="vine_prune",
+            subcategory="optimisation",
+            figure="Fig. 6 Pareto section",
+        ),
+        front_fig=figure(
+            f"{VINE_DIR}/pareto_front.png",
+            "vine_prune_pareto.rst",
+            category="vine_prune",
+            subcategory="optimisation",
+            figure="Fig. 7 Pareto front",
+        ),
+    params:
+        section=VINE,
+        seed=config["seed"],
+    log:
+        "results/logs/vine_prune/vine_optimisation.log",
+    benchmark:
+        "results/benchmarks/vine_prune/vine_optimisation.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/vine_prune_optimisation.py"
+
+
+rule vine_evaluation:
+    input:
+        arm=arm_file_relpath(VINE["arm"]),
+    output:
+        result=f"{VINE_DIR}/evaluation.json",
+        cut_points=f"{VINE_DIR}/cut_points.csv",
+        figure=figure(
+            f"{VINE_DIR}/workspace.png",
+            "vine_prune_workspace.rst",
+            category="vine_prune",
+            subcategory="evaluation",
+            figure="Fig. 9-10 workspace and cut-points",
+        ),
+    params:
+        section=VINE,
+        seed=config["seed"],
+    log:
+        "results/logs/vine_prune/vine_evaluation.log",
+    benchmark:
+        "results/benchmarks/vine_prune/vine_evaluation.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/vine_prune_evaluation.py"
+
+
+rule vine_summary:
+    input:
+        indices=f"{VINE_DIR}/indices.json",
+        optimisation=f"{VINE_DIR}/optimisation.json",
+        evaluation=f"{VINE_DIR}/evaluation.json",
+    output:
+        summary=f"{VINE_DIR}/summary.json",
+    params:
+        section=VINE,
+        seed=config["seed"],
+        run_name=config["run_name"],
+    log:
+        "results/logs/vine_prune/vine_summary.log",
+    benchmark:
+        "results/benchmarks/vine_prune/vine_summary.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/vine_prune_summary.py"
+
+
+TARGETS += [f"{VINE_DIR}/summary.json"]

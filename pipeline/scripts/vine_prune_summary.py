@@ -1,0 +1,12 @@
+"""Rule vine_summary: results/vine_prune/summary.json from the steps' results."""
+import json
+from pathlib import Path
+
+from pipeline.logs import redirect_log
+from pipeline.vine_prune.summary import write_vine_summary
+
+with redirect_log(snakemake.log[0]):
+    load = lambda p: json.loads(Path(p).read_text())  # noqa: E731
+    i, p = snakemake.input, snakemake.params
+    write_vine_summary(snakemake.output.summary, p.section, p.run_name, p.seed, load(i.indices),
+                       load(i.optimisation), load(i.evaluation))

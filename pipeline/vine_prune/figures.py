@@ -1,0 +1,123 @@
+"""Figures of the vine_prune study (every axis labelled with units)."""
+from __future__ import annotations
+
+from typing import Mapping
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from pipeline.plotting import STUDY_COLOURS, save, set_equal_3d
+
+from . import indices as ix
+
+C = STUDY_COLOURS["vine_prune"]
+
+
+def plot_indices(result: Mapping, table: Mapping[str, np.ndarray], path) -> None:
+    """Eq. 15 surface (ours vs printed a, b) and Eq. 16: global isotropy against l3/l2."""
+    fit, paper = result["eq15_fit"], result["paper"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    l3 = np.linspace(0.1, 1.3, 200)
+    for l2, ls in ((0.4, ":"), (0.7, "-"), (1.0, "--")):
+        a1.plot(l3, ix.eq15(fit["a"], fit["b"], l2, l3), ls, color=C, label=f"ours, l2 = {l2} m")
+        a1.plot(l3, ix.eq15(paper["a"], paper["b"], l2, l3), ls, color="grey", label=f"paper Eq. 15, l2 = {l2} m")
+    pts = np.array(fit["points"])
+    a1.plot(pts[:, 1], pts[:, 2], "k.", ms=4, label="quadrature points of the fit")
+    a1.set_yscale("log"); a1.set_xlabel("l3 [m]"); a1.set_ylabel("w'_T,Global [m^6]")
+    a1.set_title(f"Eq. 15: a = {fit['a']:.4f} (paper {paper['a']:.4f}), b = {fit['b']:.4f} (paper {paper['b']:.4f})")
+    a1.legend(fontsize=6, ncol=2)
+    r = table["ratio"]
+    a2.plot(r, table["iso_volume"], color=C, label="volume-weighted (Eq. 12-14)")
+    a2.plot(r, table["iso_uniform"], color=C, ls="--", label="joint-box mean")
+    chk = result["eq16_check"]
+    a2.plot([chk["ratio"]] * len(chk["scales"]), chk["iso_volume"], "ko", mfc="none",
+            label=f"l2 scaled by {chk['scales']}")
+    a2.set_xscale("log"); a2.set_xlabel("l3 / l2 [-]"); a2.set_ylabel("Delta'_T,Global [-]")
+    a2.set_title("Eq. 16: global isotropy depends on l3/l2 only")
+    a2.legend()
+    fig.tight_layout()
+    save(fig, path)
+
+
+def plot_feasible(data: Mapping, result: Mapping, path, path_zoom, n_plot: int) -> None:
+    """Fig. 5 (feasible objective space) and Fig. 6 (its Pareto section) with the NSGA-II front."""
+    F = data["feasible_F"]
+    idx = np.random.default_rng(0).permutation(len(F))[:n_plot]  # display subsample only
+    for out, zoom in ((path, False), (path_zoom, True)):
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        ax.scatter(F[idx, 0], F[idx, 1], s=1, color="#bdbdbd", rasterized=True,
+                   label=f"{len(F):,} feasible random (l2, l3) ({len(idx):,} drawn)")
+        ax.scatter(data["front_F"][:, 0], data["front_F"][:, 1], s=8, color=C, label="NSGA-II Pareto front")
+        if zoom:
+            f = data["front_F"]
+            pad = 0.15 * np.ptp(f, axis=0) + 1e-4
+            ax.set_xlim(f[:, 0].min() - pad[0], f[:, 0].max() + pad[0])
+            ax.set_ylim(f[:, 1].min() - pad[1], f[:, 1].max() + pad[1])
+        ax.set_xlabel("Objective 1 = exp(-w'_T,Global) [-]"); ax.set_ylabel("Objective 2 = -Delta'_T,Global [-]")
+        ax.set_title("Fig. 6: section with the Pareto front" if zoom else "Fig. 5: design feasible space")
+        ax.legend(loc="upper right", markerscale=3)
+        save(fig, out)
+
+
+def plot_front(data: Mapping, result: Mapping, path) -> None:
+    """Fig. 7: the Pareto front in objective and design space, extremes beside the paper's."""
+    X, F = data["front_X"], data["front_F"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    a1.scatter(F[:, 0], F[:, 1], s=10, color=C)
+    a1.set_xlabel("Objective 1 = exp(-w'_T,Global) [-]"); a1.set_ylabel("Objective 2 = -Delta'_T,Global [-]")
+    a1.set_title(f"Fig. 7: Pareto front ({len(X)} feasible non-dominated of {result['n_population']})")
+    a2.scatter(X[:, 0], X[:, 1], s=10, color=C, label="front (ours)")
+    e = result["extremes"]
+    for k, m in (("point1", "s"), ("point2", "^")):
+        a2.plot(*e[k], m, color="k", ms=8, mfc="none", label=f"ours {k}: ({e[k][0]:.3f}, {e[k][1]:.3f}) m")
+        pp = result[f"paper_{k}_m"]
+        a2.plot(*pp, m, color="red", ms=8, label=f"paper {k}: ({pp[0]:.4f}, {pp[1]:.4f}) m")
+    s = np.linspace(0.1, 1.3, 2)
+    ds = result["design_space"]
+    for v in (ds["reach_lower_m"], ds["reach_upper_m"]):
+        a2.plot(s, v - s, "k:", lw=0.8)
+    d = result["chosen_design"]
+    tol = result["near_tolerance_m"]
+    a2.add_patch(plt.Rectangle((d["l2_m"] - tol, d["l3_m"] - tol), 2 * tol, 2 * tol, fill=False, ec="b",
+                               label=f"within {tol} m of (0.7, 0.7): {result['n_near_design']} members"))
+    a2.set_xlim(0.45, 0.95); a2.set_ylim(0.45, 0.95)
+    a2.set_xlabel("l2 [m]"); a2.set_ylabel("l3 [m]"); a2.set_title("front in design space (dotted: Eq. 19)")
+    a2.legend(fontsize=6, loc="lower left")
+    fig.tight_layout()
+    save(fig, path)
+
+
+def _vine(ax, A: float, B: float, lean_deg: float) -> None:
+    ax.plot([0, 0], [0, 0], [0, A], color="#543005", lw=3, label="trunk")
+    ax.plot([-B, B], [0, 0], [A, A], color="k", lw=1, label="wire 1")
+    for s in (-1, 1):
+        t = np.radians(s * lean_deg)
+        ax.plot([0, B * np.sin(t)], [0, 0], [A, A + B * np.cos(t)], color="#1b7837", lw=1)
+    ax.plot([0, 0], [0, 0], [A, A + B], color="#1b7837", lw=1, label="kept canes (max lean)")
+
+
+def plot_workspace(data: Mapping, result: Mapping, section: Mapping, path, n_plot: int) -> None:
+    """Fig. 9-10: Monte Carlo workspace of Prubot around the vine model with the cut-points."""
+    X = data["workspace"][:n_plot]
+    P, ok = data["cut_points"], data["success"]
+    ts = section["task_space"]
+    fig = plt.figure(figsize=(11, 4.5))
+    for k, (elev, azim, title) in enumerate(((20, -60, "3-D view"), (0, 0, "yz plane (Fig. 3/9 view)"),
+                                             (90, -90, "top view"))):
+        ax = fig.add_subplot(1, 3, k + 1, projection="3d")
+        ax.scatter(*X.T, s=0.3, alpha=0.15, color=C, rasterized=True)
+        _vine(ax, ts["A_m"], ts["B_m"], section["evaluation"]["cane_lean_deg"])
+        ax.scatter(*P[ok].T, s=6, color="g", label="cut-point reached")
+        if (~ok).any():
+            ax.scatter(*P[~ok].T, s=10, color="r", marker="x", label="cut-point failed")
+        b = data["T_base"][:3, 3]
+        ax.scatter(*b, s=30, color="k", marker="s", label="base on the platform wall")
+        ax.view_init(elev, azim)
+        set_equal_3d(ax, np.vstack([X, P]))
+        ax.set_xlabel("x along row [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]")
+        ax.set_title(title)
+        if k == 0:
+            ax.legend(fontsize=6, loc="upper left")
+    fig.suptitle(f"Prubot workspace ({result['n_workspace']:,} Monte Carlo tool points), "
+                 f"{result['success_pct']:.1f} % of {result['n_cut_points']} cut-points reached")
+    save(fig, path)

@@ -1,0 +1,115 @@
+"""``results/vine_prune/summary.json``: the headline numbers beside the paper's."""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from pipeline.summary import Headline, write_summary
+
+from . import STUDY
+
+
+def assumptions(section: Mapping[str, Any]) -> list[str]:
+    """The readings of the paper behind the numbers (each also commented in the config)."""
+    c, e = section["indices"], section["evaluation"]
+    return [
+        "Eq. 3's 1.28 m ~= 1.3 m is read as the reach rounded up to 0.1 m; the upper bound 1.4 m as lower + 0.1 m.",
+        "|Det(J)| of the 3x4 translational Jacobian J'_T is read as sqrt(det(J J^T)) (its 3-D volume element).",
+        "Integrals run over joints 2-4 of the Table 2 arm within the KUKA ranges (+-120, +-170, +-120 deg); "
+        "joint 1 rotates the whole arm about the base axis and leaves the singular values unchanged.",
+        "Eq. 15 is a degree-6 polynomial, so it is read as the joint-box mean of det(J J^T) = w^2 (Eq. 13's A "
+        "with P = w over the joint-box volume). The Gosselin-Angeles ratio int w^2 / int w (degree 3) is reported too"
+        f"; objective 1 uses the '{c['manipulability_form']}' form.",
+        f"Global isotropy weighting: '{c['isotropy_weighting']}' (volume = Eq. 12-14 with |Det J| = w).",
+        "Eq. 19 is enforced as two constraints g <= 0 with pymoo's constrained dominance, not as a penalty; NSGA-II "
+        "uses SBX crossover (eta 15) and polynomial mutation (eta 20), which the paper does not name.",
+        f"'Approximately l2 = l3 = 0.7 m' is read as both lengths within {section['optimisation']['near_tolerance_m']} m.",
+        "prubot7 twist of joint 2 read as -pi/2 (Table 1 prints an over-lined pi/2): only then is the zero posture "
+        "straight along the base axis and the elbow clears the wall by l1 - l2 sin 30 deg = 0.10 m at the joint-2 "
+        "limits, the paper's reason for l1 = 0.45 m. The arm-section indices do not depend on this sign.",
+        f"World model: trunk at the origin, shoulder R = {e['R_m']} m in front at h1 = {e['shoulder_height_m']} m, "
+        "base on the platform wall l1 behind the shoulder, z0 towards the vine.",
+        f"Cut-points (Fig. 12 is not in the text): {e['n_vines']} seeded vines with "
+        f"{e['cut_points_per_vine']} trunk/head/cane points; trunk radius {e['trunk_radius_m']} m, head box "
+        f"+-{e['head_size_m']} m, kept canes of length B leaning up to {e['cane_lean_deg']} deg.",
+        f"A cut-point counts as reached if the tool point reaches it with the tool axis within "
+        f"{e['approach_cone_deg']} deg of the horizontal towards the vine and the straight retreat to the "
+        f"pre-pruning point {e['pre_cut_distance_m']} m back is followed in {e['path_steps']} IK steps, within the "
+        f"joint ranges; up to {e['attempts']} cut postures are tried. No collision checking.",
+        "The comparison of the 8 sampling-based planners (CoppeliaSim, Figs. 14-16) is not reproduced.",
+    ]
+
+
+def headline(ix: dict, opt: dict, ev: dict) -> list[Headline]:
+    """Headline rows: Eq. 3-4, Eq. 15 a and b, Pareto extremes, count near 0.7/0.7, workspace, success."""
+    ts, fit, paper = ix["task_space"], ix["eq15_fit"], ix["paper"]
+    e = opt["extremes"]
+    p1, p2 = opt["paper_point1_m"], opt["paper_point2_m"]
+    m = opt["eq15_max_on_upper_reach"]
+    note_ab = (f"fit over {len(fit['points'])} quadrature points, max relative residual {fit['max_rel_residual']:.1e}, "
+               f"cross term c = {fit['c_cross']:.1e}; a has the closed form mean(sin^2 q2) mean(cos^2 q4) = "
+               f"{ix['a_closed_form']:.12f} over the KUKA ranges. The printed a, b are not reproduced by any joint-range "
+               "reading we tried (full circles give a = 0.25); the paper's ranges or normalisation are not stated")
+    ad = ix["at_design"]
+    return [
+        Headline("minimum reach sqrt(R^2 + h^2) (Eq. 3)", "m", 1.28, ts["reach_m"], ""),
+        Headline("lower bound on l2 + l3 (Eq. 4)", "m", 1.3, ts["lower_m"], ""),
+        Headline("upper bound on l2 + l3 (Eq. 4)", "m", 1.4, ts["upper_m"], ""),
+        Headline("Eq. 15 coefficient a", "m^0", paper["a"], fit["a"], note_ab),
+        Headline("Eq. 15 coefficient b", "m^0", paper["b"], fit["b"], "see a"),
+        Headline("w'_T,Global at l2 = l3 = 0.7 m (Eq. 15 form)", "m^6", None, ad["gauss_legendre"]["w2_mean"],
+                 f"Monte Carlo {ad['monte_carlo']['w2_mean']:.5f} +- {ad['monte_carlo_stderr']['w2_mean']:.5f}"),
+        Headline("Delta'_T,Global at l2 = l3 = 0.7 m", "-", None, ad["gauss_legendre"]["iso_volume"],
+                 f"volume-weighted; joint-box mean {ad['gauss_legendre']['iso_uniform']:.4f}"),
+        Headline("Pareto point 1 l2 (max manipulability)", "m", p1[0], e["point1"][0],
+                 f"the exact maximiser of Eq. 15 on l2 + l3 = {opt['design_space']['reach_upper_m']} m is "
+                 f"({m['ours'][0]:.4f}, {m['ours'][1]:.4f}) with our a, b and ({m['paper_ab'][0]:.4f}, "
+                 f"{m['paper_ab'][1]:.4f}) with the printed a, b: the difference in point 1 comes from a, b"),
+        Headline("Pareto point 1 l3", "m", p1[1], e["point1"][1], "see point 1 l2"),
+        Headline("Pareto point 2 l2 (max isotropy)", "m", p2[0], e["point2"][0],
+                 f"l3/l2 = {e['point2'][1] / e['point2'][0]:.3f} (paper {p2[1] / p2[0]:.3f})"),
+        Headline("Pareto point 2 l3", "m", p2[1], e["point2"][1], ""),
+        Headline("Pareto front members near l2 = l3 = 0.7 m", "-", opt["paper_near_count"], opt["n_near_design"],
+                 f"both lengths within {opt['near_tolerance_m']} m, of {opt['n_front']} front members (paper: "
+                 "'approximately', of 250); the count depends on that tolerance"),
+        Headline("chosen design l2 = l3 = 0.7 m dominated by front members", "-", None,
+                 opt["chosen_design"]["dominated_by_front_members"], ""),
+        Headline("Prubot workspace reach from the shoulder", "m", None, ev["reach_from_shoulder_m"],
+                 "l2 + l3 + l4 = 1.84 m"),
+        Headline("cut-points inside the reach (farthest cut-point distance)", "m", None,
+                 ev["cut_point_distance_from_shoulder_m"][1], "paper: the workspace holds the vine completely"),
+        Headline("cut-points reached (kinematic success)", "%", section_success(ev), ev["success_pct"],
+                 f"{ev['n_cut_points']} seeded cut-points, first cut posture {ev['first_attempt_success_pct']:.1f} %; "
+                 "paper: ~100 % path-planning success with collision checking (Lazy RRT), not comparable one to one"),
+        Headline("elbow-to-wall clearance at the joint-2 limits", "m", 0.1, ev["elbow_wall_clearance_m"],
+                 "paper: l1 = 0.45 m keeps the elbow off the wall; link radius 0.1 m"),
+    ]
+
+
+def section_success(ev: dict) -> float:
+    return ev.get("paper_success_pct", 100.0)
+
+
+METHOD = """
+The l2 + l3 bounds follow from the vine task space (Eq. 2-4). The translational Jacobian of the 4R
+arm section (Table 2) is a CasADi Function with (l2, l3) as inputs; local manipulability and isotropy
+(Eq. 5, 7-9) are integrated over joints 2-4 by composite Gauss-Legendre quadrature split at the
+singular postures and cross-checked by seeded Monte Carlo. The closed form of Eq. 15 is derived from
+the Jacobian's structure and its coefficients fitted on a grid of designs; Eq. 16 follows from
+homogeneity, so the isotropy is tabulated over l3/l2. NSGA-II (pymoo) solves Eq. 17-20 with these
+closed forms; 1,000,000 random feasible designs map the objective space. The 7R Prubot with the
+chosen design is placed in front of a vine model; its workspace is sampled by Monte Carlo and each
+seeded cut-point is checked by batched IK for a cut pose and a straight 10 cm retreat.
+"""
+
+
+def write_vine_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ix: dict, opt: dict,
+                       ev: dict) -> dict:
+    """Write the study's summary.json (runtime = the sum of the steps' runtimes)."""
+    ev = {**ev, "paper_success_pct": section["evaluation"]["paper_success_pct"]}
+    details = {"task_space": ix["task_space"], "indices": {k: v for k, v in ix.items() if k != "task_space"},
+               "optimisation": opt, "evaluation": ev,
+               "planning": "not reproduced: the comparison of 8 OMPL planners with collision checking (Figs. 14-16)"}
+    runtime = sum(x.get("runtime_s", 0.0) for x in (ix, opt, ev))
+    return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
+                         headline=headline(ix, opt, ev), details=details, assumptions=assumptions(section),
+                         method=METHOD)
