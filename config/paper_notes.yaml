@@ -45,5 +45,17 @@ notes:
     issue: "The workspace extents reported from the closed-form position (Eq. 3) are not derived in the text."
     handling: "Eq. 3 is checked against the DH product of Table 2 and the extents against our own Monte Carlo; differences are explained, not tuned away."
   - study: vine_prune
-    issue: "Eq. 15 gives the globalised manipulability as a closed form without derivation (garbled in the text copy)."
-    handling: "Derived from the manipulability definition on the Jacobian of the arm model, not copied; the vine_prune summary states how it is evaluated."
+    issue: "Eq. 15 is a degree-6 polynomial; Eq. 12-14 with P = w would give degree 3."
+    handling: "Read as the joint-box mean of det(J J^T); its form derived, a and b fitted (0.2393, 0.3457; printed 0.2164, 0.3659)."
+  - study: vine_prune
+    issue: "Eq. 13-14 use |Det(J)| for the 3x4 J'_T."
+    handling: "Read as sqrt(det(J J^T)); integrals over joints 2-4 (joint 1 leaves the singular values unchanged)."
+  - study: vine_prune
+    issue: "Table 1 twists of joints 2, 4, 6 are garbled; +pi/2 at joint 2 points the arm into the wall."
+    handling: "prubot7: -pi/2 at joint 2, +pi/2 at 4 and 6 (straight zero posture, 0.10 m elbow-wall clearance)."
+  - study: vine_prune
+    issue: "Eq. 19 is handled by a penalty of unstated weight; the NSGA-II operators are not named."
+    handling: "Eq. 19 as constraints g <= 0 (constrained dominance); SBX and polynomial mutation."
+  - study: vine_prune
+    issue: "'40 answers approximately satisfy l2 = l3 = 0.7 m' gives no tolerance."
+    handling: "Counted with both lengths within 0.05 m (config), reported with that tolerance."
