@@ -105,7 +105,7 @@ def plot_workspace(data: Mapping, result: Mapping, section: Mapping, path, n_plo
     for k, (elev, azim, title) in enumerate(((20, -60, "3-D view"), (0, 0, "yz plane (Fig. 3/9 view)"),
                                              (90, -90, "top view"))):
         ax = fig.add_subplot(1, 3, k + 1, projection="3d")
-        ax.scatter(*X.T, s=0.3, alpha=0.15, color=C, rasterized=True)
+        ax.scatter(*X.T, s=1.5, alpha=0.3, color=C, rasterized=True, label="workspace (tool points)")
         _vine(ax, ts["A_m"], ts["B_m"], section["evaluation"]["cane_lean_deg"])
         ax.scatter(*P[ok].T, s=6, color="g", label="cut-point reached")
         if (~ok).any():
