@@ -34,3 +34,19 @@ tomato_prune:
     golden_iterations: 20
   baseline:
     n_forms: 10
+vine_prune:
+  indices:
+    nodes_per_interval: 8
+    n_monte_carlo: 20000
+    fit_grid: 4
+    n_ratios: 41
+  optimisation:
+    n_feasible: 20000
+    pop_size: 40
+    n_gen: 20
+    plot_points: 20000
+  evaluation:
+    n_workspace: 20000
+    plot_points: 5000
+    n_vines: 10
+    ik_restarts: 10
