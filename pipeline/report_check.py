@@ -111,10 +111,14 @@ def check_pdf_tables(report_html: str | Path, summaries: Mapping[str, Mapping[st
     return problems
 
 
-def pdf_text(pdf: str | Path) -> str:
-    """Text of a PDF (pdftotext from poppler-utils)."""
-    return subprocess.run(["pdftotext", "-layout", str(pdf), "-"], capture_output=True, text=True,
-                          check=True, timeout=120).stdout
+def pdf_text(pdf: str | Path, layout: bool = True) -> str:
+    """Text of a PDF (pdftotext from poppler-utils).
+
+    With ``layout`` table cells keep their columns (numbers stay whole words); without it
+    the text comes in reading order, so a phrase wrapped inside a table cell stays together.
+    """
+    args = ["pdftotext"] + (["-layout"] if layout else []) + [str(pdf), "-"]
+    return subprocess.run(args, capture_output=True, text=True, check=True, timeout=120).stdout
 
 
 def check_pdf_text(pdf: str | Path, manifest: str | Path, summaries: Mapping[str, Mapping[str, Any]],

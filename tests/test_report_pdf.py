@@ -133,7 +133,7 @@ def test_title_page_facts(built):
 def test_closing_table_lists_paper_notes_and_assumptions(built):
     tmp, out, context, summaries, config = built
     notes = load_paper_notes(config["report"]["paper_notes"])["notes"]
-    text = " ".join(pdf_text(out / "report.pdf").split())
+    text = " ".join(pdf_text(out / "report.pdf", layout=False).split())
     assert "left-handed frame" in text and "assumption of apple_pick" in text
     assert len(context["notes"]) == len(notes)
 
