@@ -119,3 +119,56 @@ apple_pick:
     n_numeric: 500
     tolerance_m: 1.0e-9
     numeric_match_rad: 1.0e-4
+
+tomato_harvest:
+  # Peng et al., Plants 2024, 13, 3211 (seed 000). Lengths mm, angles deg (as in the paper).
+  arm: tomato7                   # d7 includes the 175 mm end-effector; design bounds = Eq. 14
+  task_space:
+    # Trap: Z 497-977 mm (base frame) = ripe-fruit band 1150-1630 mm above ground - 653 mm base height.
+    workspace_mm: {x: [-200, 200], y: [500, 700], z: [497, 977]}
+    n_models: 100
+    n_endpoints: 1000
+    stem_angle_deg: [30, 60]     # to +X (Section 2.3.1 step 2)
+    # Assumption: the stem leans along the row, in the vertical plane x-z (azimuth 90 = up).
+    stem_azimuth_deg: [90, 90]
+    stem_vector_mm: 30           # |AB|, Section 2.1.3
+    picking_offset_mm: 10        # |AO|
+    peduncle_vector_mm: 20       # |OC|
+    # Assumption ("filter unreasonable vectors"): peduncles within 20 deg of the stem axis
+    # are dropped, and the picking point O must lie in the workspace.
+    min_angle_to_stem_deg: 20
+    # Regions I front, II back, III left, IV right (Fig. 3a missing; definition in
+    # pipeline/tomato_harvest/task_space.py): 90-deg sectors normal to the stem.
+    region_counts: [2, 2, 1, 11]
+    max_redraws: 1000
+  picking:
+    acceptable_deg: [60, 120]    # Eq. 15 band; eps = 90 - alpha in [-30, 30]
+    # Algorithm 1's discrete alpha search replaced by the continuous free angle within widening
+    # bands of |eps|; the loop runs to alpha = 0 (|eps| = 90), unsolved poses get alpha = 0.
+    bands_deg: [0, 10, 20, 30, 60, 90]
+    restarts: 3                  # seeded random IK restarts per band (engine default 100 is too slow here)
+    max_iter: 40
+    tol_pos_mm: 0.01
+    tol_rot_deg: 0.001
+    discrete_step_deg: 2         # Algorithm 1's step, for the comparison
+  nsga2:
+    pop_size: 300
+    n_gen: 10
+    pc: 0.9                      # SBX crossover probability
+    pm: 0.1                      # assumption: per-variable polynomial-mutation probability
+    eta_c: 15
+    eta_m: 20
+  choice:
+    # Assumption: the paper's "optimal individual coefficient lambda = 0.3" read as the weight of
+    # min-max normalised L (0.7 on normalised sigma) in choosing one design from the front.
+    rule: weighted_sum
+    weight_L: 0.3
+  designs_mm:
+    initial: {d1: 341.5, d3: 394.0, d5: 366.0, d7: 400.3}         # Section 2.3.2 (d7 outside Eq. 14)
+    paper_optimum: {d1: 122.3, d3: 363.3, d5: 600.0, d7: 287.0}   # text; Table 4 prints d3 = 363.6
+  validation:
+    sweep_points: 21
+    sweep_mm: {d1: [100, 600], d3: [100, 500], d5: [100, 700], d7: [275, 300]}   # d5 beyond 600 as in Fig. 7c
+    sphere_vectors: 3000         # Fig. 8
+    sphere_stem_angle_deg: 45    # assumption: mid of 30-60 deg
+    traversal_step_mm: 40        # 11 x 6 x 13 = 858 crossing points x 16 = 13728 poses ("over 12,000")

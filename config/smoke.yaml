@@ -25,3 +25,13 @@ apple_pick:
   ik_check:
     n_poses: 500
     n_numeric: 40
+tomato_harvest:
+  task_space:
+    n_models: 10
+  nsga2:
+    pop_size: 12
+    n_gen: 3
+  validation:
+    sweep_points: 4
+    sphere_vectors: 300
+    traversal_step_mm: 200

@@ -1,0 +1,120 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Study tomato_harvest (Peng et al., Plants 2024, 13, 3211; seed 000): task-space
+  sampling of tomato picking models, posture-free picking reachability, NSGA-II over
+  the arm lengths d1, d3, d5, d7 and the validation of Section 3. Lengths in mm and
+  angles in deg (as in the paper) unless the field name says otherwise.
+type: object
+additionalProperties: false
+default: {}
+$defs:
+  range:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+  design:
+    type: object
+    additionalProperties: false
+    required: [d1, d3, d5, d7]
+    properties:
+      d1: {type: number, exclusiveMinimum: 0, maximum: 2000}
+      d3: {type: number, exclusiveMinimum: 0, maximum: 2000}
+      d5: {type: number, exclusiveMinimum: 0, maximum: 2000}
+      d7: {type: number, exclusiveMinimum: 0, maximum: 2000}
+properties:
+  arm:
+    type: string
+    default: tomato7
+    description: arm file with design variables d1, d3, d5, d7 (casadi_models/arms/<arm>.yaml)
+  task_space:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      workspace_mm:
+        type: object
+        additionalProperties: false
+        default: {x: [-200, 200], y: [500, 700], z: [497, 977]}
+        required: [x, y, z]
+        properties:
+          x: {$ref: "#/$defs/range"}
+          y: {$ref: "#/$defs/range"}
+          z: {$ref: "#/$defs/range"}
+      n_models: {type: integer, minimum: 1, maximum: 100000, default: 100, description: tomato picking models (bunches)}
+      n_endpoints: {type: integer, minimum: 16, maximum: 1000000, default: 1000, description: uniform peduncle endpoints per bunch}
+      stem_angle_deg: {$ref: "#/$defs/range", default: [30, 60], description: main-stem angle to +X}
+      stem_azimuth_deg: {$ref: "#/$defs/range", default: [90, 90], description: azimuth of the stem about +X from +Y (90 = in the row plane x-z, pointing up)}
+      stem_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 30, description: "|AB|"}
+      picking_offset_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 10, description: "|AO|, picking point from the crossing point"}
+      peduncle_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20, description: "|OC|"}
+      min_angle_to_stem_deg: {type: number, minimum: 0, maximum: 89, default: 20, description: peduncles closer than this to the stem axis are unreasonable}
+      region_counts:
+        type: array
+        items: {type: integer, minimum: 0, maximum: 1000}
+        minItems: 4
+        maxItems: 4
+        default: [2, 2, 1, 11]
+        description: peduncles selected per bunch from regions I (front), II (back), III (left), IV (right)
+      max_redraws: {type: integer, minimum: 0, maximum: 100000, default: 1000, description: crossing points redrawn when a region has too few candidates}
+  picking:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      acceptable_deg: {$ref: "#/$defs/range", default: [60, 120], description: angle between tool Z and peduncle counted as reachable (Eq. 15)}
+      bands_deg:
+        type: array
+        items: {type: number, minimum: 0, maximum: 90}
+        minItems: 1
+        default: [0, 10, 20, 30, 60, 90]
+        description: widening bounds of |eps| = |90 - alpha| tried in turn (last = search limit)
+      restarts: {type: integer, minimum: 0, maximum: 1000, default: 3, description: IK random restarts per band}
+      max_iter: {type: integer, minimum: 1, maximum: 10000, default: 40}
+      tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01}
+      tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001}
+      discrete_step_deg: {type: number, exclusiveMinimum: 0, maximum: 30, default: 2, description: step of Algorithm 1's discrete alpha search}
+  nsga2:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      pop_size: {type: integer, minimum: 4, maximum: 100000, default: 300}
+      n_gen: {type: integer, minimum: 1, maximum: 10000, default: 10}
+      pc: {type: number, minimum: 0, maximum: 1, default: 0.9, description: SBX crossover probability}
+      pm: {type: number, minimum: 0, maximum: 1, default: 0.1, description: polynomial mutation probability per variable}
+      eta_c: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 15}
+      eta_m: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20}
+  choice:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rule: {enum: [weighted_sum, min_sigma], default: weighted_sum}
+      weight_L: {type: number, minimum: 0, maximum: 1, default: 0.3, description: weight of normalised L (1 - weight on normalised sigma)}
+  designs_mm:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      initial: {$ref: "#/$defs/design", default: {d1: 341.5, d3: 394.0, d5: 366.0, d7: 400.3}}
+      paper_optimum: {$ref: "#/$defs/design", default: {d1: 122.3, d3: 363.3, d5: 600.0, d7: 287.0}}
+  validation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sweep_points: {type: integer, minimum: 2, maximum: 1000, default: 21}
+      sweep_mm:
+        type: object
+        additionalProperties: false
+        default: {d1: [100, 600], d3: [100, 500], d5: [100, 700], d7: [275, 300]}
+        required: [d1, d3, d5, d7]
+        properties:
+          d1: {$ref: "#/$defs/range"}
+          d3: {$ref: "#/$defs/range"}
+          d5: {$ref: "#/$defs/range"}
+          d7: {$ref: "#/$defs/range"}
+      sphere_vectors: {type: integer, minimum: 16, maximum: 1000000, default: 3000, description: uniform peduncle vectors per Fig. 8 point}
+      sphere_stem_angle_deg: {type: number, minimum: 0, maximum: 90, default: 45}
+      traversal_step_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 40, description: grid step of the Fig. 9 workspace traversal}

@@ -1,0 +1,12 @@
+"""Rule tomato_harvest_summary: results/tomato_harvest/summary.json from the steps' results."""
+import json
+from pathlib import Path
+
+from pipeline.logs import redirect_log
+from pipeline.tomato_harvest.summary import write_tomato_summary
+
+with redirect_log(snakemake.log[0]):
+    load = lambda p: json.loads(Path(p).read_text())  # noqa: E731
+    i, p = snakemake.input, snakemake.params
+    write_tomato_summary(snakemake.output.summary, p.section, p.run_name, p.seed, load(i.task), load(i.optimum),
+                         load(i.compare), load(i.validation))

@@ -1,0 +1,167 @@
+"""Figures of study tomato_harvest (units on every axis; legible in the PDF report)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+from pipeline.plotting import STUDY_COLOURS, plt, save
+
+from .settings import DESIGN_NAMES, REGIONS, TaskSpace
+from .task_space import candidate_mask, classify, uniform_directions
+
+C = STUDY_COLOURS["tomato_harvest"]
+REGION_COLOURS = ("#969696", "#f768a1", "#4292c6", "#ef3b2c")  # Fig. 6: gray, pink, blue, light red
+PAPER_OPT = {"d1": 122.3, "d3": 363.3, "d5": 600.0, "d7": 287.0, "sigma_deg": 6.275}
+
+
+def plot_bunch(table: pd.DataFrame, ts: TaskSpace, seed_rng: np.random.Generator, out: str | Path) -> None:
+    """Fig. 6: one bunch (candidate endpoints by region, the selected peduncles, picking points,
+    ideal tool frames) and all picking points of the table in the workspace."""
+    b = table[table.model == 0]
+    A, s = b[["A_x", "A_y", "A_z"]].to_numpy()[0], b[["s_x", "s_y", "s_z"]].to_numpy()[0]
+    u_all = uniform_directions(ts.n_endpoints, seed_rng)
+    u_all = u_all[candidate_mask(A, s, u_all, ts)]
+    reg = classify(u_all, s)
+    mm = 1e3
+    fig = plt.figure(figsize=(12, 5.5))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    r_end = ts.pick_offset + ts.peduncle_len
+    for g in range(1, 5):
+        P = (A + r_end * u_all[reg == g]) * mm
+        ax.scatter(*P.T, s=3, color=REGION_COLOURS[g - 1], alpha=0.35, label=f"candidates {REGIONS[g - 1]}")
+    ax.quiver(*(A * mm), *(s * ts.stem_len * mm), color="r", lw=2, label="main stem AB")
+    U = b[["u_x", "u_y", "u_z"]].to_numpy()
+    O = b[["O_x", "O_y", "O_z"]].to_numpy() * mm
+    ax.quiver(*np.repeat(A[None] * mm, len(U), 0).T, *(U * r_end * mm).T, color="g", lw=1, label="selected peduncles")
+    ax.scatter(*O.T, color="gold", s=25, edgecolor="k", label="picking points O")
+    Z = b[["R13", "R23", "R33"]].to_numpy()
+    ax.quiver(*O.T, *(Z * 8).T, color="b", lw=0.8, label="ideal tool Z (8 mm)")
+    ax.scatter(*(A * mm), color="r", s=40)
+    ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
+    ax.set_title(f"bunch 1: stem {b.stem_angle_deg.iloc[0]:.1f} deg to +X, {len(U)} peduncles")
+    ax.legend(fontsize=6, loc="upper left")
+    ax = fig.add_subplot(1, 2, 2)
+    for g in range(1, 5):
+        t = table[table.region == g]
+        ax.scatter(t.O_x * mm, t.O_z * mm, s=5, color=REGION_COLOURS[g - 1], label=f"{REGIONS[g - 1]} ({len(t)})")
+    ax.add_patch(plt.Rectangle((ts.lo[0] * mm, ts.lo[2] * mm), (ts.hi[0] - ts.lo[0]) * mm, (ts.hi[2] - ts.lo[2]) * mm,
+                               fill=False, ec="k", lw=1, label="workspace"))
+    ax.set_xlabel("x [mm]"); ax.set_ylabel("z [mm] (base frame; + 653 mm above ground)")
+    ax.set_title(f"all {len(table)} picking points ({table.model.nunique()} bunches), side view")
+    ax.legend(fontsize=7, loc="upper right")
+    save(fig, out)
+
+
+def plot_pareto(evaluated: pd.DataFrame, front: pd.DataFrame, history: pd.DataFrame, optimum: Mapping,
+                out: str | Path) -> None:
+    """Pareto front (sigma vs L) with the chosen, the paper's and the initial design; progress."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [2, 1]})
+    sc = ax.scatter(evaluated.L_mm, evaluated.sigma_deg, s=4, c=evaluated.generation, cmap="Greys", alpha=0.6,
+                    label="evaluated designs")
+    fig.colorbar(sc, ax=ax, label="generation")
+    ax.plot(front.L_mm, front.sigma_deg, "o-", color=C, ms=3, label=f"Pareto front ({len(front)})")
+    ch = optimum["chosen"]
+    ax.plot(ch["L_mm"], ch["sigma_deg"], "*", color="gold", mec="k", ms=16, label="chosen (ours)")
+    ref = optimum["reference_designs"]
+    ax.plot(ref["paper_optimum"]["L_mm"], ref["paper_optimum"]["sigma_deg"], "s", color="b", ms=8,
+            label="paper optimum, our model")
+    ax.plot(sum(PAPER_OPT[k] for k in DESIGN_NAMES), PAPER_OPT["sigma_deg"], "D", mfc="none", mec="b", ms=9,
+            label="paper optimum, published sigma 6.275")
+    ax.plot(ref["initial"]["L_mm"], ref["initial"]["sigma_deg"], "^", color="k", ms=8,
+            label="initial design (our model; d7 outside Eq. 14)")
+    ax.set_xlabel("L = d1 + d3 + d5 + d7 [mm] (Eq. 12)"); ax.set_ylabel("sigma [deg] (Eq. 11)")
+    ax.set_title("NSGA-II: picking-angle objective vs arm length"); ax.legend(fontsize=7)
+    ax2.plot(history.generation, history.best_sigma_deg, "o-", color=C, label="best sigma [deg]")
+    ax2.set_xlabel("generation"); ax2.set_ylabel("best sigma on the front [deg]", color=C)
+    ax3 = ax2.twinx()
+    ax3.plot(history.generation, history.front_size, "s--", color="k", label="front size")
+    ax3.set_ylabel("front size [designs]"); ax3.grid(False)
+    ax2.set_title("progress per generation")
+    save(fig, out)
+
+
+def plot_comparison(compare: Mapping, validation: Mapping, out: str | Path) -> None:
+    """Reachability and sigma of the initial, paper and our design (continuous vs discrete search)."""
+    names = ["initial", "paper_optimum", "ours"]
+    D = compare["designs"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    x, w = np.arange(3), 0.25
+    a1.bar(x - w, [100 * D[n]["continuous"]["reachability"] for n in names], w, color=C, label="task poses, continuous")
+    a1.bar(x, [100 * D[n]["discrete"]["reachability"] for n in names], w, color="#fc9272", label="task poses, discrete (Alg. 1)")
+    a1.bar(x + w, [100 * validation["traversal"]["reachability"][n] for n in names], w, color="#636363",
+           label="workspace traversal")
+    a1.axhline(92.88, color="b", ls="--", label="paper: 92.88 % (Table 4, optimum)")
+    a1.set_xticks(x, ["initial", "paper optimum", "ours"]); a1.set_ylabel("picking reachability [%] (Eq. 15)")
+    a1.set_ylim(0, 105); a1.legend(fontsize=7, loc="lower right"); a1.set_title("reachability, 60-120 deg band")
+    a2.bar(x - w / 2, [D[n]["continuous"]["sigma_deg"] for n in names], w, color=C, label="continuous")
+    a2.bar(x + w / 2, [D[n]["discrete"]["sigma_deg"] for n in names], w, color="#fc9272", label="discrete (Alg. 1)")
+    a2.axhline(6.275, color="b", ls="--", label="paper: sigma = 6.275 (optimum)")
+    a2.set_xticks(x, ["initial", "paper optimum", "ours"]); a2.set_ylabel("sigma [deg] (Eq. 11)")
+    a2.legend(fontsize=7); a2.set_title("picking-angle objective")
+    save(fig, out)
+
+
+PAPER_SWEEP = {"d1": (122.3, 93.02), "d3": (363.3, 93.22), "d5": (600.0, 92.88), "d7": (287.0, 93.29)}
+
+
+def plot_sweeps(sweeps: pd.DataFrame, centre_mm: Mapping, out: str | Path) -> None:
+    """Fig. 7: reachability with one length varied, the others at our design."""
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    for ax, name in zip(axes.flat, DESIGN_NAMES):
+        g = sweeps[sweeps.variable == name]
+        ax.plot(g.value_mm, 100 * g.reachability, "o-", color=C, ms=3, label="ours")
+        ax.axvline(centre_mm[name], color=C, ls=":", label=f"our design {centre_mm[name]:.1f} mm")
+        v, r = PAPER_SWEEP[name]
+        ax.plot(v, r, "D", color="b", label=f"paper: {r} % at {v} mm")
+        ax.set_xlabel(f"{name} [mm]"); ax.set_ylabel("picking reachability [%]"); ax.legend(fontsize=7)
+    fig.suptitle("Single-parameter sweeps (Fig. 7): other three lengths at our chosen design")
+    save(fig, out)
+
+
+def plot_spheres(spheres: pd.DataFrame, sdata, out: str | Path) -> None:
+    """Fig. 8: reachable/unreachable peduncle directions at the worst point, and a table per point."""
+    k = int(spheres.reachability.idxmin())
+    fig = plt.figure(figsize=(12, 5))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    u, ok = sdata.u[k], sdata.reachable[k]
+    ax.scatter(*u[ok].T, s=3, color="g", label=f"reachable ({ok.sum()})")
+    ax.scatter(*u[~ok].T, s=3, color="r", label=f"inaccessible ({(~ok).sum()})")
+    ax.quiver(0, 0, 0, *(1.3 * sdata.stem), color="r", lw=2, label="main stem")
+    ax.set_xlabel("x [-]"); ax.set_ylabel("y [-]"); ax.set_zlabel("z [-]")
+    ax.set_title(f"{spheres.point[k]} at ({spheres.x_mm[k]:.0f}, {spheres.y_mm[k]:.0f}, {spheres.z_mm[k]:.0f}) mm: "
+                 f"{100 * spheres.reachability[k]:.1f} %")
+    ax.legend(fontsize=7)
+    ax = fig.add_subplot(1, 2, 2)
+    cols = ["reachability"] + [c for c in spheres.columns if c.startswith("region_")]
+    M = 100 * spheres[cols].to_numpy(float)
+    im = ax.imshow(M, cmap="RdYlGn", vmin=0, vmax=100, aspect="auto")
+    for (i, j), v in np.ndenumerate(M):
+        ax.text(j, i, "-" if np.isnan(v) else f"{v:.0f}", ha="center", va="center", fontsize=7)
+    ax.set_xticks(range(len(cols)), ["all"] + [c.removeprefix("region_") for c in cols[1:]])
+    ax.set_yticks(range(len(spheres)), [f"{p} ({x:.0f},{y:.0f},{z:.0f})" for p, x, y, z in
+                                        zip(spheres.point, spheres.x_mm, spheres.y_mm, spheres.z_mm)], fontsize=7)
+    fig.colorbar(im, ax=ax, label="picking reachability [%]")
+    ax.set_title("reachability per point [mm] and peduncle region"); ax.grid(False)
+    save(fig, out)
+
+
+def plot_traversal(trav: pd.DataFrame, out: str | Path) -> None:
+    """Fig. 9: reachability per grid point (our design) and its trends along x, y, z."""
+    fig = plt.figure(figsize=(12, 5))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    sc = ax.scatter(trav.x_mm, trav.y_mm, trav.z_mm, c=100 * trav.reachability_ours, cmap="RdYlBu", vmin=0, vmax=100, s=12)
+    fig.colorbar(sc, ax=ax, label="reachability [%] (our design)", shrink=0.7)
+    ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
+    ax.set_title(f"workspace traversal: {len(trav)} crossing points")
+    for i, a in enumerate(("x", "y", "z")):
+        axm = fig.add_subplot(3, 2, 2 * (i + 1))
+        for c, colour in (("reachability_ours", C), ("reachability_paper_optimum", "b"), ("reachability_initial", "k")):
+            g = trav.groupby(f"{a}_mm")[c].mean()
+            axm.plot(g.index, 100 * g.values, "o-", ms=3, color=colour, label=c.removeprefix("reachability_"))
+        axm.set_xlabel(f"{a} [mm]"); axm.set_ylabel("mean [%]")
+        if i == 0:
+            axm.legend(fontsize=6, ncol=3)
+    save(fig, out)

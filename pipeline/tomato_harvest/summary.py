@@ -1,0 +1,129 @@
+"""``results/tomato_harvest/summary.json``: the headline numbers beside the paper's."""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from pipeline.summary import Headline, write_summary
+
+from .settings import DESIGN_NAMES
+
+STUDY = "tomato_harvest"
+PAPER = {"d1": 122.3, "d3": 363.3, "d5": 600.0, "d7": 287.0, "sigma": 6.275, "L_text": 403.3507,
+         "L_table4": 1372.9, "reach": 92.88}  # Peng et al. 2024, Section 2.3.2 and Table 4
+PAPER_SWEEP_PEAKS = {"d1": (122.3, 93.02), "d3": (363.3, 93.22), "d5": (600.0, 92.88), "d7": (287.0, 93.29)}
+
+
+def assumptions(section: Mapping[str, Any]) -> list[str]:
+    """The readings of the paper behind this study's numbers (each also in the config)."""
+    ts, pk, ch = section["task_space"], section["picking"], section["choice"]
+    return [
+        "Eq. 1 as printed (Y_e = X_e x Z_e) is left-handed (det -1); we use Y_e = Z_e x X_e (det +1).",
+        "The workspace Z range 497-977 mm (base frame) is the ripe-fruit band 1150-1630 mm above the ground minus "
+        "the 653 mm base height.",
+        f"Main stem: unit vector at {ts['stem_angle_deg']} deg to +X, azimuth about +X {ts['stem_azimuth_deg']} deg "
+        "from +Y (90 = in the row plane x-z, pointing up): the stem leans along the row.",
+        "Peduncle endpoints are uniform directions on the sphere about the crossing point A; 'unreasonable' vectors "
+        f"are those within {ts['min_angle_to_stem_deg']} deg of the stem axis or whose picking point O lies outside "
+        "the workspace. A bunch whose regions lack candidates is redrawn (new A and stem), counted in the details.",
+        "Regions (Fig. 3a missing): sectors of 90 deg in the plane normal to the stem around back = +Y (away from the "
+        "robot), right = back x stem (towards +X and down), front = -back, left = -right: I front, II back, III left, "
+        f"IV right; {ts['region_counts']} peduncles drawn per bunch without replacement.",
+        "Picking point O 10 mm along the peduncle from A; |AB| = 30 mm, |OC| = 20 mm (Section 2.1.3). The "
+        "1600 poses are the ideal postures (Eq. 1); acceptable postures R_s Rot(y_e, eps), eps = 90 deg - alpha.",
+        "Algorithm 1's discrete inner loop (alpha from 90 deg outwards in 2 deg steps) is replaced by the IK "
+        f"engine's continuous free angle about y_e within widening bands |eps| <= {pk['bands_deg']} deg; a pose "
+        "is solved in the first band that admits a solution. The discrete loop is run too for comparison.",
+        "Eq. 11 is garbled: alpha_n = 90 deg - |eps_n| in [0, 90] deg, sigma = mean(90 deg - alpha_n) in DEGREES "
+        "(the paper's 6.275 fits degrees); a pose unsolved within the last band gets alpha_n = 0 (Algorithm 1's "
+        "loop ends at alpha = 0), i.e. contributes 90 deg.",
+        "Reachable (Eq. 15) = IK solved with the tool Z axis at 60-120 deg to the peduncle (|eps| <= 30 deg); "
+        "IK success = position error <= 0.01 mm and rotation error <= 0.001 deg within the Eq. 4 joint limits "
+        f"(numeric LM engine with {pk['restarts']} seeded restarts per band instead of the paper's PSO).",
+        "L (Eq. 12) is the sum d1 + d3 + d5 + d7 [mm]: the text's L = 403.3507 is not this sum (122.3 + 363.3 + "
+        "600 + 287 = 1372.6; Table 4 prints 1372.9 with d3 = 363.6). We report the sum and show both printed values.",
+        "NSGA-II (pymoo): SBX crossover with probability pc, polynomial mutation with per-variable probability pm; "
+        "the random initial population is drawn within Eq. 14 (the initial design, d7 = 400.3 mm > 300 mm, is "
+        "outside the bounds and is only evaluated for comparison); the paper's convergence stop (1e-6) is not used.",
+        f"Design chosen from the front by rule '{ch['rule']}' (weight on normalised L = {ch['weight_L']}, on "
+        "normalised sigma 1 - that): our reading of the paper's 'optimal individual coefficient lambda = 0.3'.",
+        "Fig. 8 points (positions not published): A(4i+j), x = -200, 0, 200 mm, j = front-top, rear-top, "
+        "front-bottom, rear-bottom corners of the y-z section; stem at 45 deg in the row plane; only the stem-angle "
+        "filter applies there.",
+        "Fig. 9 / Table 4 traversal: crossing points on a grid over the workspace, one bunch of 2/2/1/11 peduncles "
+        "each (picking points on the faces may lie up to 10 mm outside); reachability = share of reachable poses.",
+        "d7 includes the 175 mm end-effector (arm file): the tool frame is DH frame 7.",
+    ]
+
+
+def _rows_design(opt: Mapping) -> list[Headline]:
+    ch = opt["chosen"]
+    rows = [Headline(f"optimum {k}", "mm", PAPER[k], ch[k], "chosen from our Pareto front (rule in config)")
+            for k in DESIGN_NAMES]
+    rows.append(Headline("optimum sigma (Eq. 11)", "deg", PAPER["sigma"], ch["sigma_deg"],
+                         "paper's unit not stated; our sigma in degrees on our 1600 sampled poses"))
+    rows.append(Headline("optimum L = d1 + d3 + d5 + d7 (Eq. 12)", "mm", PAPER["L_table4"], ch["L_mm"],
+                         "paper: Table 4 sum 1372.9; the text's L = 403.3507 is not the sum of its lengths (1372.6)"))
+    return rows
+
+
+def headline(task: Mapping, opt: Mapping, cmp: Mapping, val: Mapping) -> list[Headline]:
+    """Headline rows: optimum, sigma, L, reachability of the designs, traversal, discrete search."""
+    D = cmp["designs"]
+    rows = _rows_design(opt)
+    rows.append(Headline("L stated in the text", "mm", PAPER["L_text"], opt["reference_designs"]["paper_optimum"]["L_mm"],
+                         "ours: the sum of the paper's optimum lengths; 403.3507 matches no sum of them"))
+    p = D["paper_optimum"]["continuous"]
+    rows.append(Headline("sigma of the paper's optimum, our model", "deg", PAPER["sigma"], p["sigma_deg"],
+                         f"same 1600 poses; discrete Algorithm 1: {D['paper_optimum']['discrete']['sigma_deg']:.3f} deg. "
+                         "If every reached pose were at alpha = 90 deg, sigma = 90 deg x unreached share"))
+    for name, label in (("initial", "initial design"), ("paper_optimum", "paper's optimum"), ("ours", "our optimum")):
+        paper = PAPER["reach"] if name == "paper_optimum" else None
+        rows.append(Headline(f"reachability of the {label}, 1600 task poses", "%", paper,
+                             100 * D[name]["continuous"]["reachability"],
+                             f"discrete Algorithm 1: {100 * D[name]['discrete']['reachability']:.2f} %"
+                             + ("; paper: 92.88 % over its workspace traversal" if paper else "; not in the paper")))
+    tr = val["traversal"]["reachability"]
+    rows.append(Headline("workspace traversal reachability, paper's optimum", "%", PAPER["reach"],
+                         100 * tr["paper_optimum"], f"{val['traversal']['n_grid_points']} grid crossing points x 16 "
+                         f"peduncles = {val['traversal']['n_poses']} poses (paper: over 12,000 picking points)"))
+    rows.append(Headline("workspace traversal reachability, our optimum", "%", PAPER["reach"], 100 * tr["ours"],
+                         "paper's value is for its own optimum"))
+    rows.append(Headline("workspace traversal reachability, initial design", "%", None, 100 * tr["initial"],
+                         "not reported in the paper"))
+    d5 = val["sweep_peaks"]["d5"]
+    rows.append(Headline("d5 sweep: best d5", "mm", 623.2, d5["best_value_mm"],
+                         f"reachability {100 * d5['best_reachability']:.2f} % there (paper: 95.23 %); sweep range in config"))
+    by = val["spheres"]["by_region"]
+    order = " > ".join(k.removeprefix("region_") for k, _ in sorted(by.items(), key=lambda kv: -kv[1]))
+    rows.append(Headline("Fig. 8 points: mean reachability", "%", None, 100 * val["spheres"]["mean_reachability"],
+                         f"region order ours: {order}; paper: II > I > IV > III"))
+    rows.append(Headline("task-space sampling: poses", "-", 1600, task["n_poses"],
+                         f"{task['n_models']} bunches x 16; det R in [{task['det_R_range'][0]:.6f}, "
+                         f"{task['det_R_range'][1]:.6f}]"))
+    return rows
+
+
+METHOD = """
+One hundred tomato picking models are sampled in the predefined workspace (Peng et al. 2024,
+Section 2.3.1): crossing point, main stem at 30-60 deg to +X, 1000 uniform peduncle endpoints,
+classified into four regions around the stem, 2/2/1/11 selected per bunch, picking point 10 mm
+along each peduncle, ideal cutting posture from Eq. 1 made right-handed. For an arm design
+(d1, d3, d5, d7) every pose is solved by the batched IK engine with the rotation about the tool y
+axis free within widening bands (Algorithm 1's search for the picking angle, made continuous);
+sigma (Eq. 11, degrees) and L (Eq. 12) are the objectives of a seeded NSGA-II (pymoo) within the
+Eq. 14 bounds. The chosen design, the paper's optimum and the initial design are compared on the
+task poses (continuous and discrete search), in single-parameter sweeps (Fig. 7), at 12 points
+with uniform peduncle spheres (Fig. 8) and over a grid traversal of the workspace (Fig. 9, Table 4).
+"""
+
+
+def write_tomato_summary(path, section: Mapping[str, Any], config_name: str, seed: int, task: dict, opt: dict,
+                         cmp: dict, val: dict) -> dict:
+    """Write the study's summary.json (runtime = the sum of the steps' runtimes)."""
+    details = {"task_space": task, "optimisation": {k: v for k, v in opt.items()}, "comparison": cmp,
+               "validation": val, "paper": {**PAPER, "fig7_peaks": PAPER_SWEEP_PEAKS,
+                                            "fig8_region_order": "II > I > IV > III"}}
+    runtime = sum(x.get("runtime_s", 0.0) for x in (task, opt, cmp, val))
+    return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
+                         headline=headline(task, opt, cmp, val), details=details,
+                         assumptions=assumptions(section), method=METHOD)
