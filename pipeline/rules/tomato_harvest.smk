@@ -1,8 +1,11 @@
 # Study tomato_harvest (Peng et al., Plants 2024, 13, 3211; seed 000): task-space sampling,
 # posture-free picking reachability, NSGA-II over d1, d3, d5, d7, validation of Section 3.
 
+from pipeline.tomato_harvest.settings import settings as tomato_settings
+
 TOMATO = config["tomato_harvest"]
 TOMATO_DIR = "results/tomato_harvest"
+tomato_settings(TOMATO)  # cross-field checks (ordered ranges, bands) before any job runs
 
 
 rule tomato_harvest_task_space:

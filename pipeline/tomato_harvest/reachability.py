@@ -68,6 +68,31 @@ def arm_length_mm(d: np.ndarray) -> float:
     return float(np.sum(d) * 1e3)
 
 
+def wrist_feasible(T: np.ndarray, d: np.ndarray, band: float, elbow_limit: float, step: float = math.radians(1.0)) -> np.ndarray:
+    """Necessary condition for an IK solution with |eps| <= ``band`` (a rigorous pre-filter).
+
+    For tomato7's spherical shoulder (at z = d1) and wrist, the wrist centre is
+    W = O - d7 z_tool and |W - S|^2 = d3^2 + d5^2 + 2 d3 d5 cos(theta4) with |theta4| <= the
+    elbow limit. ``z_tool(eps)`` is sampled every ``step``; the margin d7 * step / 2 bounds
+    what |W - S| can do between samples, so no pose with a solution is rejected.
+    """
+    d1, d3, d5, d7 = d
+    rmax = d3 + d5
+    rmin = math.sqrt(max(d3 * d3 + d5 * d5 + 2 * d3 * d5 * math.cos(min(elbow_limit, math.pi)), 0.0))
+    n = max(1, int(math.ceil(2 * band / step)))
+    eps = np.linspace(-band, band, n + 1)
+    margin = d7 * (2 * band / n if band > 0 else 0.0) / 2
+    X, Z, O = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3] - [0.0, 0.0, d1]
+    a = np.sin(eps)[None, :, None] * X[:, None] + np.cos(eps)[None, :, None] * Z[:, None]  # tool Z (Eq. 3)
+    r = np.linalg.norm(O[:, None] - d7 * a, axis=2)
+    return np.any((r >= rmin - margin) & (r <= rmax + margin), axis=1)
+
+
+def _elbow_limit(kin: Kinematics, p: np.ndarray) -> float:
+    lo, hi = kin.arm.joint_limits(p)
+    return float(max(abs(lo[3]), abs(hi[3])))
+
+
 def ik_options(pk: Picking, threads: int = 0) -> IKOptions:
     return IKOptions(tol_pos_m=pk.tol_pos_m, tol_rot_rad=pk.tol_rot_rad, max_iter=pk.max_iter,
                      restarts=pk.restarts, threads=threads)
@@ -77,19 +102,21 @@ def evaluate_design(kin: Kinematics, T: np.ndarray, d: np.ndarray, pk: Picking, 
                     threads: int = 0) -> DesignEval:
     """Banded posture-free IK of ideal picking poses ``T`` (N, 4, 4) [m] for design ``d`` [m].
 
-    One batched engine call per band, each on the poses no narrower band solved.
+    One batched engine call per band, each on the poses no narrower band solved and
+    that pass :func:`wrist_feasible` (poses failing it have no solution in the band).
     """
     p = kin.arm.design_vector(d)
     eps, Q = np.full(len(T), np.nan), np.full((len(T), kin.n), np.nan)
     todo = np.arange(len(T))
-    opts = ik_options(pk, threads)
+    opts, elbow = ik_options(pk, threads), _elbow_limit(kin, p)
     for band in pk.bands:
-        if todo.size == 0:
-            break
-        res = solve_ik(kin, AxisFreeTarget(T[todo], Y_AXIS, -band, band), p=p, seed=seed, options=opts)
+        try_ = todo[wrist_feasible(T[todo], d, band, elbow)]
+        if try_.size == 0:
+            continue
+        res = solve_ik(kin, AxisFreeTarget(T[try_], Y_AXIS, -band, band), p=p, seed=seed, options=opts)
         ok = res.success
-        eps[todo[ok]], Q[todo[ok]] = res.free[ok, 0], res.q[ok]
-        todo = todo[~ok]
+        eps[try_[ok]], Q[try_[ok]] = res.free[ok, 0], res.q[ok]
+        todo = np.setdiff1d(todo, try_[ok])
     return DesignEval(eps, Q, pk)
 
 
