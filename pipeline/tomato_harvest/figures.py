@@ -32,13 +32,14 @@ def plot_bunch(table: pd.DataFrame, ts: TaskSpace, seed_rng: np.random.Generator
     for g in range(1, 5):
         P = (A + r_end * u_all[reg == g]) * mm
         ax.scatter(*P.T, s=3, color=REGION_COLOURS[g - 1], alpha=0.35, label=f"candidates {REGIONS[g - 1]}")
-    ax.quiver(*(A * mm), *(s * ts.stem_len * mm), color="r", lw=2, label="main stem AB")
+    ax.quiver(*(A * mm), *(s * ts.stem_len * mm), color="r", lw=2, arrow_length_ratio=0.15, label="main stem AB")
     U = b[["u_x", "u_y", "u_z"]].to_numpy()
     O = b[["O_x", "O_y", "O_z"]].to_numpy() * mm
-    ax.quiver(*np.repeat(A[None] * mm, len(U), 0).T, *(U * r_end * mm).T, color="g", lw=1, label="selected peduncles")
+    ax.quiver(*np.repeat(A[None] * mm, len(U), 0).T, *(U * r_end * mm).T, color="g", lw=1, arrow_length_ratio=0.12,
+              label="selected peduncles")
     ax.scatter(*O.T, color="gold", s=25, edgecolor="k", label="picking points O")
     Z = b[["R13", "R23", "R33"]].to_numpy()
-    ax.quiver(*O.T, *(Z * 8).T, color="b", lw=0.8, label="ideal tool Z (8 mm)")
+    ax.quiver(*O.T, *(Z * 8).T, color="b", lw=0.8, arrow_length_ratio=0.2, label="ideal tool Z (8 mm)")
     ax.scatter(*(A * mm), color="r", s=40)
     ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
     ax.set_title(f"bunch 1: stem {b.stem_angle_deg.iloc[0]:.1f} deg to +X, {len(U)} peduncles")
@@ -49,8 +50,9 @@ def plot_bunch(table: pd.DataFrame, ts: TaskSpace, seed_rng: np.random.Generator
         ax.scatter(t.O_x * mm, t.O_z * mm, s=5, color=REGION_COLOURS[g - 1], label=f"{REGIONS[g - 1]} ({len(t)})")
     ax.add_patch(plt.Rectangle((ts.lo[0] * mm, ts.lo[2] * mm), (ts.hi[0] - ts.lo[0]) * mm, (ts.hi[2] - ts.lo[2]) * mm,
                                fill=False, ec="k", lw=1, label="workspace"))
-    ax.set_xlabel("x [mm]"); ax.set_ylabel("z [mm] (base frame; + 653 mm above ground)")
-    ax.set_title(f"all {len(table)} picking points ({table.model.nunique()} bunches), side view")
+    ax.set_xlabel("x [mm]"); ax.set_ylabel("z [mm] (base frame)")
+    ax.set_title(f"all {len(table)} picking points ({table.model.nunique()} bunches), side view;\n"
+                 "z + 653 mm = height above the ground")
     ax.legend(fontsize=7, loc="upper right")
     save(fig, out)
 
@@ -145,6 +147,7 @@ def plot_spheres(spheres: pd.DataFrame, sdata, out: str | Path) -> None:
                                         zip(spheres.point, spheres.x_mm, spheres.y_mm, spheres.z_mm)], fontsize=7)
     fig.colorbar(im, ax=ax, label="picking reachability [%]")
     ax.set_title("reachability per point [mm] and peduncle region"); ax.grid(False)
+    fig.subplots_adjust(wspace=0.45)
     save(fig, out)
 
 
@@ -153,7 +156,7 @@ def plot_traversal(trav: pd.DataFrame, out: str | Path) -> None:
     fig = plt.figure(figsize=(12, 5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     sc = ax.scatter(trav.x_mm, trav.y_mm, trav.z_mm, c=100 * trav.reachability_ours, cmap="RdYlBu", vmin=0, vmax=100, s=12)
-    fig.colorbar(sc, ax=ax, label="reachability [%] (our design)", shrink=0.7)
+    fig.colorbar(sc, ax=ax, label="reachability [%] (our design)", shrink=0.7, pad=0.15)
     ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
     ax.set_title(f"workspace traversal: {len(trav)} crossing points")
     for i, a in enumerate(("x", "y", "z")):
@@ -161,7 +164,8 @@ def plot_traversal(trav: pd.DataFrame, out: str | Path) -> None:
         for c, colour in (("reachability_ours", C), ("reachability_paper_optimum", "b"), ("reachability_initial", "k")):
             g = trav.groupby(f"{a}_mm")[c].mean()
             axm.plot(g.index, 100 * g.values, "o-", ms=3, color=colour, label=c.removeprefix("reachability_"))
-        axm.set_xlabel(f"{a} [mm]"); axm.set_ylabel("mean [%]")
+        axm.set_xlabel(f"{a} [mm]", labelpad=0); axm.set_ylabel(f"mean over\n{a} = const [%]", fontsize=7)
         if i == 0:
             axm.legend(fontsize=6, ncol=3)
+    fig.subplots_adjust(hspace=0.55)
     save(fig, out)

@@ -74,11 +74,12 @@ def headline(task: Mapping, opt: Mapping, cmp: Mapping, val: Mapping) -> list[He
                          "ours: the sum of the paper's optimum lengths; 403.3507 matches no sum of them"))
     p = D["paper_optimum"]["continuous"]
     rows.append(Headline("sigma of the paper's optimum, our model", "deg", PAPER["sigma"], p["sigma_deg"],
-                         f"same 1600 poses; discrete Algorithm 1: {D['paper_optimum']['discrete']['sigma_deg']:.3f} deg. "
+                         f"same {task['n_poses']} poses; discrete Algorithm 1: {D['paper_optimum']['discrete']['sigma_deg']:.3f} deg. "
                          "If every reached pose were at alpha = 90 deg, sigma = 90 deg x unreached share"))
     for name, label in (("initial", "initial design"), ("paper_optimum", "paper's optimum"), ("ours", "our optimum")):
+        label = label if label.startswith("our") else f"the {label}"
         paper = PAPER["reach"] if name == "paper_optimum" else None
-        rows.append(Headline(f"reachability of the {label}, 1600 task poses", "%", paper,
+        rows.append(Headline(f"reachability of {label}, {task['n_poses']} task poses", "%", paper,
                              100 * D[name]["continuous"]["reachability"],
                              f"discrete Algorithm 1: {100 * D[name]['discrete']['reachability']:.2f} %"
                              + ("; paper: 92.88 % over its workspace traversal" if paper else "; not in the paper")))
