@@ -39,14 +39,14 @@ notes:
     issue: "Table 4 prints d3 = 363.6 mm, the text and the conclusions 363.3 mm."
     handling: "363.3 mm (text) is used as the paper's optimum; the headline shows the Table 4 sum 1372.9 mm beside our sum."
   - study: tomato_harvest
-    issue: "Eq. 11 is garbled (sigma = mean(pi/2 - |alpha_n|) with alpha_n in [+-90 deg, 0)) and sigma = 6.275 has no unit."
-    handling: "alpha_n = 90 deg - |eps_n| in [0, 90] deg, sigma in degrees; a pose unsolved within the search gets alpha_n = 0 (Algorithm 1's loop ends at alpha = 0). With most reached poses at alpha = 90 deg, sigma is about 90 deg x the unreached share, which fits 6.275 deg against 93 % reachability."
+    issue: "Eq. 11 is garbled and sigma = 6.275 has no unit."
+    handling: "sigma in degrees with alpha_n = 90 deg - |eps_n|; an unsolved pose gets alpha_n = 0 (where Algorithm 1's loop ends)."
   - study: tomato_harvest
-    issue: "Fig. 3a (the four peduncle regions) and the positions of the 12 points of Fig. 8 are missing; the filter of 'unreasonable' peduncle vectors is not defined."
-    handling: "Regions: 90-degree sectors normal to the stem around back = +Y and right = back x stem; Fig. 8 points: x = -200, 0, 200 mm times the four (y, z) corners; unreasonable = within 20 deg of the stem axis or picking point outside the workspace. All in the config and the summary's assumptions."
+    issue: "Fig. 3a (peduncle regions), the 12 points of Fig. 8 and the filter of 'unreasonable' peduncles are not given."
+    handling: "Our definitions (config and summary assumptions): 90-degree sectors about the stem; 12 corner points; vectors near the stem dropped."
   - study: tomato_harvest
-    issue: "Algorithm 1's inner loop is garbled (alpha = k x (alpha - 2), k = -k) and its IK is PSO; the initial design's d7 = 400.3 mm lies outside the Eq. 14 bound 275-300 mm."
-    handling: "The discrete search becomes a continuous free angle about y_e within widening bands (the discrete 2-degree loop is also run for comparison); the initial design is evaluated but not put into the NSGA-II population."
+    issue: "Algorithm 1's inner loop is garbled; the initial d7 = 400.3 mm lies outside the Eq. 14 bound 275-300 mm."
+    handling: "Continuous free angle about y_e in widening bands (the discrete loop is run too); the initial design is evaluated, not optimised from."
   - study: tomato_prune
     issue: "The text of Fig. 6 and Fig. 7 swaps which length is held fixed (d1 'fixed at 632.320', d4 'fixed at 953.149')."
     handling: "The optimum is taken as d1max = 953.149 mm, d4max = 632.320 mm, consistent with the optimisation result."

@@ -187,9 +187,7 @@ def sphere_study(st: Settings, kin, d: np.ndarray, seed: int, s_ik: int, threads
     for A in P:
         u = uniform_directions(v.sphere_vectors, rng)
         u = u[candidate_mask(A, s, u, ts, in_box=False)]
-        T = np.tile(np.eye(4), (len(u), 1, 1))
-        T[:, :3, :3], T[:, :3, 3] = ideal_rotation(s, u), A + ts.pick_offset * u
-        us.append(u), regs.append(classify(u, s)), Ts.append(T)
+        us.append(u), regs.append(classify(u, s)), Ts.append(_poses_at(A, s, u, ts.pick_offset))
     ev = evaluate_design(kin, np.concatenate(Ts), d, st.picking, s_ik, threads)
     splits = np.cumsum([len(u) for u in us])[:-1]
     reach = np.split(ev.reachable, splits)
@@ -212,7 +210,7 @@ def traversal_study(st: Settings, kin, named: Mapping[str, np.ndarray], seed: in
     G = grid_points(ts.lo, ts.hi, st.validation.traversal_step)
     rng = rng_from(seed, STUDY, "traversal")
     bunches = [sample_bunch(ts, rng, A=A, in_box=False) for A in G]
-    T = np.concatenate([_bunch_poses(b, ts.pick_offset) for b in bunches])
+    T = np.concatenate([_poses_at(b.A, b.s, b.u, ts.pick_offset) for b in bunches])
     idx = np.repeat(np.arange(len(G)), [len(b.u) for b in bunches])
     table = pd.DataFrame({"x_mm": G[:, 0] * 1e3, "y_mm": G[:, 1] * 1e3, "z_mm": G[:, 2] * 1e3})
     for name, d in named.items():
@@ -222,9 +220,10 @@ def traversal_study(st: Settings, kin, named: Mapping[str, np.ndarray], seed: in
     return table
 
 
-def _bunch_poses(b, offset: float) -> np.ndarray:
-    T = np.tile(np.eye(4), (len(b.u), 1, 1))
-    T[:, :3, :3], T[:, :3, 3] = ideal_rotation(b.s, b.u), b.A + offset * b.u
+def _poses_at(A: np.ndarray, s: np.ndarray, u: np.ndarray, offset: float) -> np.ndarray:
+    """Ideal picking poses (N, 4, 4) [m] of peduncles ``u`` from crossing point ``A`` on stem ``s``."""
+    T = np.tile(np.eye(4), (len(u), 1, 1))
+    T[:, :3, :3], T[:, :3, 3] = ideal_rotation(s, u), A + offset * u
     return T
 
 

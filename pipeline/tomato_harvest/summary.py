@@ -29,7 +29,7 @@ def assumptions(section: Mapping[str, Any]) -> list[str]:
         "robot), right = back x stem (towards +X and down), front = -back, left = -right: I front, II back, III left, "
         f"IV right; {ts['region_counts']} peduncles drawn per bunch without replacement.",
         "Picking point O 10 mm along the peduncle from A; |AB| = 30 mm, |OC| = 20 mm (Section 2.1.3). The "
-        "1600 poses are the ideal postures (Eq. 1); acceptable postures R_s Rot(y_e, eps), eps = 90 deg - alpha.",
+        "task poses (paper: 100 x 16 = 1600) are the ideal postures (Eq. 1); acceptable postures R_s Rot(y_e, eps), eps = 90 deg - alpha.",
         "Algorithm 1's discrete inner loop (alpha from 90 deg outwards in 2 deg steps) is replaced by the IK "
         f"engine's continuous free angle about y_e within widening bands |eps| <= {pk['bands_deg']} deg; a pose "
         "is solved in the first band that admits a solution. The discrete loop is run too for comparison.",
@@ -60,7 +60,7 @@ def _rows_design(opt: Mapping) -> list[Headline]:
     rows = [Headline(f"optimum {k}", "mm", PAPER[k], ch[k], "chosen from our Pareto front (rule in config)")
             for k in DESIGN_NAMES]
     rows.append(Headline("optimum sigma (Eq. 11)", "deg", PAPER["sigma"], ch["sigma_deg"],
-                         "paper's unit not stated; our sigma in degrees on our 1600 sampled poses"))
+                         "paper's unit not stated; our sigma in degrees on our sampled task poses"))
     rows.append(Headline("optimum L = d1 + d3 + d5 + d7 (Eq. 12)", "mm", PAPER["L_table4"], ch["L_mm"],
                          "paper: Table 4 sum 1372.9; the text's L = 403.3507 is not the sum of its lengths (1372.6)"))
     return rows
