@@ -35,6 +35,18 @@ notes:
   - study: tomato_harvest
     issue: "The workspace Z range 497-977 mm is stated without its reference."
     handling: "Read as the ripe-fruit band 1150-1630 mm above the ground minus the 653 mm base height."
+  - study: tomato_harvest
+    issue: "Table 4 prints d3 = 363.6 mm, the text and the conclusions 363.3 mm."
+    handling: "363.3 mm (text) is used as the paper's optimum; the headline shows the Table 4 sum 1372.9 mm beside our sum."
+  - study: tomato_harvest
+    issue: "Eq. 11 is garbled and sigma = 6.275 has no unit."
+    handling: "sigma in degrees with alpha_n = 90 deg - |eps_n|; an unsolved pose gets alpha_n = 0 (where Algorithm 1's loop ends)."
+  - study: tomato_harvest
+    issue: "Fig. 3a (peduncle regions), the 12 points of Fig. 8 and the filter of 'unreasonable' peduncles are not given."
+    handling: "Our definitions (config and summary assumptions): 90-degree sectors about the stem; 12 corner points; vectors near the stem dropped."
+  - study: tomato_harvest
+    issue: "Algorithm 1's inner loop is garbled; the initial d7 = 400.3 mm lies outside the Eq. 14 bound 275-300 mm."
+    handling: "Continuous free angle about y_e in widening bands (the discrete loop is run too); the initial design is evaluated, not optimised from."
   - study: tomato_prune
     issue: "The text of Fig. 6 and Fig. 7 swaps which length is held fixed (d1 'fixed at 632.320', d4 'fixed at 953.149')."
     handling: "The optimum is taken as d1max = 953.149 mm, d4max = 632.320 mm, consistent with the optimisation result."

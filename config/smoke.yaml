@@ -50,3 +50,13 @@ vine_prune:
     plot_points: 5000
     n_vines: 10
     ik_restarts: 10
+tomato_harvest:
+  task_space:
+    n_models: 10
+  nsga2:
+    pop_size: 12
+    n_gen: 3
+  validation:
+    sweep_points: 4
+    sphere_vectors: 300
+    traversal_step_mm: 200
