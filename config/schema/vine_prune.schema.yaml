@@ -104,3 +104,66 @@ properties:
       ik_restarts: {type: integer, minimum: 0, maximum: 10000, default: 50}
       attempts: {type: integer, minimum: 1, maximum: 1000, default: 8, description: cut-pose solutions tried per cut-point (first from mid-range, then seeded random postures)}
       paper_success_pct: {type: number, minimum: 0, maximum: 100, default: 100}
+  planning:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Section 10-11 planner comparison (Tests 1-2, Figs. 14-16) with OMPL; lengths m, angles rad unless named _deg
+    properties:
+      planners:
+        type: array
+        items: {enum: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL]}
+        minItems: 1
+        uniqueItems: true
+        default: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL]
+      cut_points:
+        type: object
+        additionalProperties: false
+        default: {left: {trunk: 2, head: 3, cane: 2}, right: {trunk: 1, head: 2, cane: 1}}
+        patternProperties:
+          "^(left|right)$":
+            type: object
+            additionalProperties: false
+            required: [trunk, head, cane]
+            properties:
+              trunk: {type: integer, minimum: 0, maximum: 50}
+              head: {type: integer, minimum: 0, maximum: 50}
+              cane: {type: integer, minimum: 0, maximum: 2, description: kept canes' ends (two canes)}
+        description: cut-points per side planned in Tests 1-2 (paper 7 left, 4 right)
+      n_candidates: {type: integer, minimum: 1, maximum: 10000, default: 20, description: seeded trunk/head candidates per kind}
+      kept_cane_lean_deg: {type: number, minimum: 0, maximum: 89, default: 15, description: lean of the two kept canes (obstacles; their ends are the cane cut-points)}
+      goal_attempts: {type: integer, minimum: 1, maximum: 1000, default: 20, description: cut postures tried for a collision-free pre-pruning posture}
+      home_point_m: {type: array, items: {type: number, minimum: -5, maximum: 5}, minItems: 3, maxItems: 3, default: [0.0, 0.5, 1.8], description: Test 2 start tool point out of the canopy (world)}
+      test1_runs: {type: integer, minimum: 1, maximum: 100, default: 2, description: Test 1 repetitions per side (paper 2)}
+      test2_repeats: {type: integer, minimum: 1, maximum: 100, default: 1, description: Test 2 queries per cut-point (paper 1)}
+      max_checks: {type: integer, minimum: 100, maximum: 100000000, default: 50000, description: validity checks per query (reproducible termination)}
+      time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 30, description: "safety cap per query, s"}
+      resolution_rad: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "joint-space step of motion checks, rad"}
+      tool_radius_m: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: capsule radius of the 0.44 m end-effector}
+      self_collision: {type: boolean, default: true}
+      scene:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          head_radius_m: {type: number, minimum: 0, maximum: 1, default: 0.1}
+          wire_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.005}
+          post_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05}
+          post_spacing_m: {type: number, exclusiveMinimum: 0, maximum: 20, default: 2.0, description: posts at x = +-spacing/2}
+          post_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 2.2}
+          cane_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.01}
+      paper:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          test1_success_pct:
+            type: object
+            default: {RRT: 100, LazyRRT: 100, RRTConnect: 100, KPIECE: 25, BKPIECE: 100, LBKPIECE: 100, EST: 75, SBL: 100}
+            additionalProperties: {type: number, minimum: 0, maximum: 100}
+          test2_success_pct:
+            type: object
+            default: {LazyRRT: 100, KPIECE: 72}
+            additionalProperties: {type: number, minimum: 0, maximum: 100}
+          best: {type: string, default: LazyRRT}
+          worst: {type: string, default: KPIECE}
