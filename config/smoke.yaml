@@ -50,3 +50,11 @@ vine_prune:
     plot_points: 5000
     n_vines: 10
     ik_restarts: 10
+  planning:
+    planners: [RRT, RRTConnect, KPIECE, LazyRRT]
+    cut_points:
+      left: {trunk: 1, head: 1, cane: 0}
+      right: {trunk: 0, head: 0, cane: 1}
+    test1_runs: 1
+    max_checks: 2000
+    time_limit_s: 10

@@ -105,6 +105,7 @@ rule vine_summary:
         indices=f"{VINE_DIR}/indices.json",
         optimisation=f"{VINE_DIR}/optimisation.json",
         evaluation=f"{VINE_DIR}/evaluation.json",
+        planning=f"{VINE_DIR}/planning.json",
     output:
         summary=f"{VINE_DIR}/summary.json",
     params:
@@ -122,3 +123,36 @@ rule vine_summary:
 
 
 TARGETS += [f"{VINE_DIR}/summary.json"]
+
+
+rule vine_planning:
+    input:
+        arm=arm_file_relpath(VINE["arm"]),
+    output:
+        result=f"{VINE_DIR}/planning.json",
+        queries=f"{VINE_DIR}/planning_queries.csv",
+        table=figure(
+            f"{VINE_DIR}/planning_table.csv",
+            "vine_prune_planning_table.rst",
+            category="vine_prune",
+            subcategory="planning",
+            figure="Figs. 14-16 planner table",
+        ),
+        figure=figure(
+            f"{VINE_DIR}/planning.png",
+            "vine_prune_planning.rst",
+            category="vine_prune",
+            subcategory="planning",
+            figure="Figs. 14-16 planner comparison",
+        ),
+    params:
+        section=VINE,
+        seed=config["seed"],
+    log:
+        "results/logs/vine_prune/vine_planning.log",
+    benchmark:
+        "results/benchmarks/vine_prune/vine_planning.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/vine_prune_planning.py"

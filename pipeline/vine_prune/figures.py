@@ -121,3 +121,34 @@ def plot_workspace(data: Mapping, result: Mapping, section: Mapping, path, n_plo
     fig.suptitle(f"Prubot workspace ({result['n_workspace']:,} Monte Carlo tool points), "
                  f"{result['success_pct']:.1f} % of {result['n_cut_points']} cut-points reached")
     save(fig, path)
+
+
+def plot_planning(table: list, rows: list, result: Mapping, path) -> None:
+    """Figs. 14-16: Test 1 and Test 2 success per planner beside the paper's, Test 2 computation time."""
+    names = [r["planner"] for r in table]
+    x = np.arange(len(names))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    for ax, key, title in ((axes[0], "test1", "Fig. 14: Test 1 (consecutive cut-points)"),
+                           (axes[1], "test2", "Fig. 15: Test 2 (start out of the canopy)")):
+        ours = [r.get(f"{key}_success_pct", np.nan) for r in table]
+        paper = [np.nan if r[f"paper_{key}_success_pct"] is None else r[f"paper_{key}_success_pct"] for r in table]
+        ax.bar(x - 0.2, ours, 0.4, color=C, label="ours (OMPL 2.0.1)")
+        ax.bar(x + 0.2, paper, 0.4, color="grey", label="paper (text)")
+        for i, r in enumerate(table):
+            if not r["available"]:
+                ax.text(i - 0.2, 2, "not in\nbindings", rotation=90, fontsize=6, ha="center", va="bottom")
+        ax.set_xticks(x, names, rotation=45, ha="right"); ax.set_ylim(0, 105)
+        ax.set_ylabel("success rate [%]"); ax.set_title(title, fontsize=9); ax.legend(fontsize=7)
+    t2 = [[q["time_s"] for q in rows if q["planner"] == n and q["test"] == 2] for n in names]
+    ok = [i for i, t in enumerate(t2) if t]
+    axes[2].boxplot([t2[i] for i in ok], positions=[x[i] for i in ok], widths=0.5)
+    axes[2].set_xticks(x, names, rotation=45, ha="right"); axes[2].set_yscale("log")
+    axes[2].set_ylabel("phase-1 computation time [s]")
+    term = result["termination"]
+    axes[2].set_title(f"Fig. 16: Test 2 time (stop at {term['max_checks']:,} checks or {term['time_limit_s']} s)",
+                      fontsize=9)
+    rk = result["ranking"]
+    fig.suptitle(f"Planner comparison: ours best {rk.get('best_by_success')} / worst {rk.get('worst_by_success')} "
+                 f"by success; paper best {result['paper']['best']} / worst {result['paper']['worst']}", fontsize=10)
+    fig.tight_layout()
+    save(fig, path)

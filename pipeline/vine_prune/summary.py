@@ -35,8 +35,7 @@ def assumptions(section: Mapping[str, Any]) -> list[str]:
         f"{e['approach_cone_deg']} deg of the horizontal towards the vine and the straight retreat to the "
         f"pre-pruning point {e['pre_cut_distance_m']} m back is followed in {e['path_steps']} IK steps, within the "
         f"joint ranges; up to {e['attempts']} cut postures are tried. No collision checking.",
-        "The comparison of the 8 sampling-based planners (CoppeliaSim, Figs. 14-16) is not reproduced.",
-    ]
+    ] + planning_assumptions(section)
 
 
 def headline(ix: dict, opt: dict, ev: dict) -> list[Headline]:
@@ -85,6 +84,60 @@ def headline(ix: dict, opt: dict, ev: dict) -> list[Headline]:
     ]
 
 
+def planning_assumptions(section: Mapping[str, Any]) -> list[str]:
+    """The readings behind the planner comparison (Section 10-11)."""
+    c = section["planning"]
+    sc = c["scene"]
+    return [
+        "Planner comparison with OMPL 2.0.1 from PyPI instead of CoppeliaSim 4.1 (OMPL inside): its Python bindings "
+        "expose RRT, RRTConnect, KPIECE1, BKPIECE1, LBKPIECE1 but not LazyRRT, EST, SBL (compiled into libompl.so, "
+        "not bound), so those three are not run and only the paper's values are shown for them.",
+        f"Collision model: links as capsules of radius {section['evaluation']['link_radius_m']} m (Section 6), the "
+        f"0.44 m end-effector as a capsule of radius {c['tool_radius_m']} m (not stated); trunk, wire 1 (radius "
+        f"{sc['wire_radius_m']} m), posts at x = +-{sc['post_spacing_m'] / 2} m, kept canes leaning "
+        f"+-{c['kept_cane_lean_deg']} deg, head sphere of radius {sc['head_radius_m']} m, ground, platform wall. "
+        "Touching counts as free.",
+        "Self-collision of non-adjacent links is part of the validity check (the paper did not avoid it but "
+        "repeated a run in which it happened)." if c["self_collision"] else "Self-collision is not checked.",
+        f"Cut-points per side {c['cut_points']} (paper: 7 left, 4 right; Fig. 12 is not in the text): seeded trunk "
+        "and head points as in the evaluation step, cane points at the kept canes' ends; both sides planned with the "
+        "same robot placement (the world model is symmetric about the row plane).",
+        f"Test 2 start: the tool at {c['home_point_m']} m (world), 0.5 m in front of the vine plane, tool axis towards "
+        "the vine. Test 1 starts there too and each run stops at its first failed segment.",
+        f"Each query stops after {c['max_checks']} state validity checks (reproducible with the seeded OMPL RNG) or "
+        f"{c['time_limit_s']} s; motions checked every {c['resolution_rad']} rad in joint space; the paper's "
+        "time limit is not stated. Times are Python-callback times on this machine, not comparable to CoppeliaSim's.",
+    ]
+
+
+def planning_headline(pl: dict) -> list[Headline]:
+    """Headline rows of the planner comparison (paper: Lazy RRT best, KPIECE worst)."""
+    t = {r["planner"]: r for r in pl["table"] if r["available"]}
+    rk = pl["ranking"]
+    if not t:
+        return []
+    order = ", ".join(f"{n} {r['test2_success_pct']:.0f} %" for n, r in t.items())
+    out = [Headline("paper planners available in the OMPL Python bindings", "-", 8, len(t),
+                    "missing: " + (", ".join(pl["missing"]) or "none"))]
+    if "KPIECE" in t:
+        k = t["KPIECE"]
+        out += [Headline("Test 1 success, KPIECE", "%", 25, k["test1_success_pct"], f"{k['test1_runs']} runs"),
+                Headline("Test 2 success, KPIECE (paper's worst)", "%", 72, k["test2_success_pct"], order)]
+    b, w = t[rk["best_by_success"]], t[rk["worst_by_success"]]
+    bt, wt = t[rk["best_by_time"]], t[rk["worst_by_time"]]
+    out += [
+        Headline(f"Test 2 success, best planner ({b['planner']})", "%", 100, b["test2_success_pct"],
+                 f"paper best: {pl['paper']['best']} (~100 %)"),
+        Headline(f"Test 2 success, worst planner ({w['planner']})", "%", 72, w["test2_success_pct"],
+                 f"paper worst: {pl['paper']['worst']} (~72 %)"),
+        Headline(f"Test 2 median time, fastest ({bt['planner']})", "s", 5, bt["test2_time_median_s"],
+                 "paper: Lazy RRT <= 5 s in CoppeliaSim on a 1.8 GHz laptop"),
+        Headline(f"Test 2 median time, slowest ({wt['planner']})", "s", 15, wt["test2_time_median_s"],
+                 f"paper: KPIECE >= 15 s; ours stopped at {pl['termination']['max_checks']} checks"),
+    ]
+    return out
+
+
 def section_success(ev: dict) -> float:
     return ev.get("paper_success_pct", 100.0)
 
@@ -98,18 +151,21 @@ the Jacobian's structure and its coefficients fitted on a grid of designs; Eq. 1
 homogeneity, so the isotropy is tabulated over l3/l2. NSGA-II (pymoo) solves Eq. 17-20 with these
 closed forms; 1,000,000 random feasible designs map the objective space. The 7R Prubot with the
 chosen design is placed in front of a vine model; its workspace is sampled by Monte Carlo and each
-seeded cut-point is checked by batched IK for a cut pose and a straight 10 cm retreat.
+seeded cut-point is checked by batched IK for a cut pose and a straight 10 cm retreat. The planner
+comparison (Tests 1-2) plans phase 1 in joint space with OMPL's planners against a capsule model of the
+arm and the vine row (clearances as one CasADi Function), from IK pre-pruning postures, each query
+bounded by a number of validity checks so that the seeded run is reproducible.
 """
 
 
 def write_vine_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ix: dict, opt: dict,
-                       ev: dict) -> dict:
+                       ev: dict, pl: dict | None = None) -> dict:
     """Write the study's summary.json (runtime = the sum of the steps' runtimes)."""
     ev = {**ev, "paper_success_pct": section["evaluation"]["paper_success_pct"]}
     details = {"task_space": ix["task_space"], "indices": {k: v for k, v in ix.items() if k != "task_space"},
                "optimisation": opt, "evaluation": ev,
-               "planning": "not reproduced: the comparison of 8 OMPL planners with collision checking (Figs. 14-16)"}
-    runtime = sum(x.get("runtime_s", 0.0) for x in (ix, opt, ev))
+               "planning": pl if pl is not None else "not run"}
+    runtime = sum(x.get("runtime_s", 0.0) for x in (ix, opt, ev, pl or {}))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
-                         headline=headline(ix, opt, ev), details=details, assumptions=assumptions(section),
+                         headline=headline(ix, opt, ev) + (planning_headline(pl) if pl else []), details=details, assumptions=assumptions(section),
                          method=METHOD)
