@@ -5,7 +5,7 @@ run_name: full
 seed: 7
 
 # Arm files (casadi_models/arms/<name>.yaml) the workflow builds and checks.
-arms: [tomato7, prrpr, apple6, prubot7, prubot_arm4]
+arms: [tomato7, prrpr, apple6, prubot7, prubot_arm4, ur5e, iiwa14, panda]
 
 fk_check:
   n_random: 200          # random joint vectors per arm compared against the numpy DH product
@@ -14,7 +14,7 @@ fk_check:
 # PDF report (results/report/report.pdf), built after every other target.
 report:
   title: "Agricultural robot arm design: papers versus ours"
-  study_order: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, ik, fmu_check]
+  study_order: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check]
   significant_digits: 6           # of every number in the report's tables
   max_table_rows: 40              # rows of a registered CSV table printed (the file keeps all)
   paper_notes: config/paper_notes.yaml   # papers per study and the inconsistencies found in them
@@ -270,3 +270,26 @@ tomato_harvest:
     sphere_vectors: 3000         # Fig. 8
     sphere_stem_angle_deg: 45    # assumption: mid of 30-60 deg
     traversal_step_mm: 40        # 11 x 6 x 13 = 858 crossing points x 16 = 13728 poses ("over 12,000")
+
+baselines:
+  # Beyond the papers: commercial arms on the papers' task sets (lengths mm).
+  tomato_harvest:
+    arms: [iiwa14, panda]
+    # Assumption: each arm carries the paper's 175 mm cutting end-effector on its flange and
+    # stands in tomato7's base frame (653 mm above the floor, z up); a seeded search over
+    # base offsets in the box below is reported beside it.
+    end_effector_mm: 175
+    base_search:
+      n_candidates: 12
+      n_poses: 400
+      offset_mm: {x: [-150, 150], y: [-300, 100], z: [-300, 300]}
+  apple_pick:
+    arms: [ur5e]
+    # Assumption: the pick pose is the flange, as for apple6 (its file has no tool offset).
+    end_effector_mm: 0
+    extra_apples: 400
+    ik_restarts: 20
+  vine_prune:
+    arms: [iiwa14, panda]
+    end_effector_mm: 440       # the paper's 44 cm pruning end-effector (Section 10) on each flange
+    n_monte_carlo: 200000

@@ -60,3 +60,13 @@ tomato_harvest:
     sweep_points: 4
     sphere_vectors: 300
     traversal_step_mm: 200
+baselines:
+  tomato_harvest:
+    base_search:
+      n_candidates: 2
+      n_poses: 40
+  apple_pick:
+    extra_apples: 20
+    ik_restarts: 5
+  vine_prune:
+    n_monte_carlo: 5000

@@ -13,7 +13,7 @@ properties:
     type: array
     uniqueItems: true
     items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
-    default: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, ik, fmu_check]
+    default: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check]
     description: order of the study sections; studies not listed follow alphabetically
   significant_digits:
     type: integer

@@ -1,0 +1,92 @@
+"""tomato_harvest task (Peng et al. 2024): the study's picking poses with the 60-120 deg
+free-rotation rule, for commercial 7R arms beside tomato7.
+
+Every arm stands in tomato7's base frame (origin at the base bottom, 653 mm above the
+floor, z up, y towards the plants), optionally shifted by the best of a few seeded base
+offsets. The poses are moved into the shifted base frame, so the same IK engine call
+(:class:`casadi_models.ik.AxisFreeTarget` about the target's y axis) serves every arm.
+"""
+from __future__ import annotations
+
+import logging
+from typing import Any, Mapping
+
+import numpy as np
+
+from casadi_models.ik import AxisFreeTarget, solve_ik
+from casadi_models.kinematics import Kinematics
+from pipeline.sampling import rng_from
+from pipeline.tomato_harvest.reachability import Y_AXIS, DesignEval, evaluate_design, ik_options
+from pipeline.tomato_harvest.settings import Picking
+
+log = logging.getLogger("pipeline.baselines")
+
+
+def shift_base(T: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """Poses T (N, 4, 4) [m] in a base frame translated by ``offset`` (3,) [m]."""
+    out = T.copy()
+    out[:, :3, 3] -= offset
+    return out
+
+
+def evaluate_banded(kin: Kinematics, T: np.ndarray, pk: Picking, seed: int, threads: int = 0) -> DesignEval:
+    """Posture-free IK of picking poses ``T`` (N, 4, 4) [m] within widening |eps| bands.
+
+    The rule of :func:`pipeline.tomato_harvest.reachability.evaluate_design` without its
+    tomato7-specific wrist pre-filter: a pose is solved in the first band that admits a
+    solution; its achieved free angle eps [rad] is recorded.
+    """
+    eps, Q = np.full(len(T), np.nan), np.full((len(T), kin.n), np.nan)
+    todo = np.arange(len(T))
+    opts = ik_options(pk, threads)
+    for band in pk.bands:
+        if todo.size == 0:
+            break
+        res = solve_ik(kin, AxisFreeTarget(T[todo], Y_AXIS, -band, band), seed=seed, options=opts)
+        ok = res.success
+        eps[todo[ok]], Q[todo[ok]] = res.free[ok, 0], res.q[ok]
+        todo = todo[~ok]
+    return DesignEval(eps, Q, pk)
+
+
+def offset_candidates(c: Mapping[str, Any], rng: np.random.Generator) -> np.ndarray:
+    """Base offsets (K, 3) [m]: zero first, then ``n_candidates`` uniform in the config box."""
+    box = c["offset_mm"]
+    lo = np.array([box[a][0] for a in "xyz"]) * 1e-3
+    hi = np.array([box[a][1] for a in "xyz"]) * 1e-3
+    return np.vstack([np.zeros(3), rng.uniform(lo, hi, (int(c["n_candidates"]), 3))])
+
+
+def search_base(kin: Kinematics, T: np.ndarray, pk: Picking, c: Mapping[str, Any], seed: int,
+                threads: int = 0) -> tuple[np.ndarray, list[dict]]:
+    """Best base offset [m] by reachability (then smaller sigma) on a seeded pose subset."""
+    rng = rng_from(seed, "baselines", "tomato_base", kin.arm.name)
+    cand = offset_candidates(c, rng)
+    sub = np.sort(rng.choice(len(T), size=min(int(c["n_poses"]), len(T)), replace=False))
+    rows = []
+    for k, off in enumerate(cand):
+        ev = evaluate_banded(kin, shift_base(T[sub], off), pk, seed, threads)
+        rows.append({"offset_mm": (off * 1e3).tolist(), "reachability": ev.reachability, "sigma_deg": ev.sigma_deg})
+        log.info("%s base offset %d/%d %s mm: reachability %.3f", kin.arm.name, k + 1, len(cand),
+                 np.round(off * 1e3, 1).tolist(), ev.reachability)
+    best = max(range(len(rows)), key=lambda i: (rows[i]["reachability"], -rows[i]["sigma_deg"]))
+    return cand[best], rows
+
+
+def arm_row(arm: str, design: str, ev: DesignEval, offset: np.ndarray, regions: np.ndarray) -> dict[str, Any]:
+    """One comparison row: reachability [%], sigma (Eq. 11) [deg], solved share [%]."""
+    by_region = {int(r): 100 * float(np.mean(ev.reachable[regions == r])) for r in np.unique(regions)}
+    return {"task": "tomato_harvest", "arm": arm, "design": design, "base_offset_mm": (offset * 1e3).round(3).tolist(),
+            "n_targets": int(len(ev.eps)), "reachability_pct": 100 * ev.reachability, "sigma_deg": ev.sigma_deg,
+            "solved_any_angle_pct": 100 * float(np.mean(ev.solved)), "reachability_by_region_pct": by_region}
+
+
+def tomato7_rows(kin: Kinematics, T: np.ndarray, designs: Mapping[str, np.ndarray], pk: Picking, seed: int,
+                 regions: np.ndarray, threads: int = 0) -> list[dict[str, Any]]:
+    """tomato7 at each named design (d1, d3, d5, d7) [m], by the study's own evaluation."""
+    rows = []
+    for name, d in designs.items():
+        ev = evaluate_design(kin, T, d, pk, seed, threads)
+        rows.append(arm_row("tomato7", name, ev, np.zeros(3), regions))
+        log.info("tomato7 %s: reachability %.2f %%", name, rows[-1]["reachability_pct"])
+    return rows

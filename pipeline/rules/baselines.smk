@@ -1,0 +1,130 @@
+# Study baselines (beyond the papers): commercial arms (UR5e, KUKA LBR iiwa 14, Franka Panda)
+# on the task sets of tomato_harvest, apple_pick and vine_prune, beside the papers' arms.
+
+BASE = config["baselines"]
+BASE_DIR = "results/baselines"
+
+
+def _arm_files(task):
+    return [arm_file_relpath(a) for a in BASE[task]["arms"]]
+
+
+rule baselines_tomato_harvest:
+    input:
+        arms=_arm_files("tomato_harvest"),
+        poses="results/tomato_harvest/poses.parquet",
+        optimum="results/tomato_harvest/optimum.json",
+    output:
+        result=f"{BASE_DIR}/tomato_harvest.json",
+        arms=expand(f"{BASE_DIR}/arms/tomato_harvest/{{arm}}.yaml", arm=BASE["tomato_harvest"]["arms"]),
+        figure=figure(
+            f"{BASE_DIR}/tomato_harvest.png",
+            "baselines_tomato_harvest.rst",
+            category="baselines",
+            subcategory="tomato_harvest",
+            figure="commercial 7R arms on the tomato picking poses",
+        ),
+    params:
+        section=BASE["tomato_harvest"],
+        study=config["tomato_harvest"],
+        seed=config["seed"],
+        arms_dir=f"{BASE_DIR}/arms/tomato_harvest",
+    threads: 2
+    log:
+        "results/logs/baselines/baselines_tomato_harvest.log",
+    benchmark:
+        "results/benchmarks/baselines/baselines_tomato_harvest.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/baselines_tomato_harvest.py"
+
+
+rule baselines_apple_pick:
+    input:
+        arms=_arm_files("apple_pick"),
+        # the study's scene: the same canopy and apples are redrawn from the same seed and keys
+        manifest="results/apple_pick/trajectories/manifest.json",
+    output:
+        result=f"{BASE_DIR}/apple_pick.json",
+        arms=expand(f"{BASE_DIR}/arms/apple_pick/{{arm}}.yaml", arm=BASE["apple_pick"]["arms"]),
+        figure=figure(
+            f"{BASE_DIR}/apple_pick.png",
+            "baselines_apple_pick.rst",
+            category="baselines",
+            subcategory="apple_pick",
+            figure="commercial 6R arm on the orchard apples",
+        ),
+    params:
+        section=BASE["apple_pick"],
+        study=config["apple_pick"],
+        seed=config["seed"],
+        arms_dir=f"{BASE_DIR}/arms/apple_pick",
+    log:
+        "results/logs/baselines/baselines_apple_pick.log",
+    benchmark:
+        "results/benchmarks/baselines/baselines_apple_pick.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/baselines_apple_pick.py"
+
+
+rule baselines_vine_prune:
+    input:
+        arms=_arm_files("vine_prune"),
+        cut_points="results/vine_prune/cut_points.csv",
+    output:
+        result=f"{BASE_DIR}/vine_prune.json",
+        arms=expand(f"{BASE_DIR}/arms/vine_prune/{{arm}}.yaml", arm=BASE["vine_prune"]["arms"]),
+        figure=figure(
+            f"{BASE_DIR}/vine_prune.png",
+            "baselines_vine_prune.rst",
+            category="baselines",
+            subcategory="vine_prune",
+            figure="commercial 7R arms on the vine cut-points",
+        ),
+    params:
+        section=BASE["vine_prune"],
+        study=config["vine_prune"],
+        seed=config["seed"],
+        arms_dir=f"{BASE_DIR}/arms/vine_prune",
+    log:
+        "results/logs/baselines/baselines_vine_prune.log",
+    benchmark:
+        "results/benchmarks/baselines/baselines_vine_prune.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/baselines_vine_prune.py"
+
+
+rule baselines_summary:
+    input:
+        tomato_harvest=f"{BASE_DIR}/tomato_harvest.json",
+        apple_pick=f"{BASE_DIR}/apple_pick.json",
+        vine_prune=f"{BASE_DIR}/vine_prune.json",
+    output:
+        summary=f"{BASE_DIR}/summary.json",
+        table=figure(
+            f"{BASE_DIR}/comparison.csv",
+            "baselines_comparison.rst",
+            category="baselines",
+            subcategory="comparison",
+            figure="comparison table",
+        ),
+    params:
+        section=BASE,
+        seed=config["seed"],
+        run_name=config["run_name"],
+    log:
+        "results/logs/baselines/baselines_summary.log",
+    benchmark:
+        "results/benchmarks/baselines/baselines_summary.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/baselines_summary.py"
+
+
+TARGETS += [f"{BASE_DIR}/summary.json"]
