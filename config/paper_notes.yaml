@@ -18,6 +18,9 @@ studies:
   vine_prune:
     title: Grapevine pruning arm
     paper: "Molaei & Ghatrehsamani, Kinematic-Based Multi-Objective Design Optimization of a Grapevine Pruning Robotic Manipulator, AgriEngineering 2022, 4, 606-625"
+  baselines:
+    title: Commercial arm baselines
+    paper: "Beyond the papers: UR5e, KUKA LBR iiwa 14 R820 and Franka Panda (manufacturers' DH tables) on the papers' task sets"
   ik:
     title: Inverse kinematics benchmark
     paper: "Beyond the papers: IK solvers compared on every arm"
@@ -83,3 +86,9 @@ notes:
   - study: tomato_prune
     issue: "No base position, task-space box or list of the 210 branch directions is given."
     handling: "Assumed (config comments, summary assumptions): stems 457.5 mm from the slide axis, 1000 mm of row, base 1000 mm above the ground, 7 opening angles 30-90 deg x 30 azimuths."
+  - study: baselines
+    issue: "Franka publishes the Panda's zero posture (flange at 88, 0, 926 mm) as the DH reference, but its joint-4 range -176..-4 deg excludes q4 = 0."
+    handling: "The zero posture is used only for the FK check of the arm file (tests/test_baselines_arms.py); every IK keeps the published ranges."
+  - study: baselines
+    issue: "Molaei & Ghatrehsamani base Prubot on the KUKA LBR iiwa but with l2 = l3 = 0.7 m; the iiwa 14 has 0.42 and 0.40 m."
+    handling: "The iiwa 14 is evaluated as built with the paper's 0.44 m shears and Prubot's shoulder placement; its arm-section isotropy is computed with vine_prune's index functions."

@@ -29,12 +29,13 @@ def shift_base(T: np.ndarray, offset: np.ndarray) -> np.ndarray:
     return out
 
 
-def evaluate_banded(kin: Kinematics, T: np.ndarray, pk: Picking, seed: int, threads: int = 0) -> DesignEval:
+def evaluate_banded(kin: Kinematics, T: np.ndarray, pk: Picking, seed: int, threads: int = 0,
+                    p: np.ndarray | None = None) -> DesignEval:
     """Posture-free IK of picking poses ``T`` (N, 4, 4) [m] within widening |eps| bands.
 
     The rule of :func:`pipeline.tomato_harvest.reachability.evaluate_design` without its
     tomato7-specific wrist pre-filter: a pose is solved in the first band that admits a
-    solution; its achieved free angle eps [rad] is recorded.
+    solution; its achieved free angle eps [rad] is recorded. ``p``: design vector (default p0).
     """
     eps, Q = np.full(len(T), np.nan), np.full((len(T), kin.n), np.nan)
     todo = np.arange(len(T))
@@ -42,7 +43,7 @@ def evaluate_banded(kin: Kinematics, T: np.ndarray, pk: Picking, seed: int, thre
     for band in pk.bands:
         if todo.size == 0:
             break
-        res = solve_ik(kin, AxisFreeTarget(T[todo], Y_AXIS, -band, band), seed=seed, options=opts)
+        res = solve_ik(kin, AxisFreeTarget(T[todo], Y_AXIS, -band, band), p=p, seed=seed, options=opts)
         ok = res.success
         eps[todo[ok]], Q[todo[ok]] = res.free[ok, 0], res.q[ok]
         todo = todo[~ok]
