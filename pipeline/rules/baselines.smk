@@ -3,15 +3,12 @@
 
 BASE = config["baselines"]
 BASE_DIR = "results/baselines"
-
-
-def _arm_files(task):
-    return [arm_file_relpath(a) for a in BASE[task]["arms"]]
+BASE_ARMS = {task: [arm_file_relpath(a) for a in BASE[task]["arms"]] for task in ("tomato_harvest", "apple_pick", "vine_prune")}
 
 
 rule baselines_tomato_harvest:
     input:
-        arms=_arm_files("tomato_harvest"),
+        arms=BASE_ARMS["tomato_harvest"],
         poses="results/tomato_harvest/poses.parquet",
         optimum="results/tomato_harvest/optimum.json",
     output:
@@ -28,7 +25,6 @@ rule baselines_tomato_harvest:
         section=BASE["tomato_harvest"],
         study=config["tomato_harvest"],
         seed=config["seed"],
-        arms_dir=f"{BASE_DIR}/arms/tomato_harvest",
     threads: 2
     log:
         "results/logs/baselines/baselines_tomato_harvest.log",
@@ -42,7 +38,7 @@ rule baselines_tomato_harvest:
 
 rule baselines_apple_pick:
     input:
-        arms=_arm_files("apple_pick"),
+        arms=BASE_ARMS["apple_pick"],
         # the study's scene: the same canopy and apples are redrawn from the same seed and keys
         manifest="results/apple_pick/trajectories/manifest.json",
     output:
@@ -59,7 +55,6 @@ rule baselines_apple_pick:
         section=BASE["apple_pick"],
         study=config["apple_pick"],
         seed=config["seed"],
-        arms_dir=f"{BASE_DIR}/arms/apple_pick",
     log:
         "results/logs/baselines/baselines_apple_pick.log",
     benchmark:
@@ -72,7 +67,7 @@ rule baselines_apple_pick:
 
 rule baselines_vine_prune:
     input:
-        arms=_arm_files("vine_prune"),
+        arms=BASE_ARMS["vine_prune"],
         cut_points="results/vine_prune/cut_points.csv",
     output:
         result=f"{BASE_DIR}/vine_prune.json",
@@ -88,7 +83,6 @@ rule baselines_vine_prune:
         section=BASE["vine_prune"],
         study=config["vine_prune"],
         seed=config["seed"],
-        arms_dir=f"{BASE_DIR}/arms/vine_prune",
     log:
         "results/logs/baselines/baselines_vine_prune.log",
     benchmark:

@@ -12,6 +12,6 @@ from pipeline.logs import redirect_log
 with redirect_log(snakemake.log[0]):
     i, p, out = snakemake.input, snakemake.params, snakemake.output
     result = tomato_study(p.section, p.study, p.seed, pd.read_parquet(i.poses), json.loads(Path(i.optimum).read_text()),
-                          p.arms_dir, threads=snakemake.threads)
+                          Path(out.arms[0]).parent, threads=snakemake.threads)
     write_json(result, out.result)
     plot_tomato(result, out.figure)
