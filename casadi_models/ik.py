@@ -97,7 +97,7 @@ class IKOptions:
     polish: float = 0.01         # iterate until the errors are below polish * tolerance
     w_rot: float = 1.0           # weight of rotation rows against metres [m/rad]
     mu0: float = 1.0             # initial damping factor (damping = mu * cost)
-    threads: int = 0             # OpenMP threads; 0 = all cores
+    threads: int = 0             # OpenMP threads; 0 = $OMP_NUM_THREADS if set, else all cores
     cache_dir: str | None = None  # default: results/_build (or $AGRI_ARM_BUILD_CACHE)
 
     def __post_init__(self):
@@ -437,10 +437,30 @@ def _seed_free(kin: Kinematics, target: Target, Q: np.ndarray, p: np.ndarray, C:
 MIN_TARGETS_PER_THREAD = 128  # below this, waking OpenMP threads costs more than it saves
 
 
+def env_threads() -> int | None:
+    """Threads asked for by ``$OMP_NUM_THREADS`` (its first entry), or None when unset.
+
+    Snakemake sets it to a job's ``threads`` (and so does a batch job's script), so a
+    cluster job uses the cores it asked for, not every core of a shared node.
+    """
+    raw = os.environ.get("OMP_NUM_THREADS", "").strip()
+    if not raw:
+        return None
+    first = raw.split(",")[0].strip()
+    if not first.isdigit() or not 1 <= int(first) <= 1024:
+        raise ValueError(f"environment variable OMP_NUM_THREADS = {raw!r}; "
+                         "expected an integer in [1, 1024] (or a comma list starting with one)")
+    return int(first)
+
+
 def threads_for(requested: int, N: int) -> int:
-    """OpenMP threads used for a batch of N targets when ``requested`` (0 = all cores) are asked for."""
+    """OpenMP threads used for a batch of N targets when ``requested`` are asked for.
+
+    ``requested`` = 0 means ``$OMP_NUM_THREADS`` if set (see `env_threads`), else all
+    cores this process may run on.
+    """
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    want = requested or cores
+    want = requested or env_threads() or cores
     return max(1, min(want, N // MIN_TARGETS_PER_THREAD))
 
 

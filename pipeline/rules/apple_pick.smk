@@ -9,6 +9,12 @@ APPLE_DIR = "results/apple_pick"
 APPLE_TABLES = [f"{APPLE_DIR}/trajectories/{f}" for f, _ in APPLE_TRAJECTORIES.values()]
 
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
+# (profiles/: cluster resources; Snakemake has no profile key for this).
+localrules:
+    apple_checks, apple_summary,
+
+
 rule apple_workspace:
     input:
         arm=arm_file_relpath(APPLE["arm"]),
@@ -77,6 +83,7 @@ rule apple_ik_check:
         "results/benchmarks/apple_pick/apple_ik_check.tsv"
     conda:
         ENV
+    threads: 2  # the IK engine's OpenMP threads ($OMP_NUM_THREADS); at most --cores locally
     script:
         "../scripts/apple_ik_check.py"
 

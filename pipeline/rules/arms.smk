@@ -1,6 +1,12 @@
 # Arm models: FK spot checks against the independent numpy DH product, arm figures.
 
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
+# (profiles/: cluster resources; Snakemake has no profile key for this).
+localrules:
+    fk_check,
+
+
 rule fk_check:
     input:
         arm=lambda w: arm_file_relpath(w.arm),

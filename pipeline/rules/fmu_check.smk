@@ -9,6 +9,12 @@ FMU_CFG = config["fmu_check"]
 FMU_MANIFESTS = manifests_by_study(FMU_CFG["manifests"])
 
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
+# (profiles/: cluster resources; Snakemake has no profile key for this).
+localrules:
+    fmu_codegen, fmu_build, fmu_verify, fmu_reference, fmu_summary,
+
+
 rule fmu_codegen:
     input:
         kinematics="casadi_models/kinematics.py",

@@ -33,7 +33,7 @@ rule ik_benchmark:
         "results/benchmarks/ik/benchmark.tsv"
     conda:
         ENV
-    threads: workflow.cores
+    threads: 4  # not workflow.cores: a cluster run has no total number of cores
     script:
         "../scripts/ik_benchmark.py"
 

@@ -4,6 +4,12 @@
 PDF_REPORT = "results/report/report.pdf"
 
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
+# (profiles/: cluster resources; Snakemake has no profile key for this).
+localrules:
+    report_pdf,
+
+
 rule report_pdf:
     input:
         # Every other final output: evaluated when the DAG is built, after all rule files.

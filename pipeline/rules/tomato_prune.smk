@@ -9,6 +9,12 @@ PRUNE_DIR = "results/tomato_prune"
 study_settings(PRUNE)  # cross-field checks (ValueError naming the field) before any job runs
 
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
+# (profiles/: cluster resources; Snakemake has no profile key for this).
+localrules:
+    tomato_prune_task_space, tomato_prune_optimise, tomato_prune_summary,
+
+
 rule tomato_prune_task_space:
     input:
         arm=arm_file_relpath(PRUNE["arm"]),

@@ -7,6 +7,12 @@ VINE = config["vine_prune"]
 VINE_DIR = "results/vine_prune"
 
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
+# (profiles/: cluster resources; Snakemake has no profile key for this).
+localrules:
+    vine_summary,
+
+
 rule vine_indices:
     input:
         arm=arm_file_relpath(VINE["arm_section"]),
@@ -96,6 +102,7 @@ rule vine_evaluation:
         "results/benchmarks/vine_prune/vine_evaluation.tsv"
     conda:
         ENV
+    threads: 4  # the IK engine's OpenMP threads ($OMP_NUM_THREADS); at most --cores locally
     script:
         "../scripts/vine_prune_evaluation.py"
 

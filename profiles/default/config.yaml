@@ -1,0 +1,38 @@
+# Workflow profile: threads and resources per rule, the same on every site. Snakemake
+# loads profiles/default/ automatically (before any --profile, which may override it),
+# so profiles/local, profiles/slurm and profiles/generic hold only how jobs are run.
+# Locally, threads are capped at --cores and the resources only inform the scheduler.
+default-resources:
+  mem_mb: 1000            # every rule without its own entry peaked below 600 MB on the full run
+  runtime: 10             # minutes; every such rule took under 10 s on the full run
+
+# Threads of the rules calling the IK engine (OpenMP; Snakemake sets $OMP_NUM_THREADS to
+# them, a cluster job asks for them as CPUs). The same as the rule files' `threads:`,
+# written out as the place to raise them for bigger nodes; locally they are capped at --cores.
+set-threads:
+  ik_benchmark: 4
+  apple_ik_check: 2
+  vine_evaluation: 4
+
+# Measured on the full config (2 cores): seconds and max_rss in MB of
+# results/benchmarks/**/<rule>.tsv; requests are about 2x memory (>= 1000 MB) and
+# >= 5x time (>= 10 min). Scale them with the sizes of a larger sweep.
+set-resources:
+  ik_benchmark:             # 140 s, 177 MB (PSO Table 3 dominates; runs 1 and all threads)
+    mem_mb: 1000
+    runtime: 30
+  tomato_prune_posture:     # 50 s, 585 MB
+    mem_mb: 2000
+    runtime: 15
+  tomato_prune_reach:       # 31 s, 397 MB
+    mem_mb: 1000
+    runtime: 10
+  apple_workspace:          # 25 s, 345 MB
+    mem_mb: 1000
+    runtime: 10
+  vine_indices:             # 27 s, 232 MB
+    mem_mb: 1000
+    runtime: 10
+  vine_optimisation:        # 14 s, 276 MB
+    mem_mb: 1000
+    runtime: 10
