@@ -1,0 +1,44 @@
+"""Compare every results/<study>/summary.json of two runs, apart from measured timings.
+
+    python compare.py LOCAL_DIR CLUSTER_DIR     (workflow copies; exit 1 on a difference)
+
+Timings (runtimes, solves per second, speed-ups, load averages) differ from run to run on
+a shared machine; every computed result must be identical.
+"""
+import json
+import re
+import sys
+from pathlib import Path
+
+TIMING_KEY = re.compile(r"runtime|versions|_per_s$|_us$|^ratio_vs|duration_s|seconds|speedup|^load_")
+
+
+def is_timing_row(row: dict) -> bool:
+    """A headline row whose value is a measured time or speed."""
+    return row["unit"] in ("s", "1/s") or "speed-up" in row["quantity"] or "faster" in row["note"] \
+        or "the paper's time" in row["note"] or "load average" in row["note"]
+
+
+def strip(x, key=""):
+    """The summary without timing entries (timing headline rows keep quantity, unit, paper)."""
+    if isinstance(x, dict):
+        if {"quantity", "unit", "ours", "note"} <= set(x) and is_timing_row(x):
+            return {k: x[k] for k in ("quantity", "unit", "paper")}
+        return {k: strip(v, k) for k, v in x.items() if not TIMING_KEY.search(k)}
+    return [strip(v) for v in x] if isinstance(x, list) else x
+
+
+def main(local: Path, cluster: Path) -> int:
+    a = sorted(p.relative_to(local) for p in local.glob("results/*/summary.json"))
+    b = sorted(p.relative_to(cluster) for p in cluster.glob("results/*/summary.json"))
+    if a != b or not a:
+        print(f"summaries differ: {a} vs {b}")
+        return 1
+    differ = [str(p) for p in a if strip(json.loads((local / p).read_text()))
+              != strip(json.loads((cluster / p).read_text()))]
+    print(f"{len(a)} summaries; differing apart from timings: {differ or 'none'}")
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(Path(sys.argv[1]), Path(sys.argv[2])))
