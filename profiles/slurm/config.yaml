@@ -12,7 +12,7 @@ latency-wait: 60          # s to wait for outputs to appear on the shared file s
 printshellcmds: true
 keep-going: false
 rerun-triggers: [code, input, mtime, params, software-env]
-slurm-logdir: results/logs/slurm   # one Slurm log per job: results/logs/slurm/<rule>/<wildcards>/<jobid>.log
+slurm-logdir: results/logs/slurm   # one Slurm log per job, in a folder per rule
 
 # Threads and per-rule resources: profiles/default/config.yaml (loaded too). Site-wide
 # Slurm settings go here:
