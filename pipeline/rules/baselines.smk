@@ -3,6 +3,11 @@
 
 BASE = config["baselines"]
 BASE_DIR = "results/baselines"
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs.
+localrules:
+    baselines_summary,
+
+
 BASE_ARMS = {task: [arm_file_relpath(a) for a in BASE[task]["arms"]] for task in ("tomato_harvest", "apple_pick", "vine_prune")}
 
 

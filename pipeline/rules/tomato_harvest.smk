@@ -7,6 +7,10 @@ TOMATO = config["tomato_harvest"]
 TOMATO_DIR = "results/tomato_harvest"
 tomato_settings(TOMATO)  # cross-field checks (ordered ranges, bands) before any job runs
 
+# Jobs of a few seconds run in the main Snakemake process, not as cluster jobs.
+localrules:
+    tomato_harvest_task_space, tomato_harvest_summary,
+
 
 rule tomato_harvest_task_space:
     input:

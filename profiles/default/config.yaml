@@ -13,6 +13,10 @@ set-threads:
   ik_benchmark: 4
   apple_ik_check: 2
   vine_evaluation: 4
+  tomato_harvest_optimise: 2
+  tomato_harvest_compare: 2
+  tomato_harvest_validate: 2
+  baselines_tomato_harvest: 2
 
 # Measured on the full config (2 cores): seconds and max_rss in MB of
 # results/benchmarks/**/<rule>.tsv; requests are about 2x memory (>= 1000 MB) and
@@ -36,3 +40,6 @@ set-resources:
   vine_optimisation:        # 14 s, 276 MB
     mem_mb: 1000
     runtime: 10
+  tomato_harvest_optimise:  # 161 s, 227 MB (NSGA-II 300 x 10, 4.8 M posture-free solves)
+    mem_mb: 1000
+    runtime: 30
