@@ -289,6 +289,10 @@ def _joint(i: int, row: Any, kinds: Mapping[str, str], ls: float, as_: float, pa
             vals[col] = value
         else:
             vals[col] = _number(value, path, fieldname) * scales[col]
+    lo, hi = vals["lower"], vals["upper"]
+    if not isinstance(lo, str) and not isinstance(hi, str) and lo >= hi:
+        raise ArmFileError(path, f"{where}.lower", f"lower limit {row[5]} must be < upper limit {row[6]} "
+                           f"(file units)")
     if jtype == "R" and isinstance(vals["theta"], str) or jtype == "P" and isinstance(vals["d"], str):
         raise ArmFileError(path, f"{where}.{'theta' if jtype == 'R' else 'd'}",
                            "the joint variable's own column must be a constant offset, not a design variable")
