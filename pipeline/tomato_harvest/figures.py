@@ -10,6 +10,7 @@ import pandas as pd
 from pipeline.plotting import STUDY_COLOURS, plt, save
 
 from .settings import DESIGN_NAMES, REGIONS, TaskSpace
+from .summary import PAPER_SWEEP_PEAKS
 from .task_space import candidate_mask, classify, uniform_directions
 
 C = STUDY_COLOURS["tomato_harvest"]
@@ -106,7 +107,6 @@ def plot_comparison(compare: Mapping, validation: Mapping, out: str | Path) -> N
     save(fig, out)
 
 
-PAPER_SWEEP = {"d1": (122.3, 93.02), "d3": (363.3, 93.22), "d5": (600.0, 92.88), "d7": (287.0, 93.29)}
 
 
 def plot_sweeps(sweeps: pd.DataFrame, centre_mm: Mapping, out: str | Path) -> None:
@@ -116,7 +116,7 @@ def plot_sweeps(sweeps: pd.DataFrame, centre_mm: Mapping, out: str | Path) -> No
         g = sweeps[sweeps.variable == name]
         ax.plot(g.value_mm, 100 * g.reachability, "o-", color=C, ms=3, label="ours")
         ax.axvline(centre_mm[name], color=C, ls=":", label=f"our design {centre_mm[name]:.1f} mm")
-        v, r = PAPER_SWEEP[name]
+        v, r = PAPER_SWEEP_PEAKS[name]
         ax.plot(v, r, "D", color="b", label=f"paper: {r} % at {v} mm")
         ax.set_xlabel(f"{name} [mm]"); ax.set_ylabel("picking reachability [%]"); ax.legend(fontsize=7)
     fig.suptitle("Single-parameter sweeps (Fig. 7): other three lengths at our chosen design")

@@ -10,6 +10,7 @@ from .settings import DESIGN_NAMES
 STUDY = "tomato_harvest"
 PAPER = {"d1": 122.3, "d3": 363.3, "d5": 600.0, "d7": 287.0, "sigma": 6.275, "L_text": 403.3507,
          "L_table4": 1372.9, "reach": 92.88}  # Peng et al. 2024, Section 2.3.2 and Table 4
+# Peng et al. 2024, Fig. 7: (value at the optimum [mm], peak reachability [%]) of each single-length sweep.
 PAPER_SWEEP_PEAKS = {"d1": (122.3, 93.02), "d3": (363.3, 93.22), "d5": (600.0, 92.88), "d7": (287.0, 93.29)}
 
 
