@@ -6,6 +6,7 @@ from pathlib import Path
 from snakemake.utils import min_version, validate
 
 from pipeline.config import check_config, section_schemas
+from pipeline.provenance import source_digest
 
 min_version("9.0")
 
@@ -37,6 +38,15 @@ for _rules in sorted(Path(workflow.basedir, "pipeline/rules").glob("*.smk")):
     if _rules.name != "common.smk":
 
         include: str(_rules.relative_to(workflow.basedir))
+
+
+# Code provenance: a script rule reruns when any project module its script imports
+# changes, not only the script itself (pipeline/provenance.py).
+for _rule in list(workflow.rules):
+    if _rule.script and not str(_rule.script).startswith(("http:", "https:")):
+        _script = Path(_rule.basedir.get_path_or_uri(secret_free=True), _rule.script)
+        if _script.is_file():
+            _rule.set_params(source_digest=source_digest(_script))
 
 
 rule all:
