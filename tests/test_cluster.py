@@ -209,3 +209,23 @@ def test_compare_ignores_planner_names_of_timing_rows_but_not_results(tmp_path):
         (d / "results/smoke/vine_prune").mkdir(parents=True)
         (d / "results/smoke/vine_prune/summary.json").write_text(json.dumps(s))
     assert compare.main(tmp_path / "x", tmp_path / "y", "smoke") == 0
+
+
+def test_compare_subset_needs_every_cluster_summary_locally_and_equal(tmp_path):
+    spec = importlib.util.spec_from_file_location("compare", ROOT / "tests/fake_cluster/compare.py")
+    compare = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(compare)
+    row = {"quantity": "q", "unit": "mm", "paper": 1.0, "ours": 2.0, "note": ""}
+    for study in ("apple_pick", "vine_prune"):
+        (tmp_path / f"local/results/smoke/{study}").mkdir(parents=True)
+        (tmp_path / f"local/results/smoke/{study}/summary.json").write_text(json.dumps({"headline": [row]}))
+    (tmp_path / "cluster/results/smoke/apple_pick").mkdir(parents=True)
+    out = tmp_path / "cluster/results/smoke/apple_pick/summary.json"
+    out.write_text(json.dumps({"headline": [row]}))
+    local, cluster = tmp_path / "local", tmp_path / "cluster"
+    assert compare.main(local, cluster, "smoke") == 1  # the cluster lacks vine_prune
+    assert compare.main(local, cluster, "smoke", subset=True) == 0
+    out.write_text(json.dumps({"headline": [dict(row, ours=3.0)]}))
+    assert compare.main(local, cluster, "smoke", subset=True) == 1  # a computed value differs
+    out.unlink()
+    assert compare.main(local, cluster, "smoke", subset=True) == 1  # nothing to compare

@@ -1,8 +1,10 @@
 """Compare every results/<run>/<study>/summary.json of two runs, apart from measured timings.
 
-    python compare.py LOCAL_DIR CLUSTER_DIR [RUN]   (workflow folders; exit 1 on a difference)
+    python compare.py [--subset] LOCAL_DIR CLUSTER_DIR [RUN]   (workflow folders; exit 1 on a difference)
 
-RUN (e.g. smoke) limits the comparison to results/RUN/. Timings (runtimes, solves per
+RUN (e.g. smoke) limits the comparison to results/RUN/. ``--subset``: the cluster ran only
+some targets, so every summary it wrote must be among the local run's and equal to it (at
+least one); without it both runs must hold the same summaries. Timings (runtimes, solves per
 second, speed-ups, load averages, fields named ``wall_*``) differ from run to run on a
 shared machine; every computed result must be identical. A timing row keeps its quantity
 without what is in parentheses, so a row naming whichever planner was fastest on that run
@@ -34,17 +36,20 @@ def strip(x, key=""):
     return [strip(v) for v in x] if isinstance(x, list) else x
 
 
-def main(local: Path, cluster: Path, run: str = "*") -> int:
+def main(local: Path, cluster: Path, run: str = "*", subset: bool = False) -> int:
     a = sorted(p.relative_to(local) for p in local.glob(f"results/{run}/**/summary.json"))
     b = sorted(p.relative_to(cluster) for p in cluster.glob(f"results/{run}/**/summary.json"))
-    if a != b or not a:
-        print(f"summaries differ: {a} vs {b}")
+    if (not set(b) <= set(a) if subset else a != b) or not b:
+        print(f"summaries differ: {[str(x) for x in a]} (local) vs {[str(x) for x in b]} (cluster)")
         return 1
-    differ = [str(p) for p in a if strip(json.loads((local / p).read_text()))
+    differ = [str(p) for p in b if strip(json.loads((local / p).read_text()))
               != strip(json.loads((cluster / p).read_text()))]
-    print(f"{len(a)} summaries; differing apart from timings: {differ or 'none'}")
+    print(f"{len(b)} summaries{f' (of {len(a)} local)' if subset else ''}; differing apart from timings: {differ or 'none'}")
     return 1 if differ else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(Path(sys.argv[1]), Path(sys.argv[2]), *sys.argv[3:4]))
+    args = sys.argv[1:]
+    sub = "--subset" in args
+    args = [x for x in args if x != "--subset"]
+    sys.exit(main(Path(args[0]), Path(args[1]), *args[2:3], subset=sub))

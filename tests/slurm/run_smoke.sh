@@ -11,6 +11,9 @@
 # passes the repository after its own `bin/run smoke`); without it a local smoke run is
 # made first in a second copy. WORKDIR: default a new temporary folder. Needs root or sudo
 # (daemons); about as long as a local smoke run.
+# SLURM_TARGETS (optional, space-separated Snakemake targets, e.g. "results/smoke/ik/benchmark.csv
+# results/smoke/vine_prune/summary.json"): run only these on Slurm and compare the summaries
+# they produce (.ci/run does this to keep CI short); unset: the whole smoke workflow.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 ref=${1:-}
@@ -41,7 +44,7 @@ start=$(date +%s)
 # Status checks every few seconds instead of the profile's 20 s / 10 s: the smoke jobs are short.
 if ! (cd "$work/slurm" && "$py" -m snakemake --profile profiles/slurm --max-threads "$max" \
       --configfile config/smoke.yaml --slurm-init-seconds-before-status-checks 5 \
-      --seconds-between-status-checks 5 --latency-wait 10 > run.log 2>&1); then
+      --seconds-between-status-checks 5 --latency-wait 10 ${SLURM_TARGETS:-} > run.log 2>&1); then
   echo "[slurm smoke] the Slurm run failed; last lines of $work/slurm/run.log:" >&2
   tail -40 "$work/slurm/run.log" >&2
   exit 1
@@ -54,4 +57,4 @@ echo "[slurm smoke] ik_benchmark: $first"
 want=$(( max < 4 ? max : 4 ))
 case "$first" in *"OMP_NUM_THREADS=$want,"*) ;; *)
   echo "[slurm smoke] ik_benchmark did not run on $want threads" >&2; exit 1 ;; esac
-"$py" "$root/tests/fake_cluster/compare.py" "$ref" "$work/slurm" smoke
+"$py" "$root/tests/fake_cluster/compare.py" ${SLURM_TARGETS:+--subset} "$ref" "$work/slurm" smoke
