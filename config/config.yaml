@@ -476,6 +476,16 @@ codesign:
       task: config/tasks/sweet_pepper.yaml
       reach: {restarts: 3, max_iter: 40, tol_pos_mm: 0.01, tol_rot_deg: 0.001, warm_start: true}
       objectives: [unreachability, total_length, manipulability]
+      # Torque limits of tomato7's motors (arm file dynamics.motors, payload 1.5 kg): designs whose
+      # motion set (home -> each of 5 seeded reached targets -> home, kinematic timing) needs more
+      # than the peak joint torque are infeasible; the chosen design's motions are then also
+      # lengthened until every joint torque stays within 80 % of its peak limit.
+      constraints: [{name: torque_feasible, value: 1.0}]
       choice: {weights: [0.6, 0.3, 0.1]}
       optimiser: {pop_size: 60, n_gen: 60, beta: 1.0e-6, patience: 3}   # the paper's beta rule, 60-generation cap
-      motion: {n_targets: 5, segment_min_s: 1.0, dt_s: 0.01, margin: 0.8}
+      motion:
+        n_targets: 5
+        segment_min_s: 1.0
+        dt_s: 0.01
+        margin: 0.8
+        torque_limits: {use: true, margin: 0.8, which: peak}

@@ -118,5 +118,6 @@ codesign:
       reach: {warm_start: true}
       objectives: [unreachability, total_length, manipulability]
       choice: {weights: [0.6, 0.3, 0.1]}
+      constraints: [{name: torque_feasible, value: 1.0}]
       optimiser: {pop_size: 8, n_gen: 4, beta: 1.0e-6, patience: 2}
-      motion: {n_targets: 2}
+      motion: {n_targets: 2, torque_limits: {use: true, margin: 0.8, which: peak}}

@@ -121,6 +121,18 @@ properties:
           the *_timed sequences stretch each segment (never below segment_duration_s) until
           its peak joint speed, acceleration and tool speed are within this fraction of
           apple_pick.limits
+      torque_limits:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          torque-aware timing: each segment of the *_timed sequences is lengthened until every joint torque (inverse dynamics
+          of the arm file's inertial data, payload included) stays within margin x the motors' limit
+        properties:
+          use: {type: boolean, default: false}
+          margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: "fraction of the torque limit a segment may use"}
+          which: {enum: [peak, rated], default: peak, description: "the motors' peak or rated joint torque (arm file dynamics.motors) [N m, N prismatic]"}
+          samples: {type: integer, minimum: 3, maximum: 100000, default: 101, description: "torque samples per segment, uniform in normalised time"}
   limits:
     type: object
     additionalProperties: false

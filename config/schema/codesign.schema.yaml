@@ -64,7 +64,7 @@ properties:
           minItems: 1
           maxItems: 4
           uniqueItems: true
-          items: {enum: [sigma, unreachability, total_length, manipulability, isotropy, joint_travel]}
+          items: {enum: [sigma, unreachability, total_length, manipulability, isotropy, joint_travel, peak_torque, energy]}
         constraints:
           type: array
           default: []
@@ -73,8 +73,8 @@ properties:
             additionalProperties: false
             required: [name, value]
             properties:
-              name: {enum: [min_reachability]}
-              value: {type: number, minimum: 0, maximum: 1}
+              name: {enum: [min_reachability, torque_feasible]}
+              value: {type: number, minimum: 0, maximum: 1, description: "min_reachability: share of targets; torque_feasible: largest allowed peak |tau| / limit"}
         optimiser:
           type: object
           additionalProperties: false
@@ -105,7 +105,19 @@ properties:
           additionalProperties: false
           default: {}
           properties:
-            n_targets: {type: integer, minimum: 1, maximum: 1000, default: 5, description: seeded sample of reached targets visited}
+            n_targets: {type: integer, minimum: 1, maximum: 1000, default: 5, description: "seeded sample of reached targets visited (also K of the torque objectives' motion set)"}
             segment_min_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 1.0}
             dt_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01}
             margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: share of the FMU check's joint limits used}
+            torque_limits:
+              type: object
+              additionalProperties: false
+              default: {}
+              description: >
+                torque-aware timing: each segment is lengthened until every joint torque (inverse dynamics
+                of the arm file's inertial data, payload included) stays within margin x the motors' limit
+              properties:
+                use: {type: boolean, default: false}
+                margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: "fraction of the torque limit a segment may use"}
+                which: {enum: [peak, rated], default: peak, description: "the motors' peak or rated joint torque (arm file dynamics.motors) [N m, N prismatic]"}
+                samples: {type: integer, minimum: 3, maximum: 100000, default: 101, description: "torque samples per segment, uniform in normalised time"}

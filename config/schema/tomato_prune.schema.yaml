@@ -162,6 +162,18 @@ properties:
       min_segment_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 0.5,
                       description: "shortest quintic segment [s]; longer where the limits need it"}
       dt_s: {type: number, minimum: 1.0e-4, maximum: 0.1, default: 0.01, description: "sample step of the trajectory tables [s]"}
+      torque_limits:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          torque-aware timing: each segment is lengthened until every joint torque (inverse dynamics
+          of the arm file's inertial data, payload included) stays within margin x the motors' limit
+        properties:
+          use: {type: boolean, default: false}
+          margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: "fraction of the torque limit a segment may use"}
+          which: {enum: [peak, rated], default: peak, description: "the motors' peak or rated joint torque (arm file dynamics.motors) [N m, N prismatic]"}
+          samples: {type: integer, minimum: 3, maximum: 100000, default: 101, description: "torque samples per segment, uniform in normalised time"}
       limits:
         type: object
         additionalProperties: false

@@ -8,6 +8,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from pipeline.toolkit.motion import TorqueSettings, torque_settings
+
 from .workspace import Hypothesis
 
 SECTION = "apple_pick"
@@ -32,6 +34,7 @@ class TrajectorySettings:
     T: float
     dt: float
     margin: float = 0.95
+    torque: TorqueSettings = TorqueSettings()
 
 
 @dataclass(frozen=True)
@@ -52,7 +55,7 @@ def trajectory_settings(c: Mapping[str, Any]) -> TrajectorySettings:
     margin = _finite(c.get("limit_margin", 0.95), "trajectory.limit_margin", 0.0)
     if margin > 1:
         raise ValueError(f"config {SECTION}.trajectory.limit_margin: got {margin}; allowed: (0, 1]")
-    return TrajectorySettings(T, dt, margin)
+    return TrajectorySettings(T, dt, margin, torque_settings(c.get("torque_limits"), f"{SECTION}.trajectory.torque_limits"))
 
 
 def limits(c: Mapping[str, Any]) -> Limits:

@@ -11,7 +11,8 @@ import numpy as np
 
 from casadi_models import kinematics, load_arm
 from pipeline.sampling import rng_from, sample_joints
-from pipeline.toolkit.motion import Limits, build_manifest, segment_durations as timed_durations
+from pipeline.toolkit.motion import (Limits, build_manifest, segment_durations as timed_durations, torque_check,
+                                     torque_report, torque_timing)
 
 from . import settings
 from .analytic_ik import BRANCH_NAMES, admissible, analytic_ik
@@ -192,10 +193,12 @@ TIMED_SUFFIX = "_timed"  # a sequence "<plan>_timed" reuses the via points of <p
 
 
 def segment_durations(name: str, plan: Plan, ts, lim, kin) -> np.ndarray | float:
-    """The paper's fixed duration, or for a ``*_timed`` sequence the shortest limit-keeping ones."""
+    """The paper's fixed duration, or for a ``*_timed`` sequence the shortest limit-keeping ones
+    (joint torques too with ``trajectory.torque_limits.use``)."""
     if not name.endswith(TIMED_SUFFIX):
         return ts.T
-    return timed_durations(plan.Q, ts.T, ts.dt, Limits(lim.qd_max, lim.qdd_max, lim.v_tool_max, ts.margin), kin)
+    return timed_durations(plan.Q, ts.T, ts.dt, Limits(lim.qd_max, lim.qdd_max, lim.v_tool_max, ts.margin), kin,
+                           torque=torque_timing(kin.arm, ts.torque))
 
 
 @dataclass
@@ -266,6 +269,7 @@ def checks_study(section: Mapping[str, Any], manifest: dict, tables: dict) -> tu
     arm = load_arm(section["arm"])
     kin = kinematics(section["arm"])
     lim = settings.limits(section["limits"])
+    tt = torque_check(arm, settings.trajectory_settings(section["trajectory"]).torque)
     lo, hi = arm.joint_limits()
     base = np.asarray(manifest["scene"]["base_position_world_m"])
     ko_lo, ko_hi = (np.asarray(manifest["scene"]["keep_out_world_m"][k]) for k in ("lo", "hi"))
@@ -282,6 +286,7 @@ def checks_study(section: Mapping[str, Any], manifest: dict, tables: dict) -> tu
                      "min_keep_out_clearance_transfer_m": float(-depth[transfer].max()) if transfer.any() else None,
                      "max_approach_deviation_m": ck.approach_deviation(P, df["segment"].to_numpy(), entry["segments"]),
                      "duration_s": float(df["t"].iloc[-1]), "n_samples": int(len(df)),
+                     "torque": torque_report(df, tt),
                      "n_violations": len(found), "violations_by_check": _count(found)}
         violations += found
         motion[name] = {"t": df["t"].to_numpy(), "P": P, "v": v, "depth": depth, "transfer": transfer}

@@ -98,6 +98,15 @@ def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]
     rows.append(Headline("peak joint acceleration (orchard sequence)", "rad/s^2", None, max(o["qdd_peak_rad_s2"]), ""))
     rows.append(Headline("peak tool speed (orchard sequence)", "m/s", 1.5, o["tool_speed_peak_m_s"],
                          "paper: arm speed set to 1.5 m/s in the test"))
+    for name in ("orchard", "orchard_timed"):
+        tq = checks["trajectories"].get(name, {}).get("torque")
+        if tq is None:
+            continue
+        rows.append(Headline(f"peak joint torque / motor limit ({name} sequence)", "-", None, tq["peak_ratio"],
+                             f"joint {tq['peak_joint']} at t = {tq['peak_t_s']:.2f} s; {tq['which']} torques of the "
+                             f"arm file's motors, construction-model inertia with its {tq['payload_kg']:g} kg payload"))
+        rows.append(Headline(f"mechanical energy ({name} sequence)", "J", None, tq["energy_J"],
+                             "int sum |tau qd| dt over the trajectory table (no regeneration)"))
     rows.append(Headline("trajectory check violations (all trajectories)", "-", None, checks["n_violations"],
                          ", ".join(f"{k}: {v}" for k, v in checks["violations_by_check"].items()) or "none"))
     return with_tolerances(rows, TOLERANCES)
@@ -148,4 +157,7 @@ def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed
                          headline=headline(ws, ik, manifest, checks), details=details,
                          assumptions=assumptions(section), method=METHOD,
                          alerts=[f"{n} trajectory check violation(s) of kind {k} (violations.csv)"
-                                 for k, n in checks["violations_by_check"].items() if n])
+                                 for k, n in checks["violations_by_check"].items() if n]
+                         + [f"{name} needs {t['torque']['peak_ratio']:.3g} x the {t['torque']['which']} torque of "
+                            f"joint {t['torque']['peak_joint']}" for name, t in checks["trajectories"].items()
+                            if t.get("torque", {}).get("peak_ratio", 0) > 1])

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from casadi_models.arm import load_arm
+from pipeline.toolkit.motion import TorqueSettings, torque_settings
+from pipeline.toolkit.objectives import TORQUE_NAMES
 from pipeline.toolkit.optimise import NSGA2Settings
 
 SECTION = "codesign"
@@ -33,6 +35,7 @@ class Motion:
     segment_min_s: float
     dt_s: float
     margin: float
+    torque: TorqueSettings = TorqueSettings()
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,17 @@ def case(c: Mapping[str, Any], i: int) -> Case:
     w = tuple(float(x) for x in ch.get("weights", [1.0] * len(objs)))
     if len(w) != len(objs) or sum(w) <= 0:
         _fail(f"{where}.choice.weights", list(w), f"{len(objs)} non-negative weights (one per objective), not all 0")
+    cons = tuple((g["name"], float(g["value"])) for g in c.get("constraints", []))
+    torque_used = sorted(set(objs) & set(TORQUE_NAMES) | {n for n, _ in cons if n in TORQUE_NAMES})
+    if torque_used:
+        if arm.dynamics is None or not arm.dynamics.motors:
+            _fail(f"{where}.objectives", torque_used, f"torque objectives need an arm file with dynamics.motors ({arm.name} has none)")
+        if not ({"unreachability", "sigma"} & set(objs) or any(n == "min_reachability" for n, _ in cons)):
+            _fail(f"{where}.objectives", list(objs), f"with {torque_used} also unreachability or sigma, or the "
+                  "constraint min_reachability (a design reaching nothing has an empty motion set)")
+    for k, (n, v) in enumerate(cons):
+        if n == "torque_feasible" and v <= 0:
+            _fail(f"{where}.constraints[{k}].value", v, "torque_feasible: a peak |tau| / limit in (0, 1]")
     r = c["reach"]
     pre = r.get("prefilter")
     if pre:
@@ -84,11 +98,12 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         namespace=tuple(c.get("seed_namespace", [SECTION, c["name"]])),
         reach=Reach(int(r["restarts"]), int(r["max_iter"]), r["tol_pos_mm"] * 1e-3, float(r["tol_rot_deg"]),
                     bool(r["warm_start"]), dict(pre) if pre else None),
-        objectives=objs, constraints=tuple((g["name"], float(g["value"])) for g in c.get("constraints", [])),
+        objectives=objs, constraints=cons,
         optimiser=NSGA2Settings(int(o["pop_size"]), int(o["n_gen"]), float(o["pc"]), float(o["pm"]),
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),
         weights=w, reference_designs=refs,
-        motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"])))
+        motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
+                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")))
 
 
 def settings(section: Mapping[str, Any]) -> dict[str, Case]:

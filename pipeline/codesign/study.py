@@ -17,12 +17,13 @@ from casadi_models import kinematics, load_arm
 from casadi_models.ik import IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics
 from pipeline.sampling import rng_from, seed_from
-from pipeline.toolkit.objectives import CONSTRAINTS, Evaluator, objective
+from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
 from pipeline.toolkit.optimise import OptimisationResult, choose_weighted, run_nsga2
 from pipeline.toolkit.reach import Reach, elbow_limit, spherical_wrist_filter
 from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task, in_keep_out, load_task, resolve_task_path, sample_task
-from pipeline.toolkit.motion import (Motion, Waypoint, approach_and_back, backed_off, build_manifest, inside_limits,
-                                     limits_from_arm, segment_durations)
+from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,
+                                     build_manifest, inside_limits, limits_from_arm, segment_durations, torque_check,
+                                     torque_report, torque_timing)
 
 from .settings import Case
 
@@ -106,14 +107,34 @@ def prefilter_for(case: Case, kin: Kinematics, exact: bool = False):
     return make
 
 
+def motion_limits(case: Case, kin: Kinematics, limits: Mapping[str, Any]) -> Limits:
+    """The FMU check's joint speed and acceleration ``limits`` scaled by the case's motion margin."""
+    return limits_from_arm(kin.arm, (limits["revolute"]["velocity"], limits["revolute"]["acceleration"]),
+                           (limits["prismatic"]["velocity"], limits["prismatic"]["acceleration"]), None,
+                           case.motion.margin)
+
+
+def motion_set(case: Case, kin: Kinematics, n_targets: int, seed: int, limits: Mapping[str, Any]) -> MotionSet | None:
+    """The torque objectives' motion set of the case (target order from stream
+    ``(seed, *namespace, "torque_set")``); None for an arm file without motors."""
+    dyn = kin.arm.dynamics
+    if dyn is None or not dyn.motors:
+        return None
+    order = rng_from(seed, *case.namespace, "torque_set").permutation(n_targets)
+    m = case.motion
+    return MotionSet(kin, order, m.n_targets, m.segment_min_s, m.dt_s, motion_limits(case, kin, limits), m.torque)
+
+
 def evaluator(case: Case, kin: Kinematics, st: SampledTask, seed: int, threads: int = 0,
-              warm_start: bool | None = None) -> Evaluator:
+              warm_start: bool | None = None, limits: Mapping[str, Any] | None = None) -> Evaluator:
     """Cached reach of designs of the case (IK seed ``(seed, *namespace, "ik")``, the same for
-    every design: common random numbers)."""
+    every design: common random numbers); with the FMU check's joint ``limits`` also the
+    torque objectives' motion set (:func:`motion_set`)."""
     warm = case.reach.warm_start if warm_start is None else warm_start
     s_ik, opts, pre = seed_from(seed, *case.namespace, "ik"), ik_options(case, threads), prefilter_for(case, kin, warm)
     reach = lambda p, q0, hint: evaluate_task(kin, st, p, s_ik, opts, pre(p) if pre else None, q0, hint)  # noqa: E731
-    return Evaluator(kin, reach, warm)
+    ms = None if limits is None else motion_set(case, kin, len(st.T), seed, limits)
+    return Evaluator(kin, reach, warm, motion_set=ms)
 
 
 def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
@@ -122,15 +143,26 @@ def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
     row = {f"{k}_mm": round(float(v) * 1e3, 6) for k, v in zip(ev.kin.arm.design_names, p)}
     row.update({n: objective(n).fn(ev, p) for n in case.objectives})
     row.update(reachability=r.reachability, solved_share=float(np.mean(r.solved)), sigma_deg=r.sigma_deg)
+    if ev.motion_set is not None:
+        tq = ev.torques(p)
+        row.update({f"motion_set_{k}": v for k, v in tq.items()})
     return row
 
 
-def optimise_study(case: Case, seed: int, st: SampledTask, threads: int = 0) -> tuple[OptimisationResult, dict]:
-    """NSGA-II over the arm file's design variables, the chosen design, the initial design."""
+def optimise_study(case: Case, seed: int, st: SampledTask, threads: int = 0,
+                   limits: Mapping[str, Any] | None = None) -> tuple[OptimisationResult, dict]:
+    """NSGA-II over the arm file's design variables, the chosen design, the initial design.
+
+    ``limits`` (the FMU check's joint speed and acceleration limits) time the motion set of the
+    torque objectives (``peak_torque``, ``energy``, ``torque_feasible``); without them those
+    objectives are refused and the design rows carry no torque numbers."""
     t0 = time.perf_counter()
     kin = kinematics(case.arm)
     arm = kin.arm
-    ev = evaluator(case, kin, st, seed, threads)
+    used = sorted(set(case.objectives) & set(TORQUE_NAMES) | {n for n, _ in case.constraints if n in TORQUE_NAMES})
+    if used and limits is None:
+        raise ValueError(f"codesign case {case.name}: {used} need the joint limits (fmu_check.limits) to time the motion set")
+    ev = evaluator(case, kin, st, seed, threads, limits=limits)
     objs = [objective(n) for n in case.objectives]
     senses = [o.sense for o in objs]
 
@@ -158,6 +190,10 @@ def optimise_study(case: Case, seed: int, st: SampledTask, threads: int = 0) -> 
                                                           for i, n in enumerate(arm.design_names)},
         "reference_designs": refs, "runtime_s": time.perf_counter() - t0,
     }
+    if ev.motion_set is not None:
+        result["motion_set"] = {"n_targets": case.motion.n_targets, "torque_limit": case.motion.torque.which,
+                                "samples_per_segment": case.motion.torque.samples,
+                                "timing": "kinematic limits only (fmu_check.limits x motion.margin)"}
     return res, result
 
 
@@ -214,11 +250,18 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     way, notes = plan_waypoints(kin, st, r, p, picks, seed_from(seed, *case.namespace, "motion_ik"),
                                 ik_options(case, threads))
     m = case.motion
-    lim = limits_from_arm(kin.arm, (limits["revolute"]["velocity"], limits["revolute"]["acceleration"]),
-                          (limits["prismatic"]["velocity"], limits["prismatic"]["acceleration"]), None, m.margin)
+    lim = motion_limits(case, kin, limits)
     Q = np.stack([w.q for w in way])
+    kinematic = segment_durations(Q, m.segment_min_s, m.dt_s, lim)
+    durations, infeasible = kinematic, None
+    if m.torque.use:
+        try:
+            durations = segment_durations(Q, m.segment_min_s, m.dt_s, lim, torque=torque_timing(kin.arm, m.torque, p))
+        except TorqueInfeasible as e:  # flagged in the summary; the motion keeps its kinematic timing
+            infeasible = str(e)
+            log.warning("%s: %s", case.name, e)
     motion = Motion(case.name, f"{case.name}: chosen design through {len(picks)} seeded reached targets", tuple(way),
-                    segment_durations(Q, m.segment_min_s, m.dt_s, lim))
+                    durations)
     # named like its FMU-check folder (fmu_check/codesign_<case>/), so the check's summary has a row per case
     manifest, tables = build_manifest(f"{STUDY}_{case.name}", case.arm, dict(zip(kin.arm.design_names, p)), [motion],
                                       m.dt_s, extra={"case": case.name})
@@ -229,6 +272,9 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
               "duration_s": motion.duration, "segment_durations_s": motion.durations.tolist(), "margin": m.margin,
               "tool_samples_in_keep_out": int(np.sum(inside >= 0)),
               "keep_out_hit": sorted({st.task.keep_out[k]["name"] for k in inside[inside >= 0]}),
+              "kinematic_duration_s": float(kinematic.sum()),
+              "torque": {**torque_report(df, torque_check(kin.arm, m.torque, p)), "timing": m.torque.use,
+                         "margin": m.torque.margin, "infeasible": infeasible},
               "notes": notes, "runtime_s": time.perf_counter() - t0}
     log.info("%s: motion through %d targets, %.2f s, %d tool samples in keep-out volumes",
              case.name, len(picks), motion.duration, result["tool_samples_in_keep_out"])

@@ -29,7 +29,14 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
                  f"converged at generation {optimum['converged_at']} (beta rule)" if optimum["converged_at"]
                  else f"generation cap {optimum['optimiser']['n_gen']} reached"),
         Headline("motion duration through the sampled targets", "s", None, motion["duration_s"],
-                 f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the joint limits"),
+                 f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the joint limits"
+                 + (f" and {motion['torque']['margin']:g} of the motors' {motion['torque']['which']} torques"
+                    if motion["torque"]["timing"] and not motion["torque"]["infeasible"] else "")),
+        Headline("peak joint torque of the motion / motor limit", "-", None, motion["torque"]["peak_ratio"],
+                 f"joint {motion['torque']['peak_joint']} at t = {motion['torque']['peak_t_s']:.2f} s, "
+                 f"{motion['torque']['which']} torque limits of {case.arm}"),
+        Headline("mechanical energy of the motion", "J", None, motion["torque"]["energy_J"],
+                 "int sum |tau qd| dt over the trajectory table (no regeneration)"),
         Headline("FMU co-simulated trajectories passed", "-", None,
                  sum(1 for t in fmu["trajectories"] if t["passed"]),
                  "; ".join(f"{t['name']}: {t['reason']}" for t in fmu["trajectories"])),
@@ -59,10 +66,17 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
     details = {"case": case.name, "arm": case.arm, "task": task, "initial": optimum["initial"],
                "chosen": optimum["chosen"], "reference_designs": optimum["reference_designs"],
                "front_size": optimum["front_size"], "n_evaluations": optimum["n_evaluations"],
-               "motion": {k: motion[k] for k in ("n_targets", "duration_s", "tool_samples_in_keep_out")},
+               "motion": {k: motion[k] for k in ("n_targets", "duration_s", "kinematic_duration_s",
+                                                 "tool_samples_in_keep_out", "torque")},
+               "motion_set": optimum.get("motion_set"),
                "fmu": [{k: t.get(k) for k in ("name", "passed", "reason", "max_tool_position_error_m")}
                        for t in fmu["trajectories"]]}
     alerts = [f"{t['name']} failed the FMU check: {t['reason']}" for t in fmu["trajectories"] if not t["passed"]]
+    tq = motion["torque"]
+    if tq["infeasible"]:
+        alerts.append(f"torque-aware timing refused (kinematic timing kept): {tq['infeasible']}")
+    if tq["peak_ratio"] > 1:
+        alerts.append(f"the motion needs {tq['peak_ratio']:.3g} x the {tq['which']} torque of joint {tq['peak_joint']}")
     if optimum["optimiser"].get("beta") is not None and not optimum["converged_at"]:
         alerts.append(f"NSGA-II reached its generation cap ({optimum['optimiser']['n_gen']}) before the beta rule "
                       f"(beta = {optimum['optimiser']['beta']:g}) was met")

@@ -73,6 +73,7 @@ rule codesign_optimise:
     params:
         case=lambda w: CASE_CFG[w.case],
         seed=config["seed"],
+        limits=config["fmu_check"]["limits"],  # timing of the torque objectives' motion set
     threads: 2
     wildcard_constraints:
         case="|".join(CASE_CFG) or "^$",

@@ -11,7 +11,8 @@ with redirect_log(snakemake.log[0]):
     out = snakemake.output
     case = case_settings(snakemake.params.case, 0)
     st = read_targets(pd.read_parquet(snakemake.input.targets), case)
-    res, result = optimise_study(case, snakemake.params.seed, st, threads=snakemake.threads)
+    res, result = optimise_study(case, snakemake.params.seed, st, threads=snakemake.threads,
+                                  limits=snakemake.params.limits)
     write_json(result, out.result)
     res.front.to_csv(out.front, index=False, float_format="%.6g")
     res.evaluated.to_csv(out.evaluated, index=False, float_format="%.6g")

@@ -110,7 +110,7 @@ def motions_study(section: Mapping[str, Any], seed: int, table: pd.DataFrame,
         name = f"bunch_{len(motions)}"
         wps = inside_limits(wps, *arm.joint_limits(p))
         Q = np.stack([w.q for w in wps])
-        dur = segment_durations(Q, ms.T_min, ms.dt, lim, kin, p)
+        dur = segment_durations(Q, ms.T_min, ms.dt, lim, kin, p, torque=ms.torque_timing(arm, p))
         motions.append(Motion(name, f"bunch model {int(m)}: home, then {len(picked)} peduncles (pre-approach "
                               f"{ms.pre_approach:g} m back along tool Z, pick, back)", tuple(wps), dur))
         bunches.append({"model": int(m), "picked_rows": picked, "skipped_rows": skipped, "trajectory": name})

@@ -80,7 +80,7 @@ def motions_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], po
     for k, idx in enumerate(groups):
         wps = inside_limits(prune_waypoints(idx, Q, ms.pre_approach), *arm.joint_limits(p))
         Qw = np.stack([w.q for w in wps])
-        T = segment_durations(Qw, ms.T_min, ms.dt, lim, kin, p)
+        T = segment_durations(Qw, ms.T_min, ms.dt, lim, kin, p, torque=ms.torque_timing(arm, p))
         motions.append(Motion(f"prune_{k}", f"home, then {idx.size} seeded reachable branches in slide order "
                               "(pre-approach, cut along the telescope axis, back)", tuple(wps), T))
         log.info("prune_%d: %d branches, %.2f s", k, idx.size, motions[-1].duration)

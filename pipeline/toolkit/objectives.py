@@ -17,7 +17,24 @@ Registry (name: unit, sense):
   joints (their extension) if the arm has any, else deg from mid-range; min (the minimax of
   slide and telescope travel of Ma et al. 2024's PRRPR design).
 
-Constraint ``min_reachability`` (value r): r - reachability <= 0.
+* ``peak_torque``: the largest |tau_i| / tau_limit_i over the design's motion set (-, the
+  motors' peak or rated joint torque of the arm file, ``motion.torque_limits.which``), min.
+  Dimensionless so that one number covers joints of different motors; > 1 means a motor is
+  overloaded somewhere.
+* ``energy``: mechanical energy of the motion set, sum over motions of
+  int sum_i |tau_i qd_i| dt, J, min (braking counted as work: no regeneration).
+
+The motion set of a design (:class:`MotionSet`): from home (zero posture clipped to the joint
+limits) to each of the first K reached targets of one seeded order of the task's targets and
+back, quintic segments timed by the kinematic limits only (joint speed and acceleration, the
+case's motion margin), so that the torque numbers say what the design's motors must deliver
+at the speed the kinematic limits allow. Torques: the arm file's inertial data, payload
+included, batched generated C (:func:`pipeline.toolkit.motion.timing_dynamics`). A design that
+reaches none of the targets has an empty set (peak_torque and energy 0): pair these with
+``unreachability``, ``sigma`` or ``min_reachability`` (the codesign settings require it).
+
+Constraints (g <= 0): ``min_reachability`` (value r): r - reachability; ``torque_feasible``
+(value r, e.g. 1): peak_torque - r.
 """
 from __future__ import annotations
 
@@ -29,7 +46,52 @@ import numpy as np
 
 from casadi_models.kinematics import Kinematics
 
+from pipeline.trajectory import quintic
+
+from .motion import Limits, TorqueSettings, segment_durations, timing_dynamics, torque_check
 from .reach import Reach
+
+
+@dataclass
+class MotionSet:
+    """The motion set of a design (see the module docstring): K = ``n_targets`` targets taken in
+    ``order`` (a fixed permutation of the task's targets, so designs share targets where they
+    reach them), segments of at least ``T_min`` s in whole ``dt`` steps within ``limits``,
+    torques at ``torque.samples`` points per segment against ``torque.which`` limits."""
+
+    kin: Kinematics
+    order: np.ndarray
+    n_targets: int
+    T_min: float
+    dt: float
+    limits: Limits
+    torque: TorqueSettings = TorqueSettings()
+    dyn: object = None
+
+    def waypoints(self, p: np.ndarray, r: Reach) -> np.ndarray:
+        """Home, target, home, ... (2K+1, n) [rad or m]; (0, n) with no reached target."""
+        lo, hi = self.kin.arm.joint_limits(p)
+        home = np.clip(np.zeros(self.kin.n), lo, hi)
+        picks = [i for i in self.order if r.reachable[i]][: self.n_targets]
+        if not picks:
+            return np.zeros((0, self.kin.n))
+        return np.stack([home] + [q for i in picks for q in (np.clip(r.q[i], lo, hi), home)])
+
+    def __call__(self, p: np.ndarray, r: Reach) -> dict:
+        """Peak |tau| / limit (-), energy [J], number of motions and total duration [s]."""
+        Q = self.waypoints(p, r)
+        if len(Q) == 0:
+            return {"peak_torque": 0.0, "energy": 0.0, "n_motions": 0, "duration_s": 0.0}
+        tt = torque_check(self.kin.arm, self.torque, p, self.dyn or timing_dynamics(self.kin.arm))
+        T = segment_durations(Q, self.T_min, self.dt, self.limits)
+        u = np.linspace(0.0, 1.0, self.torque.samples)
+        parts = [quintic(Q[k], Q[k + 1], T[k], u * T[k]) for k in range(len(T))]
+        q, qd, qdd = (np.concatenate([x[i] for x in parts]) for i in range(3))
+        tau = np.atleast_2d(tt.dyn.inverse_dynamics(q, qd, qdd, tt.p))
+        power = np.abs(tau * qd).sum(axis=1).reshape(len(T), len(u))
+        work = np.sum(0.5 * (power[:, 1:] + power[:, :-1]) * np.diff(u)[None, :], axis=1) * T
+        return {"peak_torque": float(np.max(np.abs(tau) / tt.limit)), "energy": float(work.sum()),
+                "n_motions": (len(Q) - 1) // 2, "duration_s": float(T.sum())}
 
 
 @dataclass
@@ -49,6 +111,19 @@ class Evaluator:
     warm_start: bool = False
     cache: dict = field(default_factory=dict)
     archive: list = field(default_factory=list)
+    motion_set: MotionSet | None = None
+    torque_cache: dict = field(default_factory=dict)
+
+    def torques(self, p: np.ndarray) -> dict:
+        """The design's :class:`MotionSet` numbers (cached per design)."""
+        if self.motion_set is None:
+            raise ValueError("objectives peak_torque / energy / torque_feasible need a motion set: "
+                             "the Evaluator was built without one (motion limits not given)")
+        p = self.kin.arm.design_vector(p)
+        key = tuple(np.round(p, 12))
+        if key not in self.torque_cache:
+            self.torque_cache[key] = self.motion_set(p, self(p))
+        return self.torque_cache[key]
 
     def __call__(self, p: np.ndarray) -> Reach:
         p = self.kin.arm.design_vector(p)
@@ -133,10 +208,14 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("manipulability", "m^3", "max", manipulability),
     Objective("isotropy", "-", "max", isotropy),
     Objective("joint_travel", "mm or deg", "min", joint_travel),
+    Objective("peak_torque", "-", "min", lambda ev, p: ev.torques(p)["peak_torque"]),
+    Objective("energy", "J", "min", lambda ev, p: ev.torques(p)["energy"]),
 )}
+TORQUE_NAMES = ("peak_torque", "energy", "torque_feasible")  # need a motion set
 
 CONSTRAINTS: dict[str, Callable[[Evaluator, np.ndarray, float], float]] = {
     "min_reachability": lambda ev, p, v: v - ev(p).reachability,
+    "torque_feasible": lambda ev, p, v: ev.torques(p)["peak_torque"] - v,
 }
 
 

@@ -139,7 +139,7 @@ def motions_study(section: Mapping[str, Any], seed: int, planning: Mapping[str, 
             continue
         wps = inside_limits(wps, *kin.arm.joint_limits())
         Q = np.stack([w.q for w in wps])
-        dur = segment_durations(Q, ms.T_min, ms.dt, lim, kin)
+        dur = segment_durations(Q, ms.T_min, ms.dt, lim, kin, torque=ms.torque_timing(kin.arm))
         motions.append(Motion(f"test1_{side}", f"{planner} Test 1 run 0, {side} side: {len(done)} of {q['n']} "
                               "cut-points (OMPL path waypoints" + (", shortcut" if world is not None else "") + ", then cut and back)", tuple(wps), dur))
         log.info("test1_%s: %d cut-points, %d waypoints, %.2f s", side, len(done), len(wps), motions[-1].duration)
