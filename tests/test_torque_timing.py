@@ -208,3 +208,28 @@ def test_torque_objectives_need_limits_and_a_reach_objective(tmp_path):
         case_settings(_case(tmp_path, objectives=["total_length", "energy"], constraints=[]), 0)
     with pytest.raises(ValueError, match=r"constraints\[0\]\.value: got 0\.0"):
         case_settings(_case(tmp_path, constraints=[{"name": "torque_feasible", "value": 0}]), 0)
+
+
+def test_motion_set_mirror_shortcut_equals_the_full_evaluation():
+    """Without friction only the ways out are evaluated; the full set gives the same numbers."""
+    from pipeline.toolkit.objectives import MotionSet
+    from pipeline.toolkit.reach import Reach
+    arm, kin = load_arm("tomato7"), kinematics("tomato7")
+    K = 3
+    r = Reach(phi=np.zeros(K), q=_waypoints(arm, K, 9), acceptable=np.pi)
+    lim = limits_from_arm(arm, (2.0, 8.0), (0.5, 2.0), None, 0.8)
+    ms = MotionSet(kin, np.arange(K), K, 1.0, 0.01, lim, ON)
+    got = ms(arm.p0, r)
+    Q = ms.waypoints(arm.p0, r)
+    T = segment_durations(Q, 1.0, 0.01, lim)
+    tt = torque_check(arm, ON)
+    u = np.linspace(0, 1, ON.samples)
+    peak, energy = 0.0, 0.0
+    for k in range(len(T)):
+        q, qd, qdd = quintic(Q[k], Q[k + 1], T[k], u * T[k])
+        tau = tt.dyn.inverse_dynamics(q, qd, qdd, tt.p)
+        peak = max(peak, float(np.max(np.abs(tau) / tt.limit)))
+        energy += float(np.trapezoid(np.abs(tau * qd).sum(axis=1), u * T[k]))
+    assert got["n_motions"] == K and got["duration_s"] == pytest.approx(T.sum())
+    assert got["peak_torque"] == pytest.approx(peak, rel=1e-9)
+    assert got["energy"] == pytest.approx(energy, rel=1e-9)

@@ -24,6 +24,11 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
     ]
     for n, meta in optimum["objectives"].items():
         rows.append(Headline(f"{n} of the chosen design", meta["unit"], None, ch[n], f"{meta['sense']}imised"))
+    for c in optimum["constraints"]:
+        if c["name"] == "torque_feasible" and "motion_set_peak_torque" in ch:
+            rows.append(Headline("peak torque / motor limit of the chosen design's motion set", "-", None,
+                                 ch["motion_set_peak_torque"], f"constraint torque_feasible: <= {c['value']:g}; "
+                                 f"home <-> {ch['motion_set_n_motions']} targets at kinematic timing"))
     rows += [
         Headline("NSGA-II generations run", "-", None, optimum["generations"],
                  f"converged at generation {optimum['converged_at']} (beta rule)" if optimum["converged_at"]
@@ -53,7 +58,11 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
            f"{case.reach.tol_pos_m * 1e3:g} mm / {case.reach.tol_rot_deg:g} deg tolerances; "
            f"warm starts {'on' if case.reach.warm_start else 'off'}.",
            "Motions: home = zero posture clipped to the limits; targets visited nearest first, each "
-           "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin."]
+           "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin.",
+           f"Joint torques: inverse dynamics of {case.arm}'s inertial data (construction model, payload "
+           f"{motion['torque']['payload_kg']:g} kg) against its motors' {case.motion.torque.which} torques; "
+           + (f"segments lengthened until every torque is within {case.motion.torque.margin:g} of its limit."
+              if case.motion.torque.use else "timing by the kinematic limits only (torque_limits.use false).")]
     if motion["tool_samples_in_keep_out"]:
         out.append(f"The planned tool path enters keep-out volume(s) {motion['keep_out_hit']} at "
                    f"{motion['tool_samples_in_keep_out']} samples: motions are not collision-planned (reported, not fixed).")

@@ -78,19 +78,26 @@ class MotionSet:
         return np.stack([home] + [q for i in picks for q in (np.clip(r.q[i], lo, hi), home)])
 
     def __call__(self, p: np.ndarray, r: Reach) -> dict:
-        """Peak |tau| / limit (-), energy [J], number of motions and total duration [s]."""
+        """Peak |tau| / limit (-), energy [J], number of motions and total duration [s].
+
+        Without friction the way back (target -> home) is the way out reversed in time:
+        q_back(u) = q_out(1 - u), q' flips sign, q'' does not, and tau = M q'' + C(q, q') q' + g
+        is even in q', so its torques and |tau . qd| are the way out's mirrored; only the way
+        out is evaluated then and its energy counted twice."""
         Q = self.waypoints(p, r)
         if len(Q) == 0:
             return {"peak_torque": 0.0, "energy": 0.0, "n_motions": 0, "duration_s": 0.0}
         tt = torque_check(self.kin.arm, self.torque, p, self.dyn or timing_dynamics(self.kin.arm))
         T = segment_durations(Q, self.T_min, self.dt, self.limits)
+        seg = np.arange(len(T)) if tt.friction else np.arange(0, len(T), 2)  # all, or the ways out
         u = np.linspace(0.0, 1.0, self.torque.samples)
-        parts = [quintic(Q[k], Q[k + 1], T[k], u * T[k]) for k in range(len(T))]
+        parts = [quintic(Q[k], Q[k + 1], T[k], u * T[k]) for k in seg]
         q, qd, qdd = (np.concatenate([x[i] for x in parts]) for i in range(3))
         tau = np.atleast_2d(tt.dyn.inverse_dynamics(q, qd, qdd, tt.p))
-        power = np.abs(tau * qd).sum(axis=1).reshape(len(T), len(u))
-        work = np.sum(0.5 * (power[:, 1:] + power[:, :-1]) * np.diff(u)[None, :], axis=1) * T
-        return {"peak_torque": float(np.max(np.abs(tau) / tt.limit)), "energy": float(work.sum()),
+        power = np.abs(tau * qd).sum(axis=1).reshape(len(seg), len(u))
+        work = np.sum(0.5 * (power[:, 1:] + power[:, :-1]) * np.diff(u)[None, :], axis=1) * T[seg]
+        return {"peak_torque": float(np.max(np.abs(tau) / tt.limit)),
+                "energy": float(work.sum() * (len(T) / len(seg))),
                 "n_motions": (len(Q) - 1) // 2, "duration_s": float(T.sum())}
 
 
