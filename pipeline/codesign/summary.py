@@ -24,12 +24,24 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
     ]
     for n, meta in optimum["objectives"].items():
         rows.append(Headline(f"{n} of the chosen design", meta["unit"], None, ch[n], f"{meta['sense']}imised"))
+    for c in optimum["constraints"]:
+        if c["name"] == "torque_feasible" and "motion_set_peak_torque" in ch:
+            rows.append(Headline("peak torque / motor limit of the chosen design's motion set", "-", None,
+                                 ch["motion_set_peak_torque"], f"constraint torque_feasible: <= {c['value']:g}; "
+                                 f"home <-> {ch['motion_set_n_motions']} targets at kinematic timing"))
     rows += [
         Headline("NSGA-II generations run", "-", None, optimum["generations"],
                  f"converged at generation {optimum['converged_at']} (beta rule)" if optimum["converged_at"]
                  else f"generation cap {optimum['optimiser']['n_gen']} reached"),
         Headline("motion duration through the sampled targets", "s", None, motion["duration_s"],
-                 f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the joint limits"),
+                 f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the joint limits"
+                 + (f" and {motion['torque']['margin']:g} of the motors' {motion['torque']['which']} torques"
+                    if motion["torque"]["timing"] and not motion["torque"]["infeasible"] else "")),
+        Headline("peak joint torque of the motion / motor limit", "-", None, motion["torque"]["peak_ratio"],
+                 f"joint {motion['torque']['peak_joint']} at t = {motion['torque']['peak_t_s']:.2f} s, "
+                 f"{motion['torque']['which']} torque limits of {case.arm}"),
+        Headline("mechanical energy of the motion", "J", None, motion["torque"]["energy_J"],
+                 "int sum |tau qd| dt over the trajectory table (no regeneration)"),
         Headline("FMU co-simulated trajectories passed", "-", None,
                  sum(1 for t in fmu["trajectories"] if t["passed"]),
                  "; ".join(f"{t['name']}: {t['reason']}" for t in fmu["trajectories"])),
@@ -46,7 +58,11 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
            f"{case.reach.tol_pos_m * 1e3:g} mm / {case.reach.tol_rot_deg:g} deg tolerances; "
            f"warm starts {'on' if case.reach.warm_start else 'off'}.",
            "Motions: home = zero posture clipped to the limits; targets visited nearest first, each "
-           "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin."]
+           "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin.",
+           f"Joint torques: inverse dynamics of {case.arm}'s inertial data (construction model, payload "
+           f"{motion['torque']['payload_kg']:g} kg) against its motors' {case.motion.torque.which} torques; "
+           + (f"segments lengthened until every torque is within {case.motion.torque.margin:g} of its limit."
+              if case.motion.torque.use else "timing by the kinematic limits only (torque_limits.use false).")]
     if motion["tool_samples_in_keep_out"]:
         out.append(f"The planned tool path enters keep-out volume(s) {motion['keep_out_hit']} at "
                    f"{motion['tool_samples_in_keep_out']} samples: motions are not collision-planned (reported, not fixed).")
@@ -59,10 +75,17 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
     details = {"case": case.name, "arm": case.arm, "task": task, "initial": optimum["initial"],
                "chosen": optimum["chosen"], "reference_designs": optimum["reference_designs"],
                "front_size": optimum["front_size"], "n_evaluations": optimum["n_evaluations"],
-               "motion": {k: motion[k] for k in ("n_targets", "duration_s", "tool_samples_in_keep_out")},
+               "motion": {k: motion[k] for k in ("n_targets", "duration_s", "kinematic_duration_s",
+                                                 "tool_samples_in_keep_out", "torque")},
+               "motion_set": optimum.get("motion_set"),
                "fmu": [{k: t.get(k) for k in ("name", "passed", "reason", "max_tool_position_error_m")}
                        for t in fmu["trajectories"]]}
     alerts = [f"{t['name']} failed the FMU check: {t['reason']}" for t in fmu["trajectories"] if not t["passed"]]
+    tq = motion["torque"]
+    if tq["infeasible"]:
+        alerts.append(f"torque-aware timing refused (kinematic timing kept): {tq['infeasible']}")
+    if tq["peak_ratio"] > 1:
+        alerts.append(f"the motion needs {tq['peak_ratio']:.3g} x the {tq['which']} torque of joint {tq['peak_joint']}")
     if optimum["optimiser"].get("beta") is not None and not optimum["converged_at"]:
         alerts.append(f"NSGA-II reached its generation cap ({optimum['optimiser']['n_gen']}) before the beta rule "
                       f"(beta = {optimum['optimiser']['beta']:g}) was met")
