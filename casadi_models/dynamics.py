@@ -261,3 +261,21 @@ def build_dynamics(arm: Arm | str, coriolis: bool = True) -> Dynamics:
 def dynamics(name: str) -> Dynamics:
     """Cached :func:`build_dynamics` for a shipped arm name or path."""
     return build_dynamics(load_arm(name))
+
+
+def torque_usage(arm: Arm, t: np.ndarray, tau: np.ndarray) -> dict[str, np.ndarray]:
+    """How hard a trajectory's joint torques ``tau`` (N, n) at times ``t`` (N,) [s] use the motors.
+
+    Returns per joint (n,): ``peak`` max |tau| and ``rms`` root mean square over time
+    (trapezoidal in t) [N m or N], and their ratios to the motors' peak and rated torques
+    (``peak_ratio`` > 1: beyond the peak torque; ``rms_ratio`` > 1: beyond the rated
+    torque if the motion were repeated without pause).
+    """
+    rated, peak = torque_limits(arm)
+    t, tau = np.asarray(t, float), np.atleast_2d(np.asarray(tau, float))
+    if tau.shape != (t.size, arm.n):
+        raise ValueError(f"arm {arm.name}: torques must be ({t.size}, {arm.n}), got {tau.shape}")
+    top = np.abs(tau).max(axis=0)
+    span = t[-1] - t[0]
+    rms = np.sqrt(np.trapezoid(tau ** 2, t, axis=0) / span) if span > 0 else np.abs(tau[0])
+    return {"peak": top, "rms": rms, "peak_ratio": top / peak, "rms_ratio": rms / rated}

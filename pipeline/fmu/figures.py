@@ -97,3 +97,42 @@ def plot_reference(ref: pd.DataFrame, sim: pd.DataFrame, out: str | Path) -> Non
     fig.suptitle("arm_servo reference result (fmus/arm_servo/arm_servo_ref.csv)", color=STUDY_COLOURS["fmu_check"])
     fig.tight_layout()
     save(fig, out)
+
+
+def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
+    """Torque demand / peak torque vs time per joint for the study's worst trajectory (dynamics FMU).
+
+    ``check`` is a :func:`pipeline.fmu.dynamics_check.check_torques` record, ``sims`` its
+    simulations by trajectory name.
+    """
+    from pipeline.fmu.dynamics_check import worst_trajectory
+
+    fig, ax = plt.subplots(figsize=(9, 3.8))
+    worst = worst_trajectory(check)
+    if worst is None:
+        ax.text(0.5, 0.5, "no trajectory co-simulated without an FMU error", ha="center", va="center",
+                transform=ax.transAxes)
+        ax.set_xlabel("t [s]"); ax.set_ylabel("|tau_cmd| / tau_peak [-]")
+    else:
+        sim = sims[worst["name"]]
+        load = sim.signals["load"]
+        cmap = plt.get_cmap("tab10")
+        for i in range(load.shape[1]):
+            ax.plot(sim.t, load[:, i], color=cmap(i), lw=1.2,
+                    label=f"joint {i + 1} (peak {worst['peak_limit'][i]:.4g} {worst['joint_units'][i]})")
+            ts = worst["first_saturation_s"][i]
+            if ts is not None:
+                ax.axvline(ts, color=cmap(i), lw=0.8, ls=":")
+        ax.axhline(1.0, color="k", lw=1, ls="--", label="peak torque")
+        verdict = "PASS" if worst["passed"] else "FAIL"
+        ax.set_title(f"{check['study']} / {worst['name']} (worst of {len(check['trajectories'])}): {verdict}, "
+                     f"max {worst['max_peak_ratio']:.3g} x peak")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("|tau_cmd| / tau_peak [-]")
+        ax.set_ylim(bottom=0.0, top=max(1.1, 1.05 * float(load.max())))
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    controller = check["controller"].replace("_", " ")
+    fig.suptitle(f"Torque demand of the arm_dynamics FMU, arm {check['arm']}, {controller} control",
+                 color=STUDY_COLOURS["fmu_check"])
+    fig.tight_layout()
+    save(fig, out)

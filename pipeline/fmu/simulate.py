@@ -72,18 +72,21 @@ def input_signals(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray)
     return sig
 
 
-class ServoFMU:
-    """One extracted, instantiated arm_servo FMU, reused for many simulations.
+class FMUInstance:
+    """One extracted, instantiated Co-Simulation FMU (FMI 2.0 or 3.0), reused for many runs.
 
-    Use as a context manager (or call :meth:`close`) so that the instance is freed and
-    the extraction folder removed.
+    The model-independent part of :class:`ServoFMU` and of the arm_dynamics FMU's wrapper
+    (:mod:`pipeline.fmu.dynamics_check`). Use as a context manager (or call :meth:`close`)
+    so that the instance is freed and the extraction folder removed.
     """
+
+    outputs: list[str] = []
 
     def __init__(self, fmu_path: str | Path):
         self.path = str(fmu_path)
         self.model_description = read_model_description(self.path, validate=True)
         self.n = sum(1 for v in self.model_description.modelVariables if v.name.endswith("_ref")) // 3
-        self._dir = tempfile.mkdtemp(prefix="arm_servo_")
+        self._dir = tempfile.mkdtemp(prefix=f"{self.model_description.coSimulation.modelIdentifier}_")
         extract(self.path, unzipdir=self._dir)
         fmi3 = self.model_description.fmiVersion == "3.0"
         self.fmu = instantiate_fmu(self._dir, self.model_description, "CoSimulation",
@@ -91,16 +94,18 @@ class ServoFMU:
         _KEEP_ALIVE.append(self.fmu.logMessage if fmi3 else self.fmu.callbacks)
         self._used = False
         self._last_t = 0.0
-        self.outputs = ([f"{v}{k}" for v in ("q", "qd", "qdd") for k in range(1, self.n + 1)]
-                        + list(POSE_NAMES) + [f"{f}{k}" for f in FLAGS for k in range(1, self.n + 1)])
 
     def _step_finished(self, time: float, recorder) -> bool:
         self._last_t = float(time)
         return True
 
-    def simulate(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
-                 start_values: dict[str, float | int], step: float) -> SimResult:
-        """Co-simulate reference arrays (k,), (k, n) x 3 from t[0] to t[-1] at communication step ``step`` [s]."""
+    def run(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+            start_values: dict[str, float | int], step: float) -> tuple[np.ndarray | None, str, float]:
+        """Co-simulate reference arrays (k,), (k, n) x 3 from t[0] to t[-1] at communication step ``step`` [s].
+
+        Returns (fmpy's structured result or None on an FMU error, the FMU's message, the
+        last communication time reached [s]).
+        """
         if q.shape[1] != self.n:
             raise ValueError(f"{self.path}: FMU has {self.n} joints, trajectory has {q.shape[1]}")
         if self._used:
@@ -116,14 +121,8 @@ class ServoFMU:
         except FMICallException as exc:
             msg = "; ".join(_MESSAGES) or str(exc)
             log.warning("FMU error at t = %.6g s: %s", self._last_t, msg)
-            return SimResult(ok=False, message=msg, t_fail=self._last_t)
-        return self._unpack(res)
-
-    def _unpack(self, res: np.ndarray) -> SimResult:
-        cols = lambda v: np.column_stack([res[f"{v}{k}"] for k in range(1, self.n + 1)])  # noqa: E731
-        return SimResult(ok=True, t=np.asarray(res["time"], dtype=float), q=cols("q"), qd=cols("qd"),
-                         qdd=cols("qdd"), pose=np.column_stack([res[p] for p in POSE_NAMES]),
-                         flags={f: cols(f).astype(bool) for f in FLAGS})
+            return None, msg, self._last_t
+        return res, "", self._last_t
 
     def close(self) -> None:
         """Free the instance, unload the library, remove the extracted files."""
@@ -132,8 +131,31 @@ class ServoFMU:
             self.fmu = None
         shutil.rmtree(self._dir, ignore_errors=True)
 
-    def __enter__(self) -> "ServoFMU":
+    def __enter__(self):
         return self
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+class ServoFMU(FMUInstance):
+    """One extracted, instantiated arm_servo FMU, reused for many simulations."""
+
+    def __init__(self, fmu_path: str | Path):
+        super().__init__(fmu_path)
+        self.outputs = ([f"{v}{k}" for v in ("q", "qd", "qdd") for k in range(1, self.n + 1)]
+                        + list(POSE_NAMES) + [f"{f}{k}" for f in FLAGS for k in range(1, self.n + 1)])
+
+    def simulate(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+                 start_values: dict[str, float | int], step: float) -> SimResult:
+        """Co-simulate reference arrays (k,), (k, n) x 3 from t[0] to t[-1] at communication step ``step`` [s]."""
+        res, msg, t_last = self.run(t, q, qd, qdd, start_values, step)
+        if res is None:
+            return SimResult(ok=False, message=msg, t_fail=t_last)
+        return self._unpack(res)
+
+    def _unpack(self, res: np.ndarray) -> SimResult:
+        cols = lambda v: np.column_stack([res[f"{v}{k}"] for k in range(1, self.n + 1)])  # noqa: E731
+        return SimResult(ok=True, t=np.asarray(res["time"], dtype=float), q=cols("q"), qd=cols("qd"),
+                         qdd=cols("qdd"), pose=np.column_stack([res[p] for p in POSE_NAMES]),
+                         flags={f: cols(f).astype(bool) for f in FLAGS})

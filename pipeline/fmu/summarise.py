@@ -1,11 +1,13 @@
-"""``results/fmu_check/summary.json`` and the combined pass/fail table."""
+"""``results/fmu_check/summary.json``, the combined pass/fail table and the torque table."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from pipeline.fmu.check import pass_fail_table
+from pipeline.fmu.dynamics_check import torque_table
 from pipeline.summary import Headline, write_summary
 
 METHOD = """
@@ -21,6 +23,15 @@ Every study publishes a manifest: apple_pick's picking sequences, tomato_harvest
 seeded bunches, tomato_prune's PRRPR arm pruning seeded branches and vine_prune's OMPL Test 1 paths,
 each a chain of jtraj quintics with limit-keeping timing (pipeline.toolkit.motion); the summary has a
 row block per study.
+Torque verdicts: each arm also becomes an arm_dynamics FMU (FMI 2.0 and 3.0 from fmus/arm_dynamics):
+M(q) qdd + C(q, qd) qd + g(q) + friction = tau with the reflected rotor inertia in M, M, h and g generated
+as C by CasADi from the pipeline's own recursive Newton-Euler algorithm, a computed-torque (or PD + gravity)
+controller tracking the planned q, qd, qdd and each joint's torque saturated at its motor's peak. It is
+verified per arm (static postures against the CasADi gravity torques, total energy in free motion, FMI 2.0
+against FMI 3.0, fmpy and fmutool validation). Every trajectory is co-simulated through it, started on the
+plan; per joint the peak torque demand is compared with the motor's peak torque (first saturation time),
+the RMS torque with its rated torque and the peak speed with its maximum; a trajectory passes when no
+demand exceeds a peak torque and no joint exceeds its motor's speed.
 """
 
 ASSUMPTIONS = [
@@ -33,6 +44,13 @@ ASSUMPTIONS = [
     "of the (q_ref, qd_ref, qdd_ref) it was given at the step start.",
     "Limit flags are reported at communication-step resolution: the first flagged output time is the "
     "end of the step in which the condition first held.",
+    "Torques: rigid bodies, motors and payloads of the arm files' dynamics blocks (construction models for "
+    "the paper arms, which publish no inertial data; casadi_models/inertia.py); torque verdicts under the "
+    "configured controller (fmu_check.dynamics) started on the trajectory, so they measure the torque the "
+    "plan needs (computed torque: the inverse dynamics of the plan), not a drive's transient.",
+    "Motor limits are joint-side peak and rated torques and speeds of the arm files' motor rows (assumed "
+    "servo classes for the paper arms); the RMS/rated ratio is reported, not a pass criterion (a single "
+    "motion is shorter than a motor's thermal time constant).",
     "Pass limits (config fmu_check.tolerances) are assumptions: 2 mm at pick points for a 72 mm apple, "
     "applied alike to the tomato pick and the pruning cut points.",
     "The motions of tomato_harvest, tomato_prune and vine_prune are beyond their papers (none plans "
@@ -71,17 +89,91 @@ def study_rows(check: dict[str, Any]) -> list[Headline]:
     return [h for h in out if h.ours is not None]
 
 
+def torque_rows(check: dict[str, Any]) -> list[Headline]:
+    """Headline rows of one study's torque check: trajectories within the motors' limits, worst ratio."""
+    study, rows = check["study"], check["trajectories"]
+    ok = [r for r in rows if r["status"] == "ok"]
+    passed = sum(bool(r["passed"]) for r in rows)
+    note = f"of {len(rows)} trajectories of arm {check['arm']}, {check['controller']} control"
+    failed = [f"{r['name']} ({r['reasons'][0]})" for r in rows if not r["passed"]]
+    if failed:
+        note += f"; beyond a limit: {'; '.join(failed)}"
+    out = [Headline(f"{study}: trajectories within motor torque and speed limits", "count", None, float(passed), note)]
+    if ok:
+        r = max(ok, key=lambda r: r["max_peak_ratio"])
+        j = int(max(range(len(r["peak_ratio"])), key=lambda i: r["peak_ratio"][i]))
+        out.append(Headline(f"{study}: max torque demand / motor peak torque", "ratio", None, r["max_peak_ratio"],
+                            f"worst: {r['name']}, joint {j + 1} ({r['peak_torque'][j]:.4g} of "
+                            f"{r['peak_limit'][j]:.4g} {r['joint_units'][j]})"))
+    return out
+
+
+def _worst_joint(quantity: str, rows: list[dict[str, Any]], key: str, per_joint: str) -> Headline:
+    """Largest ``key`` ratio over ``rows`` with trajectory and joint in the note."""
+    if not rows:
+        return Headline(quantity, "ratio", None, None, "")
+    r = max(rows, key=lambda r: r[key])
+    j = int(max(range(len(r[per_joint])), key=lambda i: r[per_joint][i]))
+    return Headline(quantity, "ratio", None, r[key], f"worst: {r['name']}, joint {j + 1}")
+
+
+def dynamics_rows(torques: list[dict[str, Any]], dyn_verifies: list[dict[str, Any]]) -> list[Headline]:
+    """Headline rows of the torque verdicts over every study, and of the dynamics FMUs' verification."""
+    rows = [dict(r, name=f"{c['study']}/{r['name']}") for c in torques for r in c["trajectories"]]
+    ok = [r for r in rows if r["status"] == "ok"]
+    passed = [r for r in rows if r["passed"]]
+    failed = [f"{r['name']} ({r['reasons'][0]})" for r in rows if not r["passed"]]
+    # The model check is exact only while no joint saturates (a saturated joint leaves the plan).
+    free = [r for r in ok if not r["saturated"]]
+    out = [
+        Headline("trajectories within motor torque and speed limits (dynamics FMU)", "count", None,
+                 float(len(passed)), (f"of {len(rows)} co-simulated. "
+                                      + (f"Beyond a limit: {'; '.join(failed)}." if failed else "")).strip()),
+        _worst_joint("max torque demand / motor peak torque, all trajectories", ok, "max_peak_ratio", "peak_ratio"),
+        _worst_joint("max RMS torque / motor rated torque, all trajectories", ok, "max_rms_ratio", "rms_ratio"),
+        _worst_joint("max joint speed / motor maximum speed, all trajectories", ok, "max_speed_ratio", "speed_ratio"),
+        _worst("dynamics FMU: applied torque vs CasADi inverse dynamics of its own q, qd, qdd, "
+               "max difference / peak torque", "ratio", ok, "plant_difference_ratio"),
+        _worst("dynamics FMU: torque demand vs CasADi inverse dynamics of the plan (unsaturated "
+               "trajectories), max difference / peak torque", "ratio", free, "id_difference_ratio"),
+    ]
+    if out[-1].ours is not None:  # say what the second model check measures
+        out[-1] = replace(out[-1], note=out[-1].note + "; an output at t_k+1 uses the reference held from t_k, so "
+                          "this is about M x (change of qdd_ref in one communication step), not a model error")
+    if dyn_verifies:
+        worst = lambda key: max(dyn_verifies, key=key)  # noqa: E731
+        v = worst(lambda v: v["static_error_rel"])
+        out.append(Headline("dynamics FMU: held torque vs CasADi gravity torques, max relative difference", "ratio",
+                            None, v["static_error_rel"], f"{len(dyn_verifies)} arms, worst {v['arm']}; tolerance "
+                            f"{v['tolerance']['static_rel']:g}"))
+        v = worst(lambda v: v["energy"]["drift_ratio"])
+        out.append(Headline("dynamics FMU: energy drift in free motion / max kinetic energy", "ratio", None,
+                            v["energy"]["drift_ratio"], f"{len(dyn_verifies)} arms, worst {v['arm']} "
+                            f"({v['energy']['drift_J']:.3g} J over {v['energy']['duration_s']:g} s); tolerance "
+                            f"{v['tolerance']['energy_rel']:g}"))
+        v = worst(lambda v: v["fmi2_vs_fmi3_max_difference"])
+        out.append(Headline("dynamics FMU: FMI 2.0 vs FMI 3.0, max output difference", "SI", None,
+                            v["fmi2_vs_fmi3_max_difference"], f"{len(dyn_verifies)} arms"))
+    return [h for h in out if h.ours is not None]
+
+
 def _load(paths) -> list[dict[str, Any]]:
     return [json.loads(Path(p).read_text()) for p in paths]
 
 
 def summarise(checks: list[str], verifies: list[str], reference: str, skipped: list[str], out_json: str,
-              out_table: str, config_name: str, seed: int) -> dict[str, Any]:
-    """Write the pass/fail table and the summary from the per-study checks and per-arm verifications."""
+              out_table: str, config_name: str, seed: int, torques: list[str] = (),
+              dynamics_verifies: list[str] = (), out_torques: str | None = None) -> dict[str, Any]:
+    """Write the pass/fail and torque tables and the summary from the per-study checks (servo and
+    torques) and the per-arm verifications (servo and dynamics FMUs)."""
     checks_d, ver_d, ref = _load(checks), _load(verifies), json.loads(Path(reference).read_text())
+    torques_d, dyn_d = _load(torques), _load(dynamics_verifies)
     table = pass_fail_table(checks_d)
     Path(out_table).parent.mkdir(parents=True, exist_ok=True)
     table.to_csv(out_table, index=False, float_format="%.6g")
+    ttable = torque_table(torques_d)
+    if out_torques is not None:
+        ttable.to_csv(out_torques, index=False, float_format="%.6g")
     rows = [dict(r, name=f"{c['study']}/{r['name']}") for c in checks_d for r in c["trajectories"]]
     ok = [r for r in rows if r["status"] == "ok"]
     passed = [r for r in rows if r["passed"]]
@@ -102,17 +194,29 @@ def summarise(checks: list[str], verifies: list[str], reference: str, skipped: l
     ]
     headline = [h for h in headline if h.ours is not None]  # rows without a value yet (no trajectories)
     headline += [h for c in checks_d for h in study_rows(c)]
+    headline += dynamics_rows(torques_d, dyn_d)
+    headline += [h for c in torques_d for h in torque_rows(c)]
     details = {
         "trajectories": table.astype(object).where(table.notna(), None).to_dict(orient="records"),
+        "torques": ttable.astype(object).where(ttable.notna(), None).to_dict(orient="records"),
+        "dynamics_verification": {v["arm"]: {k: v[k] for k in ("static_error_rel", "energy", "fmi2_vs_fmi3_max_difference",
+                                                               "validate_fmu_problems", "checks", "passed")}
+                                  for v in dyn_d},
+        "dynamics_fmus": {v["arm"]: v["fmu"] for v in dyn_d},
         "verification": {v["arm"]: {k: v[k] for k in ("validate_fmu_problems", "fk_max_error", "passed")} for v in ver_d},
         "reference": ref,
         "skipped_manifests": skipped,
         "fmus": {v["arm"]: v["fmu"] for v in ver_d},
     }
-    runtime = sum(c.get("runtime_s", 0.0) for c in checks_d) + sum(v.get("runtime_s", 0.0) for v in ver_d)
-    # Failed co-simulations and failed FMU verifications go to the reports' overview.
+    runtime = sum(c.get("runtime_s", 0.0) for c in checks_d + ver_d + torques_d + dyn_d)
+    # Failed co-simulations, trajectories beyond a motor's limit and failed FMU verifications go
+    # to the reports' overview.
     alerts = [f"trajectory {f} failed the FMU check" for f in failed]
     alerts += [f"FMU of {v['arm']} failed its verification" for v in ver_d if not v["passed"]]
+    alerts += [f"trajectory {c['study']}/{r['name']} exceeds a motor limit: {r['reasons'][0]}"
+               for c in torques_d for r in c["trajectories"] if not r["passed"]]
+    alerts += [f"dynamics FMU of {v['arm']} failed its verification: "
+               f"{[k for k, ok in v['checks'].items() if not ok]}" for v in dyn_d if not v["passed"]]
     return write_summary(out_json, study="fmu_check", config_name=config_name, seed=seed, runtime_s=runtime,
                          headline=headline, details=details, assumptions=ASSUMPTIONS, method=METHOD,
                          alerts=alerts)
