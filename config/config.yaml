@@ -78,6 +78,23 @@ fmu_check:
   verify:
     n_fk: 100                     # random postures per design: FMU FK vs the pipeline's FK
     fk_tolerance_m: 1.0e-9        # largest pose-entry difference [m or 1]
+  # Torque verdicts: every manifest trajectory through the arm_dynamics FMU (rigid-body
+  # dynamics from the arm files' inertial data and motors; fmus/arm_dynamics/README.md).
+  dynamics:
+    arms: [apple6, tomato7, prrpr, prubot7]   # the studies' arms (codesign cases' arms are added)
+    controller: computed_torque   # computed_torque | pd_gravity | passive
+    # Error dynamics e'' + 2 zeta omega e' + omega^2 e = 0: critically damped at 20 rad/s, as
+    # the servo's slower pole (kp = 20 1/s); the planned motions start on the trajectory.
+    natural_frequency_rad_s: 20.0
+    damping_ratio: 1.0
+    internal_step_s: 1.0e-3       # largest internal RK4 step [s] (50 steps per 1/omega)
+    verify:
+      n_static: 10                # postures per design: held torque vs CasADi g(q, p)
+      static_tolerance_rel: 1.0e-9
+      energy_duration_s: 2.0      # free motion from rest, no control, no friction
+      # RK4 at 1 ms conserves energy to about 1e-8 of the largest kinetic energy over 2 s
+      # (error O(h^4)); 1e-6 leaves two orders of margin, still far below any model error.
+      energy_tolerance_rel: 1.0e-6
 
 apple_pick:
   # Guo et al., INMATEH 71 (2023), seed 002. Lengths m, angles deg, times s.

@@ -17,6 +17,10 @@ ik:
 fmu_check:
   verify:
     n_fk: 10
+  dynamics:
+    verify:
+      n_static: 4
+      energy_duration_s: 1.0
 apple_pick:
   workspace:
     n_samples: 20000

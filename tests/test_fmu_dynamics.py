@@ -242,3 +242,34 @@ def test_torque_check_of_a_manifest_flags_the_fast_trajectory(fmus, tmp_path):
     table = torque_table([rec])
     assert list(table["joint"]) == [1, 2, 1, 2]
     assert table.loc[(table.trajectory == "fast") & (table.joint == 1), "passed"].item() is False
+
+
+def test_pd_gravity_matches_an_independent_scipy_integration(planar):
+    """The FMU's controller, saturation, Cholesky and RK4 against scipy's DOP853 on the same equations
+    (numpy controller, CasADi M, h, g), with the same input hold, through a saturation episode."""
+    from scipy.integrate import solve_ivp
+
+    arm = load_arm(PLANAR)
+    dyn = build_dynamics(arm, coriolis=False)
+    settings = SETTINGS.with_controller("pd_gravity")
+    step = 0.01
+    t, q, qd, qdd = quintic(np.array([0.2, -0.4]), np.array([1.2, 0.3]), 0.4, step)
+    params = dynamics_parameters(arm, settings, q0=q[0], friction=False)
+    params["tau_peak1"] = 30.0
+    sim = planar.simulate(t, q, qd, qdd, params, step)
+    assert sim.ok and sim.flags["tau_sat"][:, 0].any()
+    J = np.diag(dyn.mass_matrix(q[0]))
+    kp, kd = settings.omega ** 2, 2 * settings.zeta * settings.omega
+    peak = np.array([30.0, arm.dynamics.motors[1].peak_torque])
+    x, ref = np.concatenate([q[0], np.zeros(2)]), [q[0]]
+    p, zero = arm.p0, np.zeros(2)
+    for k in range(t.size - 1):
+        def f(s, x, k=k):
+            r, rd = q[k] + qd[k] * s + 0.5 * qdd[k] * s ** 2, qd[k] + qdd[k] * s
+            g = np.asarray(dyn.gravity_fn(x[:2], p)).ravel()
+            tau = np.clip(J * (kp * (r - x[:2]) + kd * (rd - x[2:])) + g, -peak, peak)
+            M, h = np.asarray(dyn.mass_fn(x[:2], p)), np.asarray(dyn.rnea_fn(x[:2], x[2:], zero, p)).ravel()
+            return np.concatenate([x[2:], np.linalg.solve(M, tau - h)])
+        x = solve_ivp(f, (0.0, step), x, method="DOP853", rtol=1e-9, atol=1e-11).y[:, -1]
+        ref.append(x[:2])
+    assert np.abs(sim.signals["q"] - np.array(ref)).max() < 1e-7

@@ -71,3 +71,43 @@ properties:
              description: "random postures per design at which FMU FK is compared with the pipeline FK"}
       fk_tolerance_m: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-9,
                        description: "largest allowed pose-entry difference [m or 1]"}
+  dynamics:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      Torque verdicts: the arm_dynamics FMU (rigid-body dynamics, controller, motor torque
+      saturation; fmus/arm_dynamics/README.md) of each arm, and every manifest trajectory
+      co-simulated through it.
+    properties:
+      arms:
+        type: array
+        uniqueItems: true
+        items: {type: string}
+        default: [apple6, tomato7, prrpr, prubot7]
+        description: >
+          arms (with a dynamics block and motors) that get a dynamics FMU: the arms of the
+          checked manifests (every codesign case's arm is added)
+      controller:
+        enum: [computed_torque, pd_gravity, passive]
+        default: computed_torque
+        description: "torque controller tracking the planned q, qd, qdd (passive: tau = 0)"
+      natural_frequency_rad_s: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20.0,
+                                description: "closed-loop natural frequency omega of the error dynamics [rad/s]"}
+      damping_ratio: {type: number, exclusiveMinimum: 0, maximum: 10, default: 1.0,
+                      description: "damping ratio zeta of the error dynamics [-]"}
+      internal_step_s: {type: number, minimum: 1.0e-6, maximum: 0.01, default: 1.0e-3,
+                        description: "largest internal RK4 step of the FMU [s]"}
+      verify:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n_static: {type: integer, minimum: 1, maximum: 10000, default: 10,
+                     description: "random postures per design at which the held torque is compared with g(q, p)"}
+          static_tolerance_rel: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-9,
+                                 description: "largest |tau - g| relative to max(1 N m, max |g|)"}
+          energy_duration_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 2.0,
+                              description: "free (passive, frictionless) motion whose energy is checked [s]"}
+          energy_tolerance_rel: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-6,
+                                 description: "largest total-energy drift relative to the largest kinetic energy"}

@@ -1,6 +1,7 @@
 # FMU-wrapped arm check: build the arm_servo co-simulation FMU of every arm from
 # fmus/arm_servo (the model) and fmus/common (the shared FMI glue), verify it, and
-# co-simulate every planned trajectory through it.
+# co-simulate every planned trajectory through it. The torque verdicts (arm_dynamics FMU)
+# are rules of fmu_dynamics.smk; fmu_summary here collects both.
 
 from pipeline.fmu.workflow import available_studies, check_manifests, manifests_by_study, unavailable_manifests
 
@@ -170,9 +171,14 @@ rule fmu_summary:
         checks=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/checks.json", study=available_studies(FMU_MANIFESTS, workflow.rules)),
         # The per-study figures are needed by nothing else; depending on them here builds them.
         figures=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/{{f}}.png", study=available_studies(FMU_MANIFESTS, workflow.rules),
-                                 f=["joints", "tool_path"]),
+                                 f=["joints", "tool_path", "torque_ratio"]),
         verify=expand(f"{RESULTS}/fmu_check/verify/{{arm}}.json", arm=config["arms"]),
         reference=rules.fmu_reference.output.json,
+        # torque verdicts of pipeline/rules/fmu_dynamics.smk (paths only: rule files refer to
+        # each other's outputs by path)
+        torques=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/torques.json",
+                                 study=available_studies(FMU_MANIFESTS, workflow.rules)),
+        dynamics_verify=lambda w: expand(f"{RESULTS}/fmu_check/verify_dynamics/{{arm}}.json", arm=DYN_ARMS),
     output:
         summary=f"{RESULTS}/fmu_check/summary.json",
         table=figure(
@@ -181,6 +187,13 @@ rule fmu_summary:
             category="fmu_check",
             subcategory="co-simulation",
             figure="pass/fail table",
+        ),
+        torques=figure(
+            f"{RESULTS}/fmu_check/torques.csv",
+            "fmu_torques.rst",
+            category="fmu_check",
+            subcategory="torques",
+            figure="torque table",
         ),
     params:
         skipped=lambda w: unavailable_manifests(FMU_MANIFESTS, workflow.rules),
@@ -196,5 +209,5 @@ rule fmu_summary:
         "../scripts/fmu_summary.py"
 
 
-TARGETS += [f"{RESULTS}/fmu_check/summary.json", f"{RESULTS}/fmu_check/pass_fail.csv",
+TARGETS += [f"{RESULTS}/fmu_check/summary.json", f"{RESULTS}/fmu_check/pass_fail.csv", f"{RESULTS}/fmu_check/torques.csv",
             f"{RESULTS}/fmu_check/reference.png"]

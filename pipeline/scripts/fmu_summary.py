@@ -1,8 +1,9 @@
-"""Rule fmu_summary: pass/fail table and results/fmu_check/summary.json."""
+"""Rule fmu_summary: pass/fail and torque tables and results/fmu_check/summary.json."""
 from pipeline.fmu.summarise import summarise
 from pipeline.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
-    i, p = snakemake.input, snakemake.params
-    summarise(list(i.checks), list(i.verify), i.reference, list(p.skipped), snakemake.output.summary,
-              snakemake.output.table, config_name=p.config_name, seed=p.seed)
+    i, p, o = snakemake.input, snakemake.params, snakemake.output
+    summarise(list(i.checks), list(i.verify), i.reference, list(p.skipped), o.summary, o.table,
+              config_name=p.config_name, seed=p.seed, torques=list(i.torques),
+              dynamics_verifies=list(i.dynamics_verify), out_torques=o.torques)
