@@ -273,3 +273,13 @@ def test_pd_gravity_matches_an_independent_scipy_integration(planar):
         x = solve_ivp(f, (0.0, step), x, method="DOP853", rtol=1e-9, atol=1e-11).y[:, -1]
         ref.append(x[:2])
     assert np.abs(sim.signals["q"] - np.array(ref)).max() < 1e-7
+
+
+def test_arm_without_motors_is_refused_before_any_job():
+    from pipeline.config import ConfigError
+    from pipeline.fmu.workflow import check_dynamics_arms
+
+    check_dynamics_arms(["apple6", PLANAR], [{"arm": "tomato7"}], "config.yaml")
+    bare = str(ROOT / "tests/fixtures/arms/prrrp_telescope_last.yaml")  # kinematics only
+    with pytest.raises(ConfigError, match=r"my\.yaml\): field 'fmu_check\.dynamics\.arms\[1\]': arm .* has no motors"):
+        check_dynamics_arms(["apple6", bare], [], "my.yaml")

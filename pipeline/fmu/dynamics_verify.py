@@ -54,10 +54,15 @@ class VerifySettings:
 
 def hold(fmu: DynamicsFMU, arm: Arm, q: np.ndarray, settings: DynamicsSettings, p: np.ndarray | None = None,
          step: float = 1e-3) -> DynResult:
-    """Hold posture ``q`` (n,) for one step under computed torque, starting at rest on it."""
+    """Hold posture ``q`` (n,) for one step under computed torque, starting at rest on it.
+
+    The peak torques are lifted (1e9): a posture of a long design may need more than its motors
+    give, and a saturated joint would sag during the step; here the model is checked, not the motors.
+    """
     t = np.array([0.0, step])
     Q = np.repeat(np.asarray(q, float)[None, :], 2, axis=0)
     start = dynamics_parameters(arm, settings.with_controller("computed_torque"), p, q0=q)
+    start.update({f"tau_peak{k + 1}": 1e9 for k in range(arm.n)})
     return fmu.simulate(t, Q, np.zeros_like(Q), np.zeros_like(Q), start, step)
 
 

@@ -107,7 +107,7 @@ def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
     """
     from pipeline.fmu.dynamics_check import worst_trajectory
 
-    fig, ax = plt.subplots(figsize=(9, 3.8))
+    fig, ax = plt.subplots(figsize=(9, 4.4))
     worst = worst_trajectory(check)
     if worst is None:
         ax.text(0.5, 0.5, "no trajectory co-simulated without an FMU error", ha="center", va="center",
@@ -120,13 +120,18 @@ def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
         for i in range(load.shape[1]):
             ax.plot(sim.t, load[:, i], color=cmap(i), lw=1.2,
                     label=f"joint {i + 1} (peak {worst['peak_limit'][i]:.4g} {worst['joint_units'][i]})")
-            ts = worst["first_saturation_s"][i]
+            ts, tv = worst["first_saturation_s"][i], worst["first_speed_limit_s"][i]
             if ts is not None:
                 ax.axvline(ts, color=cmap(i), lw=0.8, ls=":")
+            if tv is not None:
+                ax.axvline(tv, color=cmap(i), lw=0.8, ls="-.")
         ax.axhline(1.0, color="k", lw=1, ls="--", label="peak torque")
-        verdict = "PASS" if worst["passed"] else "FAIL"
-        ax.set_title(f"{check['study']} / {worst['name']} (worst of {len(check['trajectories'])}): {verdict}, "
-                     f"max {worst['max_peak_ratio']:.3g} x peak")
+        ax.plot([], [], "k:", lw=0.8, label="first torque saturation")
+        ax.plot([], [], "k-.", lw=0.8, label="first speed beyond max")
+        why = "PASS" if worst["passed"] else "FAIL (" + "; ".join(
+            ("torque" if w.startswith("torque") else "speed") for w in worst["reasons"]) + ")"
+        ax.set_title(f"{check['study']} / {worst['name']} (worst of {len(check['trajectories'])}): {why}\n"
+                     f"max {worst['max_peak_ratio']:.3g} x peak torque, {worst['max_speed_ratio']:.3g} x max speed")
         ax.set_xlabel("t [s]")
         ax.set_ylabel("|tau_cmd| / tau_peak [-]")
         ax.set_ylim(bottom=0.0, top=max(1.1, 1.05 * float(load.max())))
@@ -134,5 +139,5 @@ def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
     controller = check["controller"].replace("_", " ")
     fig.suptitle(f"Torque demand of the arm_dynamics FMU, arm {check['arm']}, {controller} control",
                  color=STUDY_COLOURS["fmu_check"])
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.94))  # room for the suptitle
     save(fig, out)

@@ -94,7 +94,7 @@ def torque_rows(check: dict[str, Any]) -> list[Headline]:
     study, rows = check["study"], check["trajectories"]
     ok = [r for r in rows if r["status"] == "ok"]
     passed = sum(bool(r["passed"]) for r in rows)
-    note = f"of {len(rows)} trajectories of arm {check['arm']}, {check['controller']} control"
+    note = f"of {len(rows)} trajectories of arm {check['arm']}, {check['controller'].replace('_', ' ')} control"
     failed = [f"{r['name']} ({r['reasons'][0]})" for r in rows if not r["passed"]]
     if failed:
         note += f"; beyond a limit: {'; '.join(failed)}"

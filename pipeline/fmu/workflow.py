@@ -66,3 +66,17 @@ def check_manifests(manifests: list[str], results: str, rules: Iterable, sources
     """Raise :class:`ConfigError` (config ``sources``, field, problem) for the first bad manifest."""
     for i, problem in manifest_problems(manifests, results, rules):
         raise ConfigError(f"config ({sources}): field 'fmu_check.manifests[{i}]': {problem}")
+
+
+def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
+    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` (or a codesign case's arm)
+    that has no motors in its arm file: the dynamics FMU needs inertial data and motors."""
+    from casadi_models.arm import load_arm
+
+    named = [(f"fmu_check.dynamics.arms[{i}]", a) for i, a in enumerate(arms)]
+    named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate(cases)]
+    for fieldname, name in named:
+        arm = load_arm(name)
+        if arm.dynamics is None or not arm.dynamics.motors:
+            raise ConfigError(f"config ({sources}): field '{fieldname}': arm {name!r} has no motors in its "
+                              f"dynamics block ({arm.path}); the dynamics FMU needs inertial data and motors")

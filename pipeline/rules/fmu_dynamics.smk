@@ -4,10 +4,14 @@
 # co-simulate every planned trajectory of the manifests of pipeline/rules/fmu_check.smk
 # (FMU_MANIFESTS, FMU_COMMON, FMU_BUILD, FMU_CFG) through it.
 
+from pipeline.fmu.workflow import check_dynamics_arms
+
 DYN_SRC = "fmus/arm_dynamics"
 DYN_CFG = FMU_CFG["dynamics"]
 # The configured arms and every codesign case's arm (its motions are checked too).
 DYN_ARMS = list(dict.fromkeys(DYN_CFG["arms"] + [c["arm"] for c in _CODESIGN_CASES]))
+# An arm without motors is refused before any job (file, field, why).
+check_dynamics_arms(DYN_CFG["arms"], _CODESIGN_CASES, CONFIG_SOURCES)
 
 
 localrules:
@@ -48,7 +52,7 @@ rule fmu_dynamics_build:
         section={"dynamics": {k: DYN_CFG[k] for k in ("controller", "natural_frequency_rad_s", "damping_ratio",
                                                       "internal_step_s")},
                  "communication_step_s": FMU_CFG["communication_step_s"]},
-        source_dir=DYN_SRC,
+        source_dir=lambda w, input: str(Path(input.sources[0]).parent),
     log:
         f"{RESULTS}/logs/fmu_check/dynamics_build_{{arm}}.log",
     benchmark:
