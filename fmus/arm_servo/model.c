@@ -182,13 +182,7 @@ const char *model_check_parameters(const ModelState *s, char *buf, int len) {
 }
 
 const char *model_check_inputs(const ModelState *s, char *buf, int len) {
-    for (int i = 0; i < s->n; i++) {
-        CHECK(isfinite(s->q_ref[i]), "input q%d_ref = %g is not finite at t = %g s", i + 1, s->q_ref[i], s->time);
-        CHECK(isfinite(s->qd_ref[i]), "input qd%d_ref = %g is not finite at t = %g s", i + 1, s->qd_ref[i], s->time);
-        CHECK(isfinite(s->qdd_ref[i]), "input qdd%d_ref = %g is not finite at t = %g s", i + 1, s->qdd_ref[i],
-              s->time);
-    }
-    return NULL;
+    return fmu_check_joint_references(s->n, s->q_ref, s->qd_ref, s->qdd_ref, s->time, buf, len);
 }
 
 /* Everything is zero until the glue writes the start values (generated start_values.h). */

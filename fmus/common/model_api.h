@@ -59,4 +59,10 @@ double model_time(const ModelState *s);
  * value of fmu_config.h into it. */
 void fmu_set_start_values(ModelState *s);
 
+/* For the arm models' model_check_inputs (fmu_support.c): NULL when the references q_ref,
+ * qd_ref, qdd_ref of joints 1..n are finite, else a message in buf naming the input and the
+ * time t [s], e.g. "input qd2_ref = nan is not finite at t = 0.2 s". */
+const char *fmu_check_joint_references(int n, const double *q_ref, const double *qd_ref, const double *qdd_ref,
+                                       double t, char *buf, int len);
+
 #endif
