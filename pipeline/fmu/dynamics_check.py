@@ -25,7 +25,7 @@ from casadi_models.arm import Arm
 from casadi_models.dynamics import Dynamics, build_dynamics, torque_limits, torque_usage
 from pipeline.fmu.check import ManifestError, load_reference, read_manifest
 from pipeline.fmu.dynamics_model import FLAGS, SIGNALS, DynamicsSettings, dynamics_parameters
-from pipeline.fmu.model import POSE_NAMES, joint_unit
+from pipeline.fmu.model import POSE_NAMES
 from pipeline.fmu.simulate import FMUInstance
 
 log = logging.getLogger("pipeline.fmu.dynamics_check")
@@ -227,8 +227,3 @@ def simulated_torques(sims: dict[str, DynResult], arm: Arm) -> pd.DataFrame:
             cols.update({f"{f}{i + 1}": s.flags[f][:, i] for i in range(arm.n)})
         parts.append(pd.DataFrame(cols))
     return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame({"trajectory": [], "t": []})
-
-
-def joint_torque_unit(arm: Arm, i: int) -> str:
-    """``N m`` for a revolute joint, ``N`` for a prismatic one (0-based ``i``)."""
-    return "N" if joint_unit(arm, i) == "m" else "N m"

@@ -1,6 +1,7 @@
 """Co-simulate trajectories through an arm_servo FMU (FMI 2.0 or 3.0 Co-Simulation) with fmpy.
 
-The FMU is extracted and instantiated once; every further run calls ``reset()`` and
+:class:`FMUInstance` is the model-independent part (also under the arm_dynamics FMU's
+:class:`pipeline.fmu.dynamics_check.DynamicsFMU`). The FMU is extracted and instantiated once; every further run calls ``reset()`` and
 passes the same instance to :func:`fmpy.simulate_fmu` (fresh instantiations leak).
 An FMU error status (e.g. a NaN input) is returned as a failed :class:`SimResult`
 with the FMU's own message, never raised.
