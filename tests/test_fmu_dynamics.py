@@ -41,9 +41,19 @@ def _hold(f, arm, q, params, T=0.05, step=0.01):
     return f.simulate(t, Q, np.zeros_like(Q), np.zeros_like(Q), params, step)
 
 
-def test_fmus_validate(fmus):
+def test_fmus_validate_and_their_sources_compile_as_shipped(fmus, tmp_path):
+    import subprocess
+    import zipfile
+
     for path in fmus.values():
         assert validate_fmu(str(path)) == []
+    with zipfile.ZipFile(fmus["planar2"]) as z:
+        z.extractall(tmp_path)
+    src = sorted(str(f) for f in (tmp_path / "sources").glob("*.c"))
+    assert any(f.endswith("arm_dynamics_gen.c") for f in src)
+    res = subprocess.run(["gcc", "-std=c99", "-shared", "-fPIC", "-o", str(tmp_path / "x.so"), *src, "-lm"],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
 
 
 @pytest.mark.parametrize("l2", [None, 0.55])
