@@ -62,7 +62,10 @@ def test_reference_result_reproduced(apple_fmu):
     diff = compare(simulate_reference(apple_fmu), ref)
     assert all(diff[k] <= TOLERANCE[k] for k in TOLERANCE), diff
     # The stored reference is what scipy computes today (not stale), and saturates joint 1.
-    assert all(v < 1e-9 for v in compare(compute_reference()[1], ref).values())
+    # 1e-7: DOP853 at rtol 1e-10 differs between scipy releases by up to 8e-9 rad/s here
+    # (1.17.1 against the release that wrote the file); a change of the equations moves the
+    # result by 1e-3 or more, and the FMU's own tolerances are 1e-6 and 1e-5.
+    assert all(v < 1e-7 for v in compare(compute_reference()[1], ref).values())
     assert ref["qd1"].abs().max() == pytest.approx(SERVO.v_max_revolute, rel=1e-6)
 
 
