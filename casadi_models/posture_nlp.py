@@ -23,12 +23,14 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
 from .arm import Arm, load_arm
 from .kinematics import frames
+from .posture_sqp import PostureSQP, build_posture_sqp
 
 log = logging.getLogger(__name__)
 
@@ -42,7 +44,12 @@ class PostureNLP:
     solver: ca.Function
     tool: ca.Function
     tol_pos: float
+    sqp: PostureSQP | None = None        # method "sqp": the batched SQP in generated C
     _maps: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def method(self) -> str:
+        return "ipopt" if self.sqp is None else "sqp"
 
     @property
     def n(self) -> int:
@@ -63,12 +70,20 @@ def tool_function(arm: Arm) -> ca.Function:
     return ca.Function(f"{arm.name}_tool", [q, p], [ca.horzcat(T[:3, 3], T[:3, 2], T[:3, 0])], ["q", "p"], ["X"])
 
 
-def build_posture_nlp(arm: Arm | str, tol: float = 1e-10, max_iter: int = 200, tol_pos: float = 1e-6) -> PostureNLP:
+METHODS = ("ipopt", "sqp")
+
+
+def build_posture_nlp(arm: Arm | str, tol: float = 1e-10, max_iter: int = 200, tol_pos: float = 1e-6,
+                      method: str = "ipopt", cache_dir: Path | str | None = None, threads: int = 1) -> PostureNLP:
     """The posture NLP of an arm file (name, path or :class:`Arm`); ``tol`` IPOPT's tolerance,
-    ``tol_pos`` [m] the position error (and |x . l|) below which an answer counts as reaching D."""
+    ``tol_pos`` [m] the position error (and |x . l|) below which an answer counts as reaching D.
+    ``method`` "ipopt" (one IPOPT call per form) or "sqp" (:mod:`casadi_models.posture_sqp`, the
+    batched SQP in generated C compiled into ``cache_dir``, default results/_build)."""
     arm = load_arm(arm) if isinstance(arm, str) else arm
     if not 0 < tol_pos < 1e-2:
         raise ValueError(f"posture NLP of {arm.name}: tol_pos {tol_pos} m must lie in (0, 0.01)")
+    if method not in METHODS:
+        raise ValueError(f"posture NLP of {arm.name}: method {method!r}, allowed {list(METHODS)}")
     tool = tool_function(arm)
     q = ca.SX.sym("q", arm.n)
     P = ca.SX.sym("P", 6 + len(arm.design_variables))
@@ -78,7 +93,8 @@ def build_posture_nlp(arm: Arm | str, tol: float = 1e-10, max_iter: int = 200, t
     opts = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": tol,
             "ipopt.max_iter": max_iter, "error_on_fail": False}
     solver = ca.nlpsol(f"{arm.name}_posture", "ipopt", nlp, opts)
-    return PostureNLP(arm, solver, tool, tol_pos)
+    sqp = build_posture_sqp(arm, tool, cache_dir, threads=threads) if method == "sqp" else None
+    return PostureNLP(arm, solver, tool, tol_pos, sqp)
 
 
 @dataclass(frozen=True)
@@ -123,6 +139,10 @@ def solve_batch(nlp: PostureNLP, D: np.ndarray, l: np.ndarray, p: np.ndarray, q0
     N = len(D)
     lo, hi = _bounds(nlp, p)
     P = np.vstack([D.T, l.T, np.repeat(p[:, None], N, axis=1)])
+    if nlp.sqp is not None:
+        q = nlp.sqp.solve(q0, P, lo, hi, DONE_COS)[0]
+        ok, c = evaluate(nlp, q, D, l, p)
+        return np.clip(np.nan_to_num(q), lo, hi), ok, c
     r = nlp.mapped(N, threads)(x0=np.clip(q0, lo, hi).T, p=P, lbx=np.repeat(lo[:, None], N, axis=1),
                                ubx=np.repeat(hi[:, None], N, axis=1), lbg=0, ubg=0)
     q = np.clip(np.asarray(r["x"]).T, lo, hi)
@@ -148,6 +168,12 @@ def solve_best(nlp: PostureNLP, D: np.ndarray, l: np.ndarray, p: np.ndarray, sta
     has |z . l| <= ``done_cos`` is at the global optimum (the objective's lower bound 0 is reached
     to that tolerance) and gets no further starts."""
     N = len(D)
+    if nlp.sqp is not None:                 # every start of every form in one call of the C driver
+        lo, hi = _bounds(nlp, p)
+        P = np.vstack([D.T, l.T, np.repeat(p[:, None], N, axis=1)])
+        q, _, used, _ = nlp.sqp.solve(np.stack(starts, axis=1), P, lo, hi, done_cos)
+        ok, c = evaluate(nlp, q, D, l, p)
+        return result_from(np.clip(np.nan_to_num(q), lo, hi), ok, c, int(used.sum()))
     q, ok, c = np.zeros((N, nlp.n)), np.zeros(N, bool), np.full(N, 2.0)
     solves = 0
     for q0 in starts:

@@ -180,17 +180,19 @@ tomato_prune:
     n_forms: 200                 # forms solved by the paper's penalty + golden + Powell method
     penalty: 1000.0
   casadi:
-    # Issue 15: the posture-optimal IK as a CasADi NLP built from the arm file (IPOPT), every
-    # form at the paper's design, checked against the closed form; the minimax as CasADi
-    # problems. Each direction starts from the previous direction's answer at the same cut
-    # point and one of n_cold_starts seeded postures; sweeps = 2 adds a backward pass.
-    # The full run solves the first 120 of the 1000 seeded cut points (25,200 forms, ~2 min on
-    # 2 cores; 250 points took 233 s) so the whole paper-scale run stays near 10 minutes;
-    # 0 solves all 210,000 forms (~15 min). The closed form still solves every form.
-    nlp_points: 120
+    # Issue 15: the posture-optimal IK as a CasADi NLP built from the arm file, every form at the
+    # paper's design, checked against the closed form; the minimax as CasADi problems. Each
+    # direction starts from the previous direction's answer at the same cut point and one of
+    # n_cold_starts seeded postures; sweeps = 2 adds a backward pass. Solver: the batched SQP
+    # in generated C (casadi_models/posture_sqp.py): all 210,000 forms (nlp_points 0) in about a
+    # minute; IPOPT (method: ipopt) needs ~15 min for them, so it runs only on the first
+    # ipopt_points cut points, beside the SQP on the same forms, for the speed ratio.
+    nlp_points: 0
+    method: sqp
+    ipopt_points: 5
     n_cold_starts: 2
     sweeps: 2
-    threads: 1                   # Function.map threads (2 measured slower on a shared 2-core machine)
+    threads: 1                   # OpenMP threads of the SQP (2 measured no faster on a shared 2-core machine)
     ipopt_tol: 1.0e-10
     tol_pos_mm: 0.001            # an answer reaches the cut point within 1 um (and |X5 . l| < 1e-6)
     # The coupled minimax (postures free, limits the variables) runs on a seeded subsample

@@ -40,6 +40,7 @@ tomato_prune:
     n_forms: 10
   casadi:
     nlp_points: 10
+    ipopt_points: 2
     minimax_forms: 300
   sensitivity:
     n_points: 12

@@ -131,3 +131,66 @@ def test_minimax_design_equals_brute_force_on_a_tiny_form_set(forms, nlp):
 def test_minimax_refuses_design_variables_in_the_geometry():
     with pytest.raises(ValueError, match="upper joint limits only"):
         design_limits(load_arm("tomato7"))
+
+
+# --- the batched SQP in generated C (method "sqp"): same NLP, same driver
+
+@pytest.fixture(scope="module")
+def sqp(tmp_path_factory):
+    return build_posture_nlp(PRRPR, method="sqp", cache_dir=tmp_path_factory.mktemp("build"))
+
+
+def test_sqp_round_trip_and_agreement_with_ipopt_and_closed_form(forms, nlp, sqp):
+    P, L, D, l = forms
+    r = solve_forms(sqp, P, L, PAPER, 2, np.random.default_rng(0))
+    ri = solve_forms(nlp, P, L, PAPER, 2, np.random.default_rng(0))
+    cf = solve_posture(G, D, l, *PAPER, BAND, d1_step=1e-3, iterations=30)
+    _round_trip(PRRPR, r.q[r.feasible], D[r.feasible], l[r.feasible], PAPER)
+    a = agreement(cf, r, (30.0, 150.0))
+    # 8 azimuths 45 deg apart: warm starts help less than with the study's 30; both local solvers
+    # miss a few forms here (IPOPT 2 of 72, the SQP 4), the full run agrees on > 99.5 %
+    assert a["same_verdict"] >= 0.9 and a["nlp_better_deg_max"] < 0.05
+    both = cf.feasible & r.feasible
+    assert np.mean(np.abs(cf.beta[both] - r.beta[both]) < 0.05) >= 0.9
+    assert np.mean(r.reachable((30, 150)) == ri.reachable((30, 150))) >= 0.9
+
+
+def test_sqp_keeps_the_closed_form_optimum_and_finds_it_from_nearby(forms, sqp):
+    """From the closed form's answer the SQP stays at its angle (a KKT point); from a start
+    perturbed by 0.05 (m, rad) it gets back to the same angle on most forms."""
+    _, _, D, l = forms
+    cf = solve_posture(G, D, l, *PAPER, BAND, d1_step=1e-3, iterations=40)
+    f = cf.feasible
+    q, ok, c = solve_batch(sqp, D[f], l[f], PAPER, cf.q[f])
+    beta = 90 - np.abs(np.degrees(np.arccos(np.clip(c, -1, 1))) - 90)
+    assert ok.all()
+    np.testing.assert_allclose(beta, cf.beta[f], atol=1e-3)
+    q0 = cf.q[f] + np.random.default_rng(1).uniform(-0.05, 0.05, cf.q[f].shape)
+    q, ok, c = solve_batch(sqp, D[f], l[f], PAPER, q0)
+    beta = 90 - np.abs(np.degrees(np.arccos(np.clip(c, -1, 1))) - 90)
+    assert ok.mean() > 0.9 and np.mean(np.abs(beta[ok] - cf.beta[f][ok]) < 0.01) > 0.8
+
+
+@pytest.mark.parametrize("fixture", ["prrrp_telescope_last.yaml", "rprrpr_base_yaw.yaml"])
+def test_sqp_runs_unchanged_on_variant_arms(forms, fixture, tmp_path):
+    """The SQP is generated from the arm file: a PRRRP and an RPRRPR compile and solve with no
+    code change; the PRRRP reaches the PRRPR's tool frames, so its angles are the closed form's;
+    the RPRRPR's extra joint can only make the tool squarer to the branch."""
+    arm = load_arm(ARMS / fixture)
+    P, L, D, l = forms
+    r = solve_forms(build_posture_nlp(arm, method="sqp", cache_dir=tmp_path), P, L, PAPER, 2, np.random.default_rng(0))
+    _round_trip(arm, r.q[r.feasible], D[r.feasible], l[r.feasible], PAPER)
+    cf = solve_posture(G, D, l, *PAPER, BAND, d1_step=1e-3, iterations=30)
+    both = cf.feasible & r.feasible
+    assert np.mean(r.feasible == cf.feasible) >= 0.95
+    if arm.n == 5:
+        assert np.mean(np.abs(cf.beta[both] - r.beta[both]) < 0.05) >= 0.9
+    else:
+        assert np.mean(r.beta[both] >= cf.beta[both] - 0.05) >= 0.9
+
+
+def test_bad_posture_settings_are_refused():
+    with pytest.raises(ValueError, match="method 'newton'"):
+        build_posture_nlp(PRRPR, method="newton")
+    with pytest.raises(ValueError, match="tol_pos"):
+        build_posture_nlp(PRRPR, tol_pos=0.5)

@@ -105,6 +105,7 @@ def test_same_seed_same_results(section):
     ({"sensitivity": {"variants": {"wide": {"azimuth_deg": [0, 400]}}}}, "sensitivity.variants.wide.azimuth_deg"),
     ({"sensitivity": {"variants": {"few": {"n_points": 5}}}}, "sensitivity.variants.few.n_points"),
     ({"sensitivity": {"variants": {}}}, "sensitivity.variants"),
+    ({"casadi": {"nlp_points": 3, "ipopt_points": 5}}, "casadi.ipopt_points"),
 ])
 def test_bad_settings_name_the_field(section, patch, field):
     c = copy.deepcopy(section)
@@ -120,6 +121,8 @@ def test_bad_settings_name_the_field(section, patch, field):
     ({"arm": "apple7"}, "tomato_prune.arm"),
     ({"casadi": {"n_cold_starts": 0}}, "tomato_prune.casadi.n_cold_starts"),
     ({"casadi": {"minimax_weights": [1.0, -1.0]}}, "tomato_prune.casadi.minimax_weights.1"),
+    ({"casadi": {"method": "newton"}}, "tomato_prune.casadi.method"),
+    ({"casadi": {"ipopt_points": -1}}, "tomato_prune.casadi.ipopt_points"),
     ({"sensitivity": {"variants": {"x": {"row_gap_mm": 3}}}}, "tomato_prune.sensitivity.variants.x.row_gap_mm"),
 ])
 def test_bad_config_is_refused_by_the_schema(patch, field):

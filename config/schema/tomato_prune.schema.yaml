@@ -92,7 +92,9 @@ properties:
       nlp_points: {type: integer, minimum: 0, maximum: 100000, default: 0, description: "cut points (the first ones, x all directions) solved by the NLP; 0 = all"}
       n_cold_starts: {type: integer, minimum: 1, maximum: 50, default: 2, description: seeded cold start postures of the posture NLP}
       sweeps: {type: integer, minimum: 1, maximum: 6, default: 2, description: "passes over the directions (1 forward; 2 adds a backward pass)"}
-      threads: {type: integer, minimum: 1, maximum: 64, default: 1, description: Function.map threads}
+      method: {enum: [sqp, ipopt], default: sqp, description: "posture NLP solver of every form: the batched SQP in generated C (casadi_models/posture_sqp.py) or one IPOPT call per form"}
+      ipopt_points: {type: integer, minimum: 0, maximum: 1000, default: 5, description: "first cut points (x all directions) also solved by IPOPT and by the SQP, both timed in the same process (speed ratio, agreement); 0: none"}
+      threads: {type: integer, minimum: 1, maximum: 64, default: 1, description: "OpenMP threads of the SQP driver (Function.map threads for IPOPT)"}
       ipopt_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-10}
       tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.001, description: position error counted as reaching the cut point}
       minimax_forms: {type: integer, minimum: 1, maximum: 250000, default: 2000, description: seeded forms of the coupled minimax NLP}

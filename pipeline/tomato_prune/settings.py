@@ -40,6 +40,8 @@ class CasadiSettings:
     minimax_forms: int
     weights: tuple[float, float]
     nlp_points: int = 0           # cut points (first ones) solved by the NLP; 0 = all
+    method: str = "sqp"           # posture NLP solver: "sqp" (batched, generated C) or "ipopt"
+    ipopt_points: int = 0         # first cut points also solved by IPOPT (and the SQP) for the speed ratio
 
 
 @dataclass(frozen=True)
@@ -113,7 +115,8 @@ def casadi_settings(c: Mapping[str, Any]) -> CasadiSettings:
         raise ValueError(f"config {SECTION}.casadi.minimax_weights: {c['minimax_weights']} must be two positive numbers")
     return CasadiSettings(n_cold=int(c["n_cold_starts"]), sweeps=int(c["sweeps"]), threads=int(c["threads"]),
                           ipopt_tol=float(c["ipopt_tol"]), tol_pos=float(c["tol_pos_mm"]) * MM,
-                          minimax_forms=int(c["minimax_forms"]), weights=w, nlp_points=int(c["nlp_points"]))
+                          minimax_forms=int(c["minimax_forms"]), weights=w, nlp_points=int(c["nlp_points"]),
+                          method=str(c.get("method", "sqp")), ipopt_points=int(c.get("ipopt_points", 0)))
 
 
 def sensitivity_settings(c: Mapping[str, Any], task: Mapping[str, Any]) -> Sensitivity:
@@ -146,6 +149,12 @@ def settings(c: Mapping[str, Any], bounds: tuple[np.ndarray, np.ndarray]) -> Set
         if not lo <= paper[key] <= hi:
             raise ValueError(f"config {SECTION}.paper.{key}: {paper[key]} mm lies outside the arm's design bounds "
                              f"[{lo:g}, {hi:g}] mm (casadi_models/arms/{c['arm']}.yaml)")
+    if "casadi" in c:
+        cs, n_pts = c["casadi"], int(c["task_space"]["n_points"])
+        nlp_pts = int(cs.get("nlp_points", 0)) or n_pts
+        if int(cs.get("ipopt_points", 0)) > nlp_pts:
+            raise ValueError(f"config {SECTION}.casadi.ipopt_points: {cs['ipopt_points']} must be at most the cut points "
+                             f"the NLP solves ({nlp_pts}: casadi.nlp_points, 0 = task_space.n_points)")
     return Settings(
         arm=str(c["arm"]), task=task_space(c["task_space"]), alpha_band=band, d1_step=float(p["d1_step_mm"]) * MM,
         d4_step=float(p["d4_step_mm"]) * MM, iterations=int(p["golden_iterations"]), paper=paper,

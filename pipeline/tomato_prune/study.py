@@ -165,15 +165,18 @@ def casadi_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], see
     t0 = time.perf_counter()
     cf = solve_posture(g, D, l, *paper, s.alpha_band, s.d1_step, s.iterations)
     t_cf = time.perf_counter() - t0
-    nlp = build_posture_nlp(arm, tol=c.ipopt_tol, tol_pos=c.tol_pos)
+    nlp = build_posture_nlp(arm, tol=c.ipopt_tol, tol_pos=c.tol_pos, method=c.method, threads=c.threads)
     t0 = time.perf_counter()
     r = solve_forms(nlp, task["points"], task["directions"], paper, c.n_cold, rng_from(seed, "tomato_prune/nlp"),
                     c.threads, c.sweeps)
     t_nlp = time.perf_counter() - t0
-    log.info("posture NLP of %d forms: %.1f s (closed form %.2f s)", len(D), t_nlp, t_cf)
+    log.info("posture NLP (%s) of %d forms: %.1f s (closed form %.2f s)", c.method, len(D), t_nlp, t_cf)
     agree = agreement(cf, r, band_deg)
-    agree.update({"runtime_nlp_s": t_nlp, "runtime_closed_form_s": t_cf, "speed_ratio_closed_form": t_nlp / t_cf,
-                  "nlp_solves": r.solves, "forms_per_s_nlp": len(D) / t_nlp})
+    agree.update({"method": c.method, "runtime_nlp_s": t_nlp, "runtime_closed_form_s": t_cf,
+                  "speed_ratio_closed_form": t_nlp / t_cf, "nlp_solves": r.solves, "forms_per_s_nlp": len(D) / t_nlp,
+                  "forms_per_s_closed_form": len(D) / t_cf})
+    if c.ipopt_points:
+        agree["solvers"] = solver_comparison(s, arm, task, paper, cf, band_deg, seed)
     minimax = minimax_study(s, g, nlp, D, l, r, paper, bounds, band_deg, seed)
     result = {"design_m": paper.tolist(), "agreement": agree, "minimax": minimax,
               "settings": {"n_cold_starts": c.n_cold, "sweeps": c.sweeps, "threads": c.threads,
@@ -181,6 +184,31 @@ def casadi_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], see
     arrays = {"q_nlp": r.q, "alpha_nlp": r.alpha, "beta_nlp": r.beta, "reachable_nlp": r.reachable(band_deg),
               "beta_closed_form": cf.beta, "reachable_closed_form": cf.reachable}
     return result, arrays
+
+
+def solver_comparison(s: Settings, arm, task: Mapping[str, np.ndarray], paper: np.ndarray, cf, band_deg,
+                      seed: int) -> dict[str, Any]:
+    """IPOPT and the batched SQP on the first ``ipopt_points`` cut points (x all directions), same
+    driver and starts, timed in this process: forms/s, agreement with the closed form, the SQP's
+    speed ratio over IPOPT."""
+    c = s.casadi
+    sub = {**task, "points": task["points"][:c.ipopt_points]}
+    n = len(sub["points"]) * len(sub["directions"])
+    cf_sub = type(cf)(*(getattr(cf, k)[:n] for k in cf.__dataclass_fields__))
+    out: dict[str, Any] = {"n_forms": n}
+    for method in ("ipopt", "sqp"):
+        nlp = build_posture_nlp(arm, tol=c.ipopt_tol, tol_pos=c.tol_pos, method=method, threads=c.threads)
+        t0 = time.perf_counter()
+        r = solve_forms(nlp, sub["points"], sub["directions"], paper, c.n_cold, rng_from(seed, "tomato_prune/nlp"),
+                        c.threads, c.sweeps)
+        t = time.perf_counter() - t0
+        a = agreement(cf_sub, r, band_deg)
+        out[method] = {"runtime_s": t, "forms_per_s": n / t, "solves": r.solves,
+                       **{k: a[k] for k in ("same_verdict", "closed_form_better_deg_max", "nlp_better_deg_max",
+                                            "share_closed_form_better_0p1deg", "reachable_nlp")}}
+        log.info("%s on %d forms: %.1f s", method, n, t)
+    out["speed_ratio_sqp_over_ipopt"] = out["ipopt"]["runtime_s"] / out["sqp"]["runtime_s"]
+    return out
 
 
 def minimax_study(s: Settings, g, nlp, D, l, r, paper, bounds, band_deg, seed: int) -> dict[str, Any]:
