@@ -194,3 +194,26 @@ def test_bad_posture_settings_are_refused():
         build_posture_nlp(PRRPR, method="newton")
     with pytest.raises(ValueError, match="tol_pos"):
         build_posture_nlp(PRRPR, tol_pos=0.5)
+
+
+def test_registry_minimax_objective_is_the_epigraph_route():
+    """codesign's minimax_limits and joint_travel read the reached postures through
+    casadi_models.minimax: the column maxima (brute force) of the design-limited joints."""
+    from casadi_models.kinematics import kinematics
+    from pipeline.codesign.settings import case as case_settings
+    from pipeline.codesign.settings import section_with_defaults
+    from pipeline.toolkit.objectives import Evaluator, objective
+    from pipeline.toolkit.reach import Reach
+
+    rng = np.random.default_rng(5)
+    lo, hi = PRRPR.joint_limits(PAPER)
+    q = lo + (hi - lo) * rng.random((40, 5))
+    phi = np.where(rng.random(40) < 0.8, 0.0, np.nan)          # 80 % reached
+    ev = Evaluator(kinematics("prrpr"), lambda p, q0, hint: Reach(phi, q, 0.1))
+    reached = q[np.isfinite(phi)]
+    assert objective("minimax_limits").fn(ev, PAPER) == pytest.approx(1e3 * (reached[:, 0].max() + reached[:, 3].max()))
+    assert objective("joint_travel").fn(ev, PAPER) == pytest.approx(1e3 * reached[:, [0, 3]].max())
+    bad = section_with_defaults({"cases": [{"name": "t", "arm": "tomato7", "task": "config/tasks/sweet_pepper.yaml",
+                                            "objectives": ["minimax_limits"]}]})["cases"][0]
+    with pytest.raises(ValueError, match=r"codesign\.cases\[0\]\.objectives.*upper joint limits"):
+        case_settings(bad, 0)

@@ -64,7 +64,7 @@ properties:
           minItems: 1
           maxItems: 4
           uniqueItems: true
-          items: {enum: [sigma, unreachability, total_length, manipulability, isotropy, joint_travel]}
+          items: {enum: [sigma, unreachability, total_length, manipulability, isotropy, joint_travel, minimax_limits]}
         constraints:
           type: array
           default: []

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from casadi_models.arm import load_arm
+from casadi_models.minimax import design_limits
 from pipeline.toolkit.optimise import NSGA2Settings
 
 SECTION = "codesign"
@@ -63,6 +64,11 @@ def case(c: Mapping[str, Any], i: int) -> Case:
     w = tuple(float(x) for x in ch.get("weights", [1.0] * len(objs)))
     if len(w) != len(objs) or sum(w) <= 0:
         _fail(f"{where}.choice.weights", list(w), f"{len(objs)} non-negative weights (one per objective), not all 0")
+    if "minimax_limits" in objs:
+        try:
+            design_limits(arm)
+        except ValueError as exc:
+            _fail(f"{where}.objectives", list(objs), f"minimax_limits needs design variables as upper joint limits ({exc})")
     r = c["reach"]
     pre = r.get("prefilter")
     if pre:

@@ -14,8 +14,13 @@ Registry (name: unit, sense):
   targets' postures, m^3 (3 x n linear Jacobian), max (Molaei & Ghatrehsamani 2022, Eq. 5).
 * ``isotropy``: mean det(J J^T)^(1/3) / (trace(J J^T) / 3) over the same postures, -, max (Eq. 7-9).
 * ``joint_travel``: the largest joint excursion any reached target needs, mm for prismatic
-  joints (their extension) if the arm has any, else deg from mid-range; min (the minimax of
-  slide and telescope travel of Ma et al. 2024's PRRPR design).
+  joints (their extension) if the arm has any, else deg from mid-range; min. The epigraph LP
+  of :func:`casadi_models.minimax.smallest_limits` over the reached targets' travel.
+* ``minimax_limits``: Ma et al. 2024's minimax (Section 4, equal weights): the sum of the
+  smallest values of the design variables that set upper joint limits (d1max + d4max for
+  PRRPR) keeping every reached target's posture inside them, mm (deg for a revolute joint's
+  limit), min; :func:`casadi_models.minimax.smallest_design_limits`. The arm must have such
+  design variables.
 
 Constraint ``min_reachability`` (value r): r - reachability <= 0.
 """
@@ -28,6 +33,7 @@ from typing import Callable
 import numpy as np
 
 from casadi_models.kinematics import Kinematics
+from casadi_models.minimax import design_limits, smallest_design_limits, smallest_limits
 
 from .reach import Reach
 
@@ -121,9 +127,21 @@ def joint_travel(ev: Evaluator, p: np.ndarray) -> float:
         lo, hi = arm.joint_limits(p)
         return float(np.max(hi[prismatic]) * 1e3) if prismatic.any() else math.degrees(float(np.max(hi - lo)) / 2)
     if prismatic.any():
-        return float(np.max(np.abs(q[:, prismatic])) * 1e3)
+        return float(np.max(smallest_limits(np.abs(q[:, prismatic]))) * 1e3)
     lo, hi = arm.joint_limits(p)
-    return float(np.degrees(np.max(np.abs(q - (lo + hi) / 2))))
+    return float(np.degrees(np.max(smallest_limits(np.abs(q - (lo + hi) / 2)))))
+
+
+def minimax_limits(ev: Evaluator, p: np.ndarray) -> float:
+    """Sum of the smallest design limits keeping the reached targets' postures inside, mm (deg);
+    the design's own limits if nothing is reached."""
+    r = ev(p)
+    arm = ev.kin.arm
+    q = r.q[r.reachable]
+    lim = smallest_design_limits(arm, q) if len(q) else {v: float(arm.design_vector(p)[arm.design_names.index(v)])
+                                                      for _, v in design_limits(arm)}
+    rev = {v for i, v in design_limits(arm) if arm.joints[i].type == "R"}
+    return float(sum(math.degrees(x) if v in rev else 1e3 * x for v, x in lim.items()))
 
 
 OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
@@ -133,6 +151,7 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("manipulability", "m^3", "max", manipulability),
     Objective("isotropy", "-", "max", isotropy),
     Objective("joint_travel", "mm or deg", "min", joint_travel),
+    Objective("minimax_limits", "mm or deg", "min", minimax_limits),
 )}
 
 CONSTRAINTS: dict[str, Callable[[Evaluator, np.ndarray, float], float]] = {
