@@ -2,9 +2,10 @@
 the paper's penalty + golden section + Powell solver, on the same seeded branch forms, in one
 process. Prints forms/s of each, the speed ratio and how often each finds the better posture.
 Then the CasADi posture NLP built from the arm file (issue 15) against the closed form on every
-direction of ``--nlp-points`` cut points: agreement (same reachable verdict, largest angle and
-joint differences), speed ratio and the time extrapolated to the full 210,000 forms, for the
-driver settings of the config and for cheaper/parallel variants.
+direction of ``--nlp-points`` cut points, solved by IPOPT and by the batched SQP in generated C
+(same driver, same starts): agreement (same reachable verdict, largest angle and joint
+differences), speed ratios (SQP over IPOPT, both against the closed form) and the time
+extrapolated to the full 210,000 forms; also one sweep and 2 threads.
 
     .venv/bin/python benchmarks/tomato_prune.py                 # 200 forms for the paper's solver
     .venv/bin/python benchmarks/tomato_prune.py --forms 50 --nlp-points 10
@@ -58,7 +59,8 @@ def main() -> None:
 
 
 def nlp_benchmark(s, section, seed, g, d1max, d4max, n_points, n_full) -> None:
-    """CasADi posture NLP (arm file FK, IPOPT) against the closed form on the same forms."""
+    """CasADi posture NLP (arm file FK) against the closed form on the same forms: IPOPT (one
+    call per form) and the batched SQP in generated C, same driver and starts."""
     task = task_space_study(section, seed)
     P, L = task["points"][:n_points], task["directions"]
     D, l = np.repeat(P, len(L), axis=0), np.tile(L, (len(P), 1))
@@ -66,23 +68,27 @@ def nlp_benchmark(s, section, seed, g, d1max, d4max, n_points, n_full) -> None:
     t0 = time.perf_counter()
     cf = solve_posture(g, D, l, d1max, d4max, s.alpha_band, s.d1_step, s.iterations)
     t_cf = time.perf_counter() - t0
-    nlp = build_posture_nlp(s.arm, tol=s.casadi.ipopt_tol, tol_pos=s.casadi.tol_pos)
     band = tuple(np.degrees(s.alpha_band))
     print(f"\nCasADi posture NLP on {len(D)} forms ({n_points} cut points x {len(L)} directions); "
           f"closed form {len(D) / t_cf:.0f} forms/s")
-    variants = [("config", s.casadi.sweeps, s.casadi.threads),
-                ("one sweep", 1, s.casadi.threads), ("config, 2 threads", s.casadi.sweeps, 2)]
-    for name, sweeps, threads in variants:
+    c = s.casadi
+    variants = [("ipopt", "ipopt", c.sweeps, 1), ("sqp", "sqp", c.sweeps, 1), ("sqp, one sweep", "sqp", 1, 1),
+                ("sqp, 2 threads", "sqp", c.sweeps, 2)]
+    t_ipopt = None
+    for name, method, sweeps, threads in variants:
+        nlp = build_posture_nlp(s.arm, tol=c.ipopt_tol, tol_pos=c.tol_pos, method=method, threads=threads)
         t0 = time.perf_counter()
-        r = solve_forms(nlp, P, L, p, s.casadi.n_cold, rng_from(seed, "tomato_prune/nlp"), threads, sweeps)
+        r = solve_forms(nlp, P, L, p, c.n_cold, rng_from(seed, "tomato_prune/nlp"), threads, sweeps)
         t = time.perf_counter() - t0
+        t_ipopt = t if method == "ipopt" else t_ipopt
         a = agreement(cf, r, band)
-        print(f"  {name:18s}: {len(D) / t:6.0f} forms/s, {r.solves / len(D):.1f} solves/form, "
-              f"{1e3 * t / r.solves:.2f} ms/solve; closed form {t / t_cf:.0f}x faster; "
+        print(f"  {name:15s}: {len(D) / t:6.0f} forms/s, {r.solves / len(D):.2f} starts/form; "
+              f"{t / t_ipopt:.3f} of IPOPT's time ({t_ipopt / t:.1f}x), {t / t_cf:.2f} of the closed form's; "
               f"210,000 forms ~{t / len(D) * n_full / 60:.1f} min; same verdict {a['same_verdict']:.2%}, "
               f"closed form better by > 0.1 deg on {a['share_closed_form_better_0p1deg']:.2%} (max "
               f"{a['closed_form_better_deg_max']:.2f} deg), NLP better by at most {a['nlp_better_deg_max']:.1e} deg, "
-              f"same joints (1e-4) where the angles agree {a['share_same_joints_1e-4']:.1%}")
+              f"same joints (1e-4) where the angles agree {a['share_same_joints_1e-4']:.1%} (largest "
+              f"{max(a['joint_diff_max_isolated_optimum'], default=0):.1e})")
 
 
 if __name__ == "__main__":

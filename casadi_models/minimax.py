@@ -134,3 +134,106 @@ def minimax_design(arm: Arm | str, D: np.ndarray, l: np.ndarray, q0: np.ndarray,
     gv = np.asarray(r["g"]).ravel()
     viol = float(np.max(np.r_[np.maximum(lbg - gv, 0), np.maximum(gv - ubg, 0)]))
     return MinimaxResult(names, xs[n * N:], xs[:n * N].reshape(N, n), solver.stats()["return_status"], viol)
+
+
+@dataclass(frozen=True)
+class FrontResult:
+    """The all-reachable front of two design limits found by the posture NLP as an oracle:
+    ``grid`` (G,) values of the first limit, ``need`` (G,) the smallest second limit keeping every
+    target reachable (inf where none within the bounds), ``best`` (2,) the grid design with the
+    smallest w . t, ``q`` (N, n) admissible postures of every target at ``best``; ``solves``
+    posture-NLP forms solved."""
+
+    names: tuple[str, ...]
+    grid: np.ndarray
+    need: np.ndarray
+    best: np.ndarray
+    q: np.ndarray
+    solves: int
+
+
+def minimax_front(nlp, D: np.ndarray, l: np.ndarray, q_ref: np.ndarray, band_deg: tuple[float, float],
+                  weights: np.ndarray | None = None, n_grid: int = 8, bisections: int = 8,
+                  starts: list[np.ndarray] | None = None) -> FrontResult:
+    """Global (to the grid and the oracle) minimax of an arm whose design vector is two upper
+    joint limits (t1, t2): for t1 on ``n_grid`` values between its design bounds, the smallest t2
+    keeping every target reachable by bisection (``bisections`` halvings of the t2 bounds), each
+    test a posture-NLP solve (``nlp``: :func:`casadi_models.posture_nlp.build_posture_nlp`) of the
+    targets no admissible posture found so far covers (reachability only grows with the limits,
+    so a posture found at one design serves every larger one). ``q_ref`` (N, n) postures of the
+    targets at the design bounds (all must be reachable there); ``starts`` extra start postures
+    (k, n). The coupled NLP :func:`minimax_design` started at ``best`` / ``q`` refines the grid
+    answer."""
+    from .posture_nlp import DONE_COS, solve_best
+
+    arm = nlp.arm
+    lim = design_limits(arm)
+    if len(lim) != 2 or len(arm.design_variables) != 2:
+        raise ValueError(f"minimax_front of {arm.name}: needs exactly two design variables, both upper joint "
+                         f"limits (got {arm.design_names})")
+    if n_grid < 2 or bisections < 1:
+        raise ValueError(f"minimax_front: n_grid {n_grid} must be >= 2 and bisections {bisections} >= 1")
+    cols = [i for i, _ in lim]
+    order = [arm.design_names.index(v) for _, v in lim]
+    blo, bhi = arm.design_bounds
+    lo_t, hi_t = blo[order], bhi[order]
+    w = np.ones(2) if weights is None else np.asarray(weights, dtype=float)
+    N = len(D)
+    pool = [np.asarray(q_ref, dtype=float)]          # admissible postures found so far, one array per solve
+    extra = [] if starts is None else [np.repeat(s[None], N, axis=0) for s in np.atleast_2d(starts)]
+    solves = 0
+
+    def design(t: np.ndarray) -> np.ndarray:
+        p = np.empty(2)
+        p[order] = t
+        return p
+
+    def covered(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        q = np.full((N, arm.n), np.nan)
+        ok = np.zeros(N, bool)
+        for Q in pool:
+            inside = np.isfinite(Q).all(axis=1) & np.all(Q[:, cols] <= t + 1e-12, axis=1) & ~ok
+            q[inside], ok[inside] = Q[inside], True
+        return ok, q
+
+    def all_reachable(t: np.ndarray) -> tuple[bool, np.ndarray]:
+        nonlocal solves
+        ok, q = covered(t)
+        todo = ~ok
+        if todo.any():
+            p = design(t)
+            lo, hi = arm.joint_limits(p)
+            st = [np.clip(Q[todo], lo, hi) for Q in pool[-3:]] + [s[todo] for s in extra]
+            r = solve_best(nlp, D[todo], l[todo], p, st, 1, DONE_COS)
+            solves += int(todo.sum())
+            reach = r.reachable(band_deg)
+            Q = np.full((N, arm.n), np.nan)
+            Q[np.flatnonzero(todo)[reach]] = r.q[reach]
+            pool.append(Q)
+            q[np.flatnonzero(todo)[reach]] = r.q[reach]
+            ok[np.flatnonzero(todo)[reach]] = True
+        return bool(ok.all()), q
+
+    def bisect(a: float, b: float, test) -> float:
+        """Smallest value in [a, b] passing ``test`` (b passes), to (b - a) / 2^bisections."""
+        for _ in range(bisections):
+            mid = 0.5 * (a + b)
+            a, b = (a, mid) if test(mid) else (mid, b)
+        return b
+
+    if not all_reachable(hi_t)[0]:
+        raise ValueError(f"minimax_front of {arm.name}: not every target is reachable at the design bounds")
+    # the smallest t1 with t2 at its bound, then the front t2(t1) on a grid above it; t2 only
+    # grows as t1 shrinks, so each bisection starts from the need of the next larger t1
+    t1_min = bisect(lo_t[0], hi_t[0], lambda x: all_reachable(np.array([x, hi_t[1]]))[0])
+    grid = np.linspace(t1_min, hi_t[0], n_grid)
+    need = np.full(n_grid, np.inf)
+    a = lo_t[1]
+    for g in range(n_grid - 1, -1, -1):
+        need[g] = bisect(a, hi_t[1], lambda x: all_reachable(np.array([grid[g], x]))[0])
+        a = need[g] * (1 - 1e-9)
+    cost = np.where(np.isfinite(need), w[0] * grid + w[1] * need, np.inf)
+    i = int(np.argmin(cost))
+    best = np.array([grid[i], need[i]])
+    ok, q = all_reachable(best)
+    return FrontResult(tuple(v for _, v in lim), grid, need, best, q, solves)

@@ -217,3 +217,26 @@ def test_registry_minimax_objective_is_the_epigraph_route():
                                             "objectives": ["minimax_limits"]}]})["cases"][0]
     with pytest.raises(ValueError, match=r"codesign\.cases\[0\]\.objectives.*upper joint limits"):
         case_settings(bad, 0)
+
+
+def test_minimax_front_then_coupled_nlp_equals_brute_force(forms, sqp):
+    """The oracle front (posture NLP at trial designs) is an upper bound near the brute force; the
+    coupled epigraph NLP started from it reaches the brute force (to its 0.1 mm slide grid)."""
+    from casadi_models.minimax import minimax_front
+    from casadi_models.posture_nlp import cold_starts
+
+    P, L, D, l = forms
+    bounds = np.array([1.2, 1.0])
+    r = solve_forms(sqp, P, L, bounds, 2, np.random.default_rng(0))
+    reach = r.reachable((30, 150))
+    Dr, lr = D[reach], l[reach]
+    fr = minimax_front(sqp, Dr, lr, r.q[reach], (30.0, 150.0), None, 6, 10,
+                       cold_starts(sqp, bounds, 6, np.random.default_rng(1)))
+    ex = exact_minimax(G, Dr, lr, *bounds, BAND, 1e-4, (1.0, 1.0))
+    assert fr.best.sum() >= sum(ex) - 2e-3 and np.all(np.isfinite(fr.q))
+    assert np.all(fr.q[:, [0, 3]] <= fr.best + 1e-9)              # the front's postures fit its design
+    m = minimax_design(PRRPR, Dr, lr, fr.q, (30.0, 150.0))
+    assert m.status == "Solve_Succeeded" and m.max_violation < 1e-6
+    assert m.limits.sum() == pytest.approx(sum(ex), abs=1e-3)
+    with pytest.raises(ValueError, match="n_grid"):
+        minimax_front(sqp, Dr, lr, r.q[reach], (30.0, 150.0), None, 1)

@@ -97,7 +97,10 @@ properties:
       threads: {type: integer, minimum: 1, maximum: 64, default: 1, description: "OpenMP threads of the SQP driver (Function.map threads for IPOPT)"}
       ipopt_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-10}
       tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.001, description: position error counted as reaching the cut point}
-      minimax_forms: {type: integer, minimum: 1, maximum: 250000, default: 2000, description: seeded forms of the coupled minimax NLP}
+      minimax_forms: {type: integer, minimum: 1, maximum: 250000, default: 1000, description: seeded forms of the minimax problems}
+      minimax_starts: {type: integer, minimum: 1, maximum: 50, default: 8, description: "seeded cold starts of the posture oracle of the minimax front"}
+      minimax_grid: {type: integer, minimum: 2, maximum: 200, default: 8, description: "d1max values of the all-reachable front (between its smallest feasible value and the bound)"}
+      minimax_bisections: {type: integer, minimum: 1, maximum: 40, default: 10, description: "halvings of the d4max (and smallest d1max) interval per front point"}
       minimax_weights:
         type: array
         items: {type: number, exclusiveMinimum: 0, maximum: 1000}

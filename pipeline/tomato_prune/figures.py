@@ -128,9 +128,10 @@ def plot_casadi(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], opt
     a1.plot([0, 90], [0, 90], "k-", lw=0.8)
     a = result["agreement"]
     a1.set_xlabel("line angle beta, closed form (slide grid + golden) [deg]")
-    a1.set_ylabel("beta, CasADi NLP (IPOPT, arm file FK) [deg]")
+    solver = {"sqp": "batched SQP", "ipopt": "IPOPT"}[a.get("method", "ipopt")]
+    a1.set_ylabel(f"beta, CasADi NLP ({solver}, arm file FK) [deg]")
     a1.set_title(f"{a['n_forms']} forms: same verdict {100 * a['same_verdict']:.2f} %, "
-                 f"{a['speed_ratio_closed_form']:.0f}x slower", fontsize=9)
+                 f"{a['forms_per_s_nlp']:.0f} forms/s (closed form {a['forms_per_s_closed_form']:.0f})", fontsize=9)
     m = result["minimax"]
     mk = {"paper_design": "s", "search_bounds": "^"}
     for key, lab in (("paper_design", "forms reached at the paper's design"),
@@ -138,6 +139,9 @@ def plot_casadi(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], opt
         c, e = np.array(m[key]["casadi_m"]) * 1e3, np.array(m[key]["closed_form_m"]) * 1e3
         a2.plot(*c, mk[key], color=C, ms=8, label=f"CasADi minimax, {lab}")
         a2.plot(*e, mk[key], mfc="none", color="k", ms=10, label=f"closed-form brute force, {lab}")
+        if "local_from_optimal_postures_m" in m[key]:
+            lo_ = np.array(m[key]["local_from_optimal_postures_m"]) * 1e3
+            a2.plot(*lo_, mk[key], color="grey", ms=6, label=f"CasADi minimax from the optimal postures (local), {lab}")
     fx = np.array(m["fixed_postures"]["casadi_m"]) * 1e3
     a2.plot(*fx, "x", color=C, ms=8, label="CasADi LP, postures fixed (paper's procedure)")
     d = np.array(opt["design_m"]) * 1e3

@@ -42,6 +42,9 @@ class CasadiSettings:
     nlp_points: int = 0           # cut points (first ones) solved by the NLP; 0 = all
     method: str = "sqp"           # posture NLP solver: "sqp" (batched, generated C) or "ipopt"
     ipopt_points: int = 0         # first cut points also solved by IPOPT (and the SQP) for the speed ratio
+    minimax_starts: int = 8       # seeded cold starts of the minimax front's posture oracle
+    minimax_grid: int = 8         # d1max values of the front
+    minimax_bisections: int = 10  # halvings of the d4max (and smallest d1max) search
 
 
 @dataclass(frozen=True)
@@ -116,7 +119,9 @@ def casadi_settings(c: Mapping[str, Any]) -> CasadiSettings:
     return CasadiSettings(n_cold=int(c["n_cold_starts"]), sweeps=int(c["sweeps"]), threads=int(c["threads"]),
                           ipopt_tol=float(c["ipopt_tol"]), tol_pos=float(c["tol_pos_mm"]) * MM,
                           minimax_forms=int(c["minimax_forms"]), weights=w, nlp_points=int(c["nlp_points"]),
-                          method=str(c.get("method", "sqp")), ipopt_points=int(c.get("ipopt_points", 0)))
+                          method=str(c.get("method", "sqp")), ipopt_points=int(c.get("ipopt_points", 0)),
+                          minimax_starts=int(c.get("minimax_starts", 8)), minimax_grid=int(c.get("minimax_grid", 8)),
+                          minimax_bisections=int(c.get("minimax_bisections", 10)))
 
 
 def sensitivity_settings(c: Mapping[str, Any], task: Mapping[str, Any]) -> Sensitivity:

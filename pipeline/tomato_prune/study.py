@@ -12,8 +12,8 @@ from casadi_models.arm import load_arm
 from casadi_models.kinematics import kinematics
 from pipeline.sampling import rng_from
 
-from casadi_models.minimax import design_limits, minimax_design, smallest_limits
-from casadi_models.posture_nlp import build_posture_nlp, cold_starts, solve_best, solve_forms
+from casadi_models.minimax import design_limits, minimax_design, minimax_front, smallest_limits
+from casadi_models.posture_nlp import DONE_COS, build_posture_nlp, cold_starts, solve_best, solve_forms
 
 from .baseline import paper_posture
 from .casadi_check import agreement, exact_minimax
@@ -212,34 +212,49 @@ def solver_comparison(s: Settings, arm, task: Mapping[str, np.ndarray], paper: n
 
 
 def minimax_study(s: Settings, g, nlp, D, l, r, paper, bounds, band_deg, seed: int) -> dict[str, Any]:
-    """The minimax over the forms the NLP reaches (seeded subsample): postures free (coupled NLP)
-    at the paper's design and at the search bounds, each beside the closed-form brute force; and
-    with the posture-optimal postures fixed (the paper's procedure, an LP)."""
+    """The minimax over the forms the NLP reaches (seeded subsample), at the paper's design and at
+    the search bounds, each beside the closed-form brute force: the all-reachable front with the
+    posture NLP as the oracle (global to its grid), the coupled epigraph NLP (postures free)
+    started from the front's answer and, at the search bounds, also from the posture-optimal
+    postures (local: where last session's answer came from); and with the posture-optimal
+    postures fixed (the paper's procedure, an LP)."""
     c = s.casadi
     idx = np.sort(rng_from(seed, "tomato_prune/minimax").choice(len(D), size=min(c.minimax_forms, len(D)),
                                                                  replace=False))
     Ds, ls = D[idx], l[idx]
+    w = np.array(c.weights)
     out: dict[str, Any] = {"n_forms": int(len(idx)), "weights": list(c.weights)}
     at = {"paper_design": (paper, r.q[idx], r.reachable(band_deg)[idx])}
-    starts = [np.where(np.isfinite(r.q[idx]), r.q[idx], 0.5 * (nlp.arm.joint_limits(bounds)[0]
-                                                                  + nlp.arm.joint_limits(bounds)[1]))]
-    starts += [np.repeat(q0[None], len(idx), axis=0) for q0 in cold_starts(nlp, bounds, c.n_cold,
-                                                                            rng_from(seed, "tomato_prune/nlp"))]
-    rb = solve_best(nlp, Ds, ls, bounds, starts, c.threads)
+    cold = cold_starts(nlp, bounds, c.minimax_starts, rng_from(seed, "tomato_prune/minimax_starts"))
+    starts = [np.where(np.isfinite(r.q[idx]), r.q[idx], cold[0])] + [np.repeat(q0[None], len(idx), axis=0)
+                                                                       for q0 in cold]
+    rb = solve_best(nlp, Ds, ls, bounds, starts, c.threads, DONE_COS)
     at["search_bounds"] = (bounds, rb.q, rb.reachable(band_deg))
     for key, (p, q, reach) in at.items():
         t0 = time.perf_counter()
-        m = minimax_design(nlp.arm, Ds[reach], ls[reach], q[reach], band_deg, np.array(c.weights))
+        fr = minimax_front(nlp, Ds[reach], ls[reach], q[reach], band_deg, w, c.minimax_grid, c.minimax_bisections,
+                           cold)
+        t_f = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        m = minimax_design(nlp.arm, Ds[reach], ls[reach], fr.q, band_deg, w)
         t_m = time.perf_counter() - t0
         ex = exact_minimax(g, Ds[reach], ls[reach], bounds[0], bounds[1], s.alpha_band, s.d1_step, c.weights)
         out[key] = {"design_m": p.tolist(), "n_reached": int(reach.sum()), "casadi_m": m.limits.tolist(),
                     "status": m.status, "max_violation": m.max_violation, "runtime_s": t_m,
-                    "closed_form_m": list(ex)}
-        log.info("minimax over %d forms reached at %s: CasADi %s, closed form %s (%.1f s)", reach.sum(), key,
-                 np.round(1e3 * m.limits, 1), np.round(1e3 * np.array(ex), 1), t_m)
+                    "front_m": fr.best.tolist(), "front_runtime_s": t_f, "front_solves": fr.solves,
+                    "front_grid_m": fr.grid.tolist(), "front_need_m": fr.need.tolist(), "closed_form_m": list(ex)}
+        if key == "search_bounds":
+            t0 = time.perf_counter()
+            ml = minimax_design(nlp.arm, Ds[reach], ls[reach], q[reach], band_deg, w)
+            out[key]["local_from_optimal_postures_m"] = ml.limits.tolist()
+            out[key]["local_status"] = ml.status
+            out[key]["local_runtime_s"] = time.perf_counter() - t0
+        log.info("minimax over %d forms reached at %s: front %s, CasADi %s, closed form %s (%.1f + %.1f s)",
+                 reach.sum(), key, np.round(1e3 * fr.best, 1), np.round(1e3 * m.limits, 1),
+                 np.round(1e3 * np.array(ex), 1), t_f, t_m)
     rb_reach = at["search_bounds"][2]
     cols = [i for i, _ in design_limits(nlp.arm)]
-    fixed = smallest_limits(rb.q[rb_reach][:, cols], np.array(c.weights))
+    fixed = smallest_limits(rb.q[rb_reach][:, cols], w)
     cf_b = solve_posture(g, Ds, ls, *bounds, s.alpha_band, s.d1_step, s.iterations)
     out["fixed_postures"] = {"casadi_m": fixed.tolist(),
                              "closed_form_m": [float(np.nanmax(cf_b.q[cf_b.reachable, 0])),

@@ -19,9 +19,11 @@ METHOD = (
     "pass; the Fig. 6/7 sweeps are its sections and the design is the smallest d1max + d4max keeping v near its "
     "value at the design bounds. Every solution is checked by the CasADi forward kinematics; the paper's "
     "penalty + golden section + Powell solver runs on a seeded subsample as a baseline. The same posture problem "
-    "is also built as a CasADi NLP from the arm file (IPOPT, warm-started along the directions) and checked against "
-    "the closed form on every form; the minimax of the two lengths is solved as CasADi problems (an epigraph NLP "
-    "with the postures free and an LP with them fixed) over the forms the NLP reaches. A sensitivity table gives v "
+    "is also built as a CasADi NLP from the arm file (a batched feasible-path SQP whose KKT step is generated C, "
+    "warm-started along the directions; IPOPT on a subset for the speed ratio) and checked against the closed form "
+    "on every form; the minimax of the two lengths is solved as CasADi problems over the forms the NLP reaches: "
+    "the all-reachable front with the posture NLP as oracle, the coupled epigraph NLP (postures free) started from "
+    "it, and an LP with the posture-optimal postures fixed. A sensitivity table gives v "
     "at the paper's design and the designed lengths under each reading of the unstated task-space geometry."
 )
 
@@ -55,9 +57,11 @@ def assumptions(section: Mapping[str, Any]) -> list[str]:
         f" x all directions: tool x axis perpendicular to the branch as an equality (Section 2.4), "
         f"success = FK within {section['casadi']['tol_pos_mm']} mm of the cut point inside the limits; each direction "
         f"warm-started from the previous one at the same cut point plus one of {section['casadi']['n_cold_starts']} "
-        f"seeded cold starts, {section['casadi']['sweeps']} sweeps.",
+        f"seeded cold starts, {section['casadi']['sweeps']} sweeps; solver {section['casadi'].get('method', 'sqp')}.",
         f"CasADi minimax on {section['casadi']['minimax_forms']} seeded forms (5 variables per form), weights "
-        f"{section['casadi']['minimax_weights']} on (d1max, d4max), the alpha band as |cos alpha| <= cos 30 deg.",
+        f"{section['casadi']['minimax_weights']} on (d1max, d4max), the alpha band as |cos alpha| <= cos 30 deg; the "
+        f"front on {section['casadi'].get('minimax_grid', 8)} d1max values, {section['casadi'].get('minimax_bisections', 10)} "
+        f"bisections each, {section['casadi'].get('minimax_starts', 8)} seeded oracle starts.",
         f"Sensitivity readings (issue 13 item 5) on {section['sensitivity']['n_points']} cut points each, design grid "
         f"{section['sensitivity']['d1_step_mm']} / {section['sensitivity']['d4_step_mm']} mm; the paper's solver on "
         f"{section['sensitivity']['paper_solver_forms']} seeded forms per reading.",
@@ -117,40 +121,63 @@ def casadi_headline(cas: Mapping[str, Any], opt: Mapping[str, Any], paper: Mappi
     """Issue 15 rows: the posture NLP beside the closed form, the CasADi minimax designs."""
     a, m = cas["agreement"], cas["minimax"]
     d1, d4 = (_mm(x) for x in opt["design_m"])
+    method = {"sqp": "batched SQP in generated C", "ipopt": "IPOPT"}[a.get("method", "ipopt")]
     rows = [
         Headline("CasADi posture NLP vs closed form: same reachable verdict", "%", None, _pct(a["same_verdict"]),
-                 f"{a['n_forms']} forms at the paper's design; where both find a posture the NLP's line angle is at "
-                 f"most {a['closed_form_better_deg_max']:.3g} deg worse ({_pct(a['share_closed_form_better_0p1deg']):.2f} % "
-                 f"of forms > 0.1 deg: local optima of IPOPT) and never better by more than "
-                 f"{a['nlp_better_deg_max']:.1e} deg; where the angles agree (beta < 89.9 deg) the joints agree within 1e-4 "
-                 f"for {_pct(a['share_same_joints_1e-4']):.1f} % of forms (largest difference "
-                 f"{max(a['joint_diff_max_isolated_optimum'], default=0):.2f}: distinct postures with the same angle); "
-                 f"the closed form is {a['speed_ratio_closed_form']:.0f}x faster"),
-        Headline("CasADi posture NLP: reachability at the paper's design", "%", paper["v_fig8_pct"],
-                 _pct(a["reachable_nlp"]), f"closed form {_pct(a['reachable_closed_form']):.2f} %; same task-space gap "
-                 "as the closed form (see the sensitivity rows)"),
+                 f"{method}, {a['n_forms']} forms at the paper's design; where both find a posture the NLP's line angle "
+                 f"is at most {a['closed_form_better_deg_max']:.3g} deg worse "
+                 f"({_pct(a['share_closed_form_better_0p1deg']):.2f} % of forms > 0.1 deg: local optima) and never better "
+                 f"by more than {a['nlp_better_deg_max']:.1e} deg (the closed form is the global optimum to its grid); "
+                 f"where the angles agree (beta < 89.9 deg) the joints agree within 1e-4 for "
+                 f"{_pct(a['share_same_joints_1e-4']):.1f} % of forms (largest difference "
+                 f"{max(a['joint_diff_max_isolated_optimum'], default=0):.2g} m or rad); required (issue 15): >= 99.5 %, "
+                 f"{'met' if a['same_verdict'] >= 0.995 else 'NOT met'}"),
     ]
+    sv = a.get("solvers")
+    speed = (f"closed form {a['forms_per_s_closed_form']:.0f} forms/s on the same forms "
+             f"(ratio NLP/closed form time {a['speed_ratio_closed_form']:.2f})")
+    if sv:
+        speed += (f"; on the first {sv['n_forms']} forms both solvers with the same driver and starts: IPOPT "
+                  f"{sv['ipopt']['forms_per_s']:.0f} forms/s, SQP {sv['sqp']['forms_per_s']:.0f} forms/s "
+                  f"({sv['speed_ratio_sqp_over_ipopt']:.0f}x), same verdict as the closed form "
+                  f"{_pct(sv['ipopt']['same_verdict']):.2f} % / {_pct(sv['sqp']['same_verdict']):.2f} %")
+    rows.append(Headline(f"CasADi posture NLP speed ({method})", "forms/s", None, a["forms_per_s_nlp"], speed))
+    rows.append(Headline("CasADi posture NLP: reachability at the paper's design", "%", paper["v_fig8_pct"],
+                         _pct(a["reachable_nlp"]), f"closed form {_pct(a['reachable_closed_form']):.2f} %; same "
+                         "task-space gap as the closed form (see the sensitivity rows)"))
+    wsum = lambda x: _mm(sum(w * v for w, v in zip(m["weights"], x)))
     for key, what in (("search_bounds", "forms reached at the search bounds"),
                       ("paper_design", "forms reached at the paper's design")):
-        c, e = m[key]["casadi_m"], m[key]["closed_form_m"]
+        k = m[key]
+        c, e, fr = k["casadi_m"], k["closed_form_m"], k.get("front_m", k["casadi_m"])
+        gap = 100 * (wsum(c) / wsum(e) - 1)
         for i, (name, pv) in enumerate((("d1max", paper["d1max_mm"]), ("d4max", paper["d4max_mm"]))):
-            note = (f"epigraph NLP, postures free, {m[key]['n_reached']} of {m['n_forms']} seeded forms "
-                    f"({m[key]['status']}); closed-form brute force on the same forms {_mm(e[i]):.1f} mm "
-                    f"(w.t {_mm(sum(w * x for w, x in zip(m['weights'], e))):.1f} mm against the NLP's "
-                    f"{_mm(sum(w * x for w, x in zip(m['weights'], c))):.1f}: IPOPT is local)")
+            note = (f"coupled epigraph NLP (min w.t, postures free, every form kept reachable; IPOPT), "
+                    f"{k['n_reached']} of {m['n_forms']} seeded forms ({k['status']}), started from the all-reachable "
+                    f"front found with the posture NLP as oracle ({_mm(fr[0]):.1f} / {_mm(fr[1]):.1f} mm); "
+                    f"closed-form brute force on the same forms {_mm(e[i]):.1f} mm (w.t {wsum(e):.1f} mm, the NLP "
+                    f"{wsum(c):.1f}: {gap:+.2f} %, the brute force's 1 mm slide grid)")
+            if "local_from_optimal_postures_m" in k:
+                lo_ = k["local_from_optimal_postures_m"]
+                note += (f"; started from the posture-optimal postures instead IPOPT stops at {_mm(lo_[0]):.1f} / "
+                         f"{_mm(lo_[1]):.1f} mm ({100 * (wsum(lo_) / wsum(e) - 1):+.1f} %): each form's admissible "
+                         "slide positions form several intervals, and a local method keeps the interval it starts in")
             if key == "search_bounds":
-                note += (f"; keeping every reachable form needs more than the paper's design, the map design "
-                         f"{d1:.0f} / {d4:.0f} mm gives up {opt['loss_pct']} pp of v")
+                note += (f"; keeping every reachable form needs more than the paper's design; the map design "
+                         f"{d1:.0f} / {d4:.0f} mm (all 210,000 forms) gives up {opt['loss_pct']} pp of v instead")
             else:
                 note += "; at most the paper's design by construction: how much of its box the reached forms use"
             rows.append(Headline(f"CasADi minimax {name} ({what})", "mm", pv, _mm(c[i]), note))
     fx, fc = m["fixed_postures"]["casadi_m"], m["fixed_postures"]["closed_form_m"]
     rows.append(Headline("CasADi LP minimax, posture-optimal postures fixed: d1max", "mm", paper["d1max_mm"],
-                         _mm(fx[0]), f"the paper's procedure read literally (largest required travel over the "
-                         f"reached forms); closed form {_mm(fc[0]):.1f} mm: the optimal posture often sits at a "
-                         "slide end"))
+                         _mm(fx[0]), f"decoupled epigraph (smallest_limits, an LP) over the forms the NLP reaches at "
+                         f"the search bounds, postures = the posture-optimal ones: the paper's procedure read "
+                         f"literally; closed form {_mm(fc[0]):.1f} mm. It lands on the bound because the "
+                         "squarest posture of many forms sits at a slide end, although other admissible postures "
+                         f"need far less; the map design ({d1:.0f} / {d4:.0f} mm) lets each form use any admissible "
+                         "posture, the paper's 953 / 632 mm lies below both under our task-space reading"))
     rows.append(Headline("CasADi LP minimax, posture-optimal postures fixed: d4max", "mm", paper["d4max_mm"],
-                         _mm(fx[1]), f"closed form {_mm(fc[1]):.1f} mm"))
+                         _mm(fx[1]), f"closed form {_mm(fc[1]):.1f} mm; same reading as the d1max row"))
     return rows
 
 
