@@ -103,7 +103,7 @@ notes:
     handling: "Sensitivity table over the readings (tomato_prune.sensitivity). Only the base height moves v through 90 % (base 750 mm: 80 %, 800 mm: 93 %), with longer designs there; no reading gives both; the paper's own solver reaches ~73 % where the map reaches 97.5 %."
   - study: tomato_prune
     issue: "Section 4's minimax is not written out (objective, kept forms)."
-    handling: "CasADi LP with the optimal postures fixed (lands on the search bounds) and epigraph NLP with free postures (checked by brute force), beside the map design."
+    handling: "CasADi LP with the optimal postures fixed (lands on the search bounds: the squarest posture of many forms sits at a slide end) and the coupled epigraph NLP with free postures, beside the map design and a closed-form brute force. The coupled NLP is local: each form's admissible slide positions form several intervals, and IPOPT keeps the one it starts in (from the posture-optimal postures it stopped 3-9 % above the brute force). It is therefore started from the all-reachable front found with the posture NLP as oracle (smallest d1max with d4max at its bound, then bisection in d4max on a d1max grid), whose postures lie in the right intervals; from there it reaches the brute force within its 1 mm slide grid."
   - study: baselines
     issue: "Franka publishes the Panda's zero posture (flange at 88, 0, 926 mm) as the DH reference, but its joint-4 range -176..-4 deg excludes q4 = 0."
     handling: "The zero posture is used only for the FK check of the arm file (tests/test_baselines_arms.py); every IK keeps the published ranges."

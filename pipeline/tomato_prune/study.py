@@ -223,7 +223,7 @@ def minimax_study(s: Settings, g, nlp, D, l, r, paper, bounds, band_deg, seed: i
                                                                  replace=False))
     Ds, ls = D[idx], l[idx]
     w = np.array(c.weights)
-    out: dict[str, Any] = {"n_forms": int(len(idx)), "weights": list(c.weights)}
+    out: dict[str, Any] = {"n_forms": int(len(idx)), "weights": list(c.weights), "brute_force_d1_step_m": s.d1_step}
     at = {"paper_design": (paper, r.q[idx], r.reachable(band_deg)[idx])}
     cold = cold_starts(nlp, bounds, c.minimax_starts, rng_from(seed, "tomato_prune/minimax_starts"))
     starts = [np.where(np.isfinite(r.q[idx]), r.q[idx], cold[0])] + [np.repeat(q0[None], len(idx), axis=0)

@@ -156,7 +156,7 @@ def casadi_headline(cas: Mapping[str, Any], opt: Mapping[str, Any], paper: Mappi
                     f"{k['n_reached']} of {m['n_forms']} seeded forms ({k['status']}), started from the all-reachable "
                     f"front found with the posture NLP as oracle ({_mm(fr[0]):.1f} / {_mm(fr[1]):.1f} mm); "
                     f"closed-form brute force on the same forms {_mm(e[i]):.1f} mm (w.t {wsum(e):.1f} mm, the NLP "
-                    f"{wsum(c):.1f}: {gap:+.2f} %, the brute force's 1 mm slide grid)")
+                    f"{wsum(c):.1f}: {gap:+.2f} %, the brute force's {_mm(m.get('brute_force_d1_step_m', 1e-3)):g} mm slide grid)")
             if "local_from_optimal_postures_m" in k:
                 lo_ = k["local_from_optimal_postures_m"]
                 note += (f"; started from the posture-optimal postures instead IPOPT stops at {_mm(lo_[0]):.1f} / "
