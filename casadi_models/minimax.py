@@ -96,11 +96,15 @@ class MinimaxResult:
 
 
 def minimax_design(arm: Arm | str, D: np.ndarray, l: np.ndarray, q0: np.ndarray, band_deg: tuple[float, float],
-                   weights: np.ndarray | None = None, max_iter: int = 500, tol: float = 1e-8) -> MinimaxResult:
+                   weights: np.ndarray | None = None, max_iter: int = 500, tol: float = 1e-8,
+                   warm: bool = False) -> MinimaxResult:
     """min w . t over postures Q (N, n) and limits t, every target i kept reachable:
     p(q_i) = D_i, x(q_i) . l_i = 0, |z(q_i) . l_i| <= cos(band_deg[0]) (Eq. 16, symmetric band),
     fixed limits on the other joints, q_ij <= t_j for the design-limited joints, t inside the
-    arm's design bounds. ``q0`` (N, n) feasible starts (e.g. the posture NLP's answers)."""
+    arm's design bounds. ``q0`` (N, n) feasible starts (e.g. the posture NLP's answers). With ``warm``
+    the start is kept (small initial barrier parameter, no push off the bounds): for a start
+    that is already near the optimum, e.g. :func:`minimax_front`'s, which the default
+    barrier would move into the box's interior and possibly into another local optimum."""
     arm = load_arm(arm) if isinstance(arm, str) else arm
     if abs(band_deg[0] + band_deg[1] - 180.0) > 1e-9:
         raise ValueError(f"minimax_design: the alpha band {band_deg} deg must be symmetric about 90 deg")
@@ -125,7 +129,9 @@ def minimax_design(arm: Arm | str, D: np.ndarray, l: np.ndarray, q0: np.ndarray,
     t_lo, t_hi = blo[[arm.design_names.index(v) for v in names]], bhi[[arm.design_names.index(v) for v in names]]
     solver = ca.nlpsol("minimax_design", "ipopt", {"x": ca.vertcat(ca.vec(Q), t), "f": ca.dot(ca.DM(w), t), "g": g},
                        {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
-                        "ipopt.tol": tol, "error_on_fail": False})
+                        "ipopt.tol": tol, "error_on_fail": False,
+                        **({"ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9,
+                            "ipopt.warm_start_init_point": "yes"} if warm else {})})
     q0 = np.clip(q0, lo, hi)
     t0 = np.array([q0[:, i].max() for i, _ in lim])
     x0 = np.r_[q0.ravel(), t0]

@@ -12,11 +12,13 @@ beta = 90 - |alpha - 90| deg, the objective of the closed-form PRRPR reduction
 from the arm file through :func:`casadi_models.kinematics.frames`, the bounds from its
 joint limits at the design vector ``p`` (so the same NLP serves every design).
 
-Solver: IPOPT, one small NLP per form; :func:`solve_forms` runs a grid of forms
-(cut points x directions) direction by direction, each direction warm-started from the
-previous direction's answer at the same cut point plus one seeded cold start, every call
-mapped over the cut points (``Function.map``, optional threads). Verdicts are computed
-from the FK of the answer, not from IPOPT's return status.
+Solvers (``method``): "ipopt", one small IPOPT NLP per form mapped over a batch
+(``Function.map``, optional threads); "sqp", the batched feasible-path SQP of
+:mod:`casadi_models.posture_sqp`, whose KKT step is generated from the same FK to C (speed
+ratio: benchmarks/tomato_prune.py and the tomato_prune summary). :func:`solve_forms` runs a grid of forms (cut points x directions)
+direction by direction, each direction warm-started from the previous direction's answer at
+the same cut point plus one seeded cold start. Verdicts are computed from the FK of the
+answer, not from a solver's return status.
 """
 from __future__ import annotations
 
@@ -38,7 +40,8 @@ log = logging.getLogger(__name__)
 @dataclass
 class PostureNLP:
     """The NLP of one arm. ``solver`` is an IPOPT ``nlpsol`` with parameters [D; l; p];
-    ``tool`` maps (q, p) to the tool point, z axis and x axis (3 x 3, columns)."""
+    ``tool`` maps (q, p) to the tool point, z axis and x axis (3 x 3, columns); ``sqp`` the
+    compiled batched SQP of the same problem (method "sqp") or None (method "ipopt")."""
 
     arm: Arm
     solver: ca.Function

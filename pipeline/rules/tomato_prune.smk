@@ -130,6 +130,7 @@ rule tomato_prune_casadi:
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
         task=f"{PRUNE_DIR}/task_space.npz",
+        posture=f"{PRUNE_DIR}/posture.npz",
         optimise=f"{PRUNE_DIR}/optimise.json",
     output:
         result=f"{PRUNE_DIR}/casadi.json",

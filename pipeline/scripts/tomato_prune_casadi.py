@@ -8,13 +8,15 @@ import numpy as np
 from pipeline.arms_check import write_json
 from pipeline.logs import redirect_log
 from pipeline.tomato_prune.figures import plot_casadi
-from pipeline.tomato_prune.study import casadi_study
+from pipeline.tomato_prune.study import casadi_study, posture_result
 
 with redirect_log(snakemake.log[0]):
     section, out = snakemake.params.section, snakemake.output
     with np.load(snakemake.input.task) as z:
         task = dict(z)
-    result, arrays = casadi_study(section, task, snakemake.params.seed)
+    with np.load(snakemake.input.posture) as z:      # the posture rule's closed form on every form
+        closed_form = posture_result(dict(z), section)
+    result, arrays = casadi_study(section, task, snakemake.params.seed, closed_form)
     write_json(result, out.result)
     np.savez_compressed(out.arrays, **arrays)
     opt = json.loads(Path(snakemake.input.optimise).read_text())

@@ -131,7 +131,7 @@ def plot_casadi(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], opt
     solver = {"sqp": "batched SQP", "ipopt": "IPOPT"}[a.get("method", "ipopt")]
     a1.set_ylabel(f"beta, CasADi NLP ({solver}, arm file FK) [deg]")
     a1.set_title(f"{a['n_forms']} forms: same verdict {100 * a['same_verdict']:.2f} %, "
-                 f"{a['forms_per_s_nlp']:.0f} forms/s (closed form {a['forms_per_s_closed_form']:.0f})", fontsize=9)
+                 f"{a['forms_per_s_nlp']:.0f} forms/s", fontsize=9)
     m = result["minimax"]
     mk = {"paper_design": "s", "search_bounds": "^"}
     for key, lab in (("paper_design", "forms reached at the paper's design"),

@@ -20,7 +20,7 @@ from .casadi_check import agreement, exact_minimax
 from .sensitivity import sensitivity_table
 from .geometry import prrpr_geometry
 from .optimise import literal_minimax, optimise_lengths, plateau, sweep_d4
-from .posture import assemble, axis_cost, solve_posture
+from .posture import PostureResult, assemble, axis_cost, solve_posture
 from .reachability import ReachMap, reach_map, share_at
 from .settings import MM, Settings, settings
 from .task_space import branch_directions, sample_points
@@ -95,6 +95,13 @@ def posture_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], se
     return result, arrays
 
 
+def posture_result(arrays: Mapping[str, np.ndarray], section: Mapping[str, Any]) -> PostureResult:
+    """The closed-form answers of posture.npz (the posture rule's arrays) as a PostureResult."""
+    q = np.asarray(arrays["q"])
+    return PostureResult(q, np.asarray(arrays["alpha"]), np.asarray(arrays["beta"]), np.isfinite(q).all(axis=1),
+                         np.asarray(arrays["reachable"], dtype=bool))
+
+
 def baseline_comparison(s: Settings, g, D, l, r, seed: int) -> dict[str, Any]:
     """The paper's penalty + golden section + Powell on ``s.baseline_forms`` seeded forms."""
     d1max, d4max = paper_design(s)
@@ -149,9 +156,11 @@ def optimise_study(section: Mapping[str, Any], rm: ReachMap) -> dict[str, Any]:
     }
 
 
-def casadi_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], seed: int) -> tuple[dict, dict]:
+def casadi_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], seed: int,
+                 closed_form: PostureResult | None = None) -> tuple[dict, dict]:
     """Issue 15: the posture NLP (built from the arm file) on every form at the paper's design
-    against the closed form, and the minimax as CasADi problems on a seeded subsample of forms.
+    against the closed form (``closed_form``: the posture rule's answers on every form, else
+    solved here), and the minimax as CasADi problems on a seeded subsample of forms.
     Returns (result json, arrays)."""
     s = study_settings(section)
     c = s.casadi
@@ -162,19 +171,17 @@ def casadi_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], see
     if c.nlp_points:
         task = {**task, "points": task["points"][:c.nlp_points]}
     D, l = forms(task)
-    t0 = time.perf_counter()
-    cf = solve_posture(g, D, l, *paper, s.alpha_band, s.d1_step, s.iterations)
-    t_cf = time.perf_counter() - t0
+    if closed_form is None:
+        closed_form = solve_posture(g, D, l, *paper, s.alpha_band, s.d1_step, s.iterations)
+    cf = _first(closed_form, len(D))
     nlp = build_posture_nlp(arm, tol=c.ipopt_tol, tol_pos=c.tol_pos, method=c.method, threads=c.threads)
     t0 = time.perf_counter()
     r = solve_forms(nlp, task["points"], task["directions"], paper, c.n_cold, rng_from(seed, "tomato_prune/nlp"),
                     c.threads, c.sweeps)
     t_nlp = time.perf_counter() - t0
-    log.info("posture NLP (%s) of %d forms: %.1f s (closed form %.2f s)", c.method, len(D), t_nlp, t_cf)
+    log.info("posture NLP (%s) of %d forms: %.1f s", c.method, len(D), t_nlp)
     agree = agreement(cf, r, band_deg)
-    agree.update({"method": c.method, "runtime_nlp_s": t_nlp, "runtime_closed_form_s": t_cf,
-                  "speed_ratio_closed_form": t_nlp / t_cf, "nlp_solves": r.solves, "forms_per_s_nlp": len(D) / t_nlp,
-                  "forms_per_s_closed_form": len(D) / t_cf})
+    agree.update({"method": c.method, "runtime_nlp_s": t_nlp, "nlp_solves": r.solves, "forms_per_s_nlp": len(D) / t_nlp})
     if c.ipopt_points:
         agree["solvers"] = solver_comparison(s, arm, task, paper, cf, band_deg, seed)
     minimax = minimax_study(s, g, nlp, D, l, r, paper, bounds, band_deg, seed)
@@ -186,6 +193,13 @@ def casadi_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], see
     return result, arrays
 
 
+def _first(r: PostureResult, n: int) -> PostureResult:
+    """The first ``n`` forms of a closed-form result."""
+    if len(r.q) < n:
+        raise ValueError(f"closed-form result has {len(r.q)} forms, the NLP solves {n}")
+    return PostureResult(*(getattr(r, k)[:n] for k in PostureResult.__dataclass_fields__))
+
+
 def solver_comparison(s: Settings, arm, task: Mapping[str, np.ndarray], paper: np.ndarray, cf, band_deg,
                       seed: int) -> dict[str, Any]:
     """IPOPT and the batched SQP on the first ``ipopt_points`` cut points (x all directions), same
@@ -194,8 +208,12 @@ def solver_comparison(s: Settings, arm, task: Mapping[str, np.ndarray], paper: n
     c = s.casadi
     sub = {**task, "points": task["points"][:c.ipopt_points]}
     n = len(sub["points"]) * len(sub["directions"])
-    cf_sub = type(cf)(*(getattr(cf, k)[:n] for k in cf.__dataclass_fields__))
-    out: dict[str, Any] = {"n_forms": n}
+    cf_sub = _first(cf, n)
+    Ds, ls = forms(sub)
+    t0 = time.perf_counter()
+    solve_posture(prrpr_geometry(arm), Ds, ls, *paper, s.alpha_band, s.d1_step, s.iterations)
+    t = time.perf_counter() - t0
+    out: dict[str, Any] = {"n_forms": n, "closed_form": {"runtime_s": t, "forms_per_s": n / t}}
     for method in ("ipopt", "sqp"):
         nlp = build_posture_nlp(arm, tol=c.ipopt_tol, tol_pos=c.tol_pos, method=method, threads=c.threads)
         t0 = time.perf_counter()
@@ -208,6 +226,7 @@ def solver_comparison(s: Settings, arm, task: Mapping[str, np.ndarray], paper: n
                                             "share_closed_form_better_0p1deg", "reachable_nlp")}}
         log.info("%s on %d forms: %.1f s", method, n, t)
     out["speed_ratio_sqp_over_ipopt"] = out["ipopt"]["runtime_s"] / out["sqp"]["runtime_s"]
+    out["speed_ratio_sqp_over_closed_form"] = out["closed_form"]["runtime_s"] / out["sqp"]["runtime_s"]
     return out
 
 
@@ -236,10 +255,15 @@ def minimax_study(s: Settings, g, nlp, D, l, r, paper, bounds, band_deg, seed: i
                            cold)
         t_f = time.perf_counter() - t0
         t0 = time.perf_counter()
-        m = minimax_design(nlp.arm, Ds[reach], ls[reach], fr.q, band_deg, w)
+        m = minimax_design(nlp.arm, Ds[reach], ls[reach], fr.q, band_deg, w, warm=True)
         t_m = time.perf_counter() - t0
+        # the coupled NLP started feasible at the front's design: an answer that is not better
+        # (failed, or violating its constraints) is not taken; the front's design stands
+        taken = m.max_violation <= 1e-6 and float(w @ m.limits) <= float(w @ fr.best) + 1e-9
         ex = exact_minimax(g, Ds[reach], ls[reach], bounds[0], bounds[1], s.alpha_band, s.d1_step, c.weights)
-        out[key] = {"design_m": p.tolist(), "n_reached": int(reach.sum()), "casadi_m": m.limits.tolist(),
+        out[key] = {"design_m": p.tolist(), "n_reached": int(reach.sum()),
+                    "casadi_m": (m.limits if taken else fr.best).tolist(), "coupled_m": m.limits.tolist(),
+                    "coupled_taken": bool(taken),
                     "status": m.status, "max_violation": m.max_violation, "runtime_s": t_m,
                     "front_m": fr.best.tolist(), "front_runtime_s": t_f, "front_solves": fr.solves,
                     "front_grid_m": fr.grid.tolist(), "front_need_m": fr.need.tolist(), "closed_form_m": list(ex)}

@@ -134,13 +134,14 @@ def casadi_headline(cas: Mapping[str, Any], opt: Mapping[str, Any], paper: Mappi
                  f"{'met' if a['same_verdict'] >= 0.995 else 'NOT met'}"),
     ]
     sv = a.get("solvers")
-    speed = (f"closed form {a['forms_per_s_closed_form']:.0f} forms/s on the same forms "
-             f"(ratio NLP/closed form time {a['speed_ratio_closed_form']:.2f})")
+    speed = f"{a['n_forms']} forms in {a['runtime_nlp_s']:.1f} s, {a['nlp_solves'] / a['n_forms']:.2f} starts per form"
     if sv:
-        speed += (f"; on the first {sv['n_forms']} forms both solvers with the same driver and starts: IPOPT "
+        speed += (f"; timed in one process on the first {sv['n_forms']} forms, same driver and starts: IPOPT "
                   f"{sv['ipopt']['forms_per_s']:.0f} forms/s, SQP {sv['sqp']['forms_per_s']:.0f} forms/s "
-                  f"({sv['speed_ratio_sqp_over_ipopt']:.0f}x), same verdict as the closed form "
-                  f"{_pct(sv['ipopt']['same_verdict']):.2f} % / {_pct(sv['sqp']['same_verdict']):.2f} %")
+                  f"({sv['speed_ratio_sqp_over_ipopt']:.0f}x IPOPT), closed form {sv['closed_form']['forms_per_s']:.0f} "
+                  f"forms/s (SQP/closed form speed {sv['speed_ratio_sqp_over_closed_form']:.2f}); same verdict as the "
+                  f"closed form there {_pct(sv['ipopt']['same_verdict']):.2f} % (IPOPT) / "
+                  f"{_pct(sv['sqp']['same_verdict']):.2f} % (SQP)")
     rows.append(Headline(f"CasADi posture NLP speed ({method})", "forms/s", None, a["forms_per_s_nlp"], speed))
     rows.append(Headline("CasADi posture NLP: reachability at the paper's design", "%", paper["v_fig8_pct"],
                          _pct(a["reachable_nlp"]), f"closed form {_pct(a['reachable_closed_form']):.2f} %; same "
@@ -152,9 +153,12 @@ def casadi_headline(cas: Mapping[str, Any], opt: Mapping[str, Any], paper: Mappi
         c, e, fr = k["casadi_m"], k["closed_form_m"], k.get("front_m", k["casadi_m"])
         gap = 100 * (wsum(c) / wsum(e) - 1)
         for i, (name, pv) in enumerate((("d1max", paper["d1max_mm"]), ("d4max", paper["d4max_mm"]))):
-            note = (f"coupled epigraph NLP (min w.t, postures free, every form kept reachable; IPOPT), "
-                    f"{k['n_reached']} of {m['n_forms']} seeded forms ({k['status']}), started from the all-reachable "
-                    f"front found with the posture NLP as oracle ({_mm(fr[0]):.1f} / {_mm(fr[1]):.1f} mm); "
+            how = ("coupled epigraph NLP (min w.t, postures free, every form kept reachable; IPOPT), started from "
+                   f"the all-reachable front found with the posture NLP as oracle ({_mm(fr[0]):.1f} / {_mm(fr[1]):.1f} mm)"
+                   if k.get("coupled_taken", True) else
+                   f"all-reachable front found with the posture NLP as oracle; the coupled epigraph NLP started there "
+                   f"ended at {_mm(k['coupled_m'][0]):.1f} / {_mm(k['coupled_m'][1]):.1f} mm ({k['status']}), not taken")
+            note = (f"{how}, {k['n_reached']} of {m['n_forms']} seeded forms ({k['status']}); "
                     f"closed-form brute force on the same forms {_mm(e[i]):.1f} mm (w.t {wsum(e):.1f} mm, the NLP "
                     f"{wsum(c):.1f}: {gap:+.2f} %, the brute force's {_mm(m.get('brute_force_d1_step_m', 1e-3)):g} mm slide grid)")
             if "local_from_optimal_postures_m" in k:
