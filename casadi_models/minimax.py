@@ -186,7 +186,11 @@ def minimax_front(nlp, D: np.ndarray, l: np.ndarray, q_ref: np.ndarray, band_deg
     w = np.ones(2) if weights is None else np.asarray(weights, dtype=float)
     N = len(D)
     pool = [np.asarray(q_ref, dtype=float)]          # admissible postures found so far, one array per solve
-    extra = [] if starts is None else [np.repeat(s[None], N, axis=0) for s in np.atleast_2d(starts)]
+    # extra starts as fractions of the joint ranges at the design bounds, mapped into each trial
+    # design's ranges (drawn in the bounds' box and clipped, many would pile up on the limits)
+    lo_b, hi_b = arm.joint_limits(arm.design_vector(bhi))
+    span = np.where(hi_b > lo_b, hi_b - lo_b, 1.0)
+    frac = [] if starts is None else [np.clip((s - lo_b) / span, 0, 1) for s in np.atleast_2d(starts)]
     solves = 0
 
     def design(t: np.ndarray) -> np.ndarray:
@@ -209,7 +213,8 @@ def minimax_front(nlp, D: np.ndarray, l: np.ndarray, q_ref: np.ndarray, band_deg
         if todo.any():
             p = design(t)
             lo, hi = arm.joint_limits(p)
-            st = [np.clip(Q[todo], lo, hi) for Q in pool[-3:]] + [s[todo] for s in extra]
+            st = [np.clip(Q[todo], lo, hi) for Q in pool[-3:]] + [np.repeat((lo + (hi - lo) * u)[None], todo.sum(), axis=0)
+                                                                  for u in frac]
             r = solve_best(nlp, D[todo], l[todo], p, st, 1, DONE_COS)
             solves += int(todo.sum())
             reach = r.reachable(band_deg)
@@ -222,6 +227,8 @@ def minimax_front(nlp, D: np.ndarray, l: np.ndarray, q_ref: np.ndarray, band_deg
 
     def bisect(a: float, b: float, test) -> float:
         """Smallest value in [a, b] passing ``test`` (b passes), to (b - a) / 2^bisections."""
+        if test(a):
+            return a
         for _ in range(bisections):
             mid = 0.5 * (a + b)
             a, b = (a, mid) if test(mid) else (mid, b)

@@ -195,12 +195,12 @@ tomato_prune:
     threads: 1                   # OpenMP threads of the SQP (2 measured no faster on a shared 2-core machine)
     ipopt_tol: 1.0e-10
     tol_pos_mm: 0.001            # an answer reaches the cut point within 1 um (and |X5 . l| < 1e-6)
-    # The minimax runs on a seeded subsample of the forms (assumption: 1000; the coupled IPOPT
-    # problem has 5 variables per form and took 41 s for 2000). The all-reachable front: the
+    # The minimax runs on a seeded subsample of the forms (assumption: 600; the coupled IPOPT
+    # problem has 5 variables per form and took 25-50 s for 1000). The all-reachable front: the
     # smallest d1max with d4max at its bound, then minimax_grid d1max values above it, each
     # with the smallest d4max by bisection, every test a posture-NLP solve (minimax_starts
     # seeded cold starts besides the postures found so far).
-    minimax_forms: 1000
+    minimax_forms: 600
     minimax_starts: 8
     minimax_grid: 8
     minimax_bisections: 10
