@@ -129,8 +129,9 @@ def casadi_headline(cas: Mapping[str, Any], opt: Mapping[str, Any], paper: Mappi
                  f"({_pct(a['share_closed_form_better_0p1deg']):.2f} % of forms > 0.1 deg: local optima) and never better "
                  f"by more than {a['nlp_better_deg_max']:.1e} deg (the closed form is the global optimum to its grid); "
                  f"where the angles agree (beta < 89.9 deg) the joints agree within 1e-4 for "
-                 f"{_pct(a['share_same_joints_1e-4']):.1f} % of forms (largest difference "
-                 f"{max(a['joint_diff_max_isolated_optimum'], default=0):.2g} m or rad); required (issue 15): >= 99.5 %, "
+                 f"{_pct(a['share_same_joints_1e-4']):.2f} % of forms (the others are distinct postures with the same "
+                 f"angle, up to {max(a['joint_diff_max_isolated_optimum'], default=0):.2g} m or rad apart); "
+                 f"required (issue 15): >= 99.5 %, "
                  f"{'met' if a['same_verdict'] >= 0.995 else 'NOT met'}"),
     ]
     sv = a.get("solvers")
