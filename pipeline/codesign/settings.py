@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from casadi_models.arm import load_arm
+from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
 from pipeline.toolkit.objectives import TORQUE_NAMES
 from pipeline.toolkit.optimise import NSGA2Settings
@@ -77,6 +78,11 @@ def case(c: Mapping[str, Any], i: int) -> Case:
     for k, (n, v) in enumerate(cons):
         if n == "torque_feasible" and v <= 0:
             _fail(f"{where}.constraints[{k}].value", v, "torque_feasible: a peak |tau| / limit in (0, 1]")
+    if "minimax_limits" in objs:
+        try:
+            design_limits(arm)
+        except ValueError as exc:
+            _fail(f"{where}.objectives", list(objs), f"minimax_limits needs design variables as upper joint limits ({exc})")
     r = c["reach"]
     pre = r.get("prefilter")
     if pre:
