@@ -32,8 +32,16 @@ def _module_file(name: str, root: Path) -> Path | None:
 
 
 def _imports(path: Path, root: Path) -> set[str]:
-    """Project modules imported by one file (absolute and relative imports)."""
-    tree = ast.parse(path.read_text(), filename=str(path))
+    """Project modules imported by one file (absolute and relative imports).
+
+    Parsed once per file content: the closures of the ~50 rule scripts share most of
+    their modules, and the Snakefile computes all of them on every Snakemake start."""
+    return set(_imports_of(path, root, path.read_bytes()))
+
+
+@lru_cache(maxsize=4096)
+def _imports_of(path: Path, root: Path, text: bytes) -> frozenset[str]:
+    tree = ast.parse(text, filename=str(path))
     # The package a relative import starts from: the file's folder, for modules and __init__ alike.
     package = list(path.relative_to(root).parts[:-1])
     names: set[str] = set()
@@ -48,7 +56,7 @@ def _imports(path: Path, root: Path) -> set[str]:
                 mod = node.module or ""
             names.add(mod)
             names.update(f"{mod}.{a.name}" for a in node.names)  # "from pkg import module"
-    return {n for n in names if n.split(".")[0] in PACKAGES}
+    return frozenset(n for n in names if n.split(".")[0] in PACKAGES)
 
 
 def module_closure(script: str | Path, root: Path = ROOT) -> list[Path]:
