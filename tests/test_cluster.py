@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from casadi_models.codegen import default_cache_dir
 from casadi_models.ik import MIN_TARGETS_PER_THREAD, env_threads, threads_for
 from pipeline.logs import redirect_log
 
@@ -23,6 +24,9 @@ HAS_GENERIC = importlib.util.find_spec("snakemake_executor_plugin_cluster_generi
 HAS_SLURM = importlib.util.find_spec("snakemake_executor_plugin_slurm") is not None
 needs_generic = pytest.mark.skipif(not HAS_GENERIC, reason='pip install -e ".[cluster]" (cluster-generic plugin)')
 needs_slurm = pytest.mark.skipif(not HAS_SLURM, reason='pip install -e ".[cluster]" (slurm plugin)')
+# The fake-cluster end-to-end runs (two workflow runs, the suite's longest fixture) are
+# `slow`: .ci/run runs the same sub-DAG on a real Slurm and compares it with its local run
+# (tests/slurm/run_smoke.sh); they run with --run-slow (nightly CI job).
 
 # A small sub-DAG with cluster jobs (one of them OpenMP IK with threads from the workflow
 # profile) and localrules; the whole smoke workflow takes over a minute per run here.
@@ -101,9 +105,11 @@ def _data_files(results: Path) -> dict[str, Path]:
 def two_runs(tmp_path_factory):
     """The target run locally and through the fake scheduler, in two copies of the workflow.
 
-    Returns the two runs' folders (results/smoke) and the jobs the fake scheduler got."""
+    Returns the two runs' folders (results/smoke) and the jobs the fake scheduler got.
+    Compiled code comes from the repository's content-keyed cache (results/_build or
+    $AGRI_ARM_BUILD_CACHE), shared with the other tests and the smoke run."""
     base = tmp_path_factory.mktemp("cluster")
-    env = dict(os.environ, AGRI_ARM_BUILD_CACHE=str(base / "build"), FAKE_CLUSTER_DIR=str(base / "fake"))
+    env = dict(os.environ, AGRI_ARM_BUILD_CACHE=str(default_cache_dir()), FAKE_CLUSTER_DIR=str(base / "fake"))
     env.pop("OMP_NUM_THREADS", None)
     common = [TARGET, "--configfile", "config/smoke.yaml"]  # target first: --configfile takes a list
     local = _copy_workflow(base / "local")
@@ -124,6 +130,7 @@ def two_runs(tmp_path_factory):
 
 
 @needs_generic
+@pytest.mark.slow
 def test_fake_cluster_runs_the_cluster_rules_as_jobs_with_profile_resources(two_runs):
     _, _, submitted = two_runs
     by_rule = {row[1]: row for row in submitted}
@@ -135,6 +142,7 @@ def test_fake_cluster_runs_the_cluster_rules_as_jobs_with_profile_resources(two_
 
 
 @needs_generic
+@pytest.mark.slow
 def test_fake_cluster_ik_job_uses_the_threads_it_asked_for(two_runs):
     _, cluster, _ = two_runs
     first = (cluster / "logs/apple_pick/apple_ik_check.log").read_text().splitlines()[0]
@@ -143,6 +151,7 @@ def test_fake_cluster_ik_job_uses_the_threads_it_asked_for(two_runs):
 
 
 @needs_generic
+@pytest.mark.slow
 def test_fake_cluster_results_equal_local_results(two_runs):
     local, cluster, _ = two_runs
     a, b = _data_files(local), _data_files(cluster)

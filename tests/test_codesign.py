@@ -18,7 +18,6 @@ from pipeline.codesign.study import motion_study, optimise_study, read_targets, 
 from pipeline.config import ROOT, ConfigError, check_config
 from pipeline.fmu.build import build_fmu
 from pipeline.fmu.check import Tolerances, check_manifest
-from pipeline.fmu.codegen import generate_fk_c
 from pipeline.fmu.model import ServoSettings
 from pipeline.sampling import rng_from
 from pipeline.tomato_harvest.settings import section_with_defaults as tomato_defaults
@@ -106,13 +105,12 @@ def test_shipped_task_files_load():
 
 # --------------------------------------------------------------------------- the loop
 @pytest.fixture(scope="module")
-def tomato7_fmu(tmp_path_factory):
+def tomato7_fmu(tmp_path_factory, fk_dir):
     d = tmp_path_factory.mktemp("fmu")
-    generate_fk_c(d / "fk")
     fmu = FULL["fmu_check"]
     servo = ServoSettings.from_config({"servo": {"kp_per_s": 20.0, "kv_per_s": 80.0, "internal_step_s": 5e-4},
                                        "limits": fmu["limits"], "communication_step_s": 0.01})
-    return build_fmu("tomato7", d / "arm_servo_tomato7.fmu", servo, fk_dir=d / "fk"), servo
+    return build_fmu("tomato7", d / "arm_servo_tomato7.fmu", servo, fk_dir=fk_dir), servo
 
 
 def test_tiny_case_end_to_end_through_the_fmu(tmp_path, tomato7_fmu):
