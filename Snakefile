@@ -5,8 +5,9 @@ from pathlib import Path
 
 from snakemake.utils import min_version, validate
 
-from pipeline.config import check_config, check_config_files, section_schemas
-from pipeline.provenance import source_digest
+from pipeline.core.config import check_config_files, section_schemas
+from pipeline.core.provenance import source_digest
+from pipeline.workflow.precheck import check_config
 
 min_version("9.0")
 
@@ -28,7 +29,7 @@ for _section, _schema in section_schemas().items():
     validate(config.setdefault(_section, {}), str(_schema))
 
 
-report: "pipeline/report/workflow.rst"
+report: "pipeline/reporting/workflow.rst"
 
 
 # Each rule file appends the final outputs of its step to TARGETS. Rule files refer to
@@ -58,7 +59,7 @@ for _check in CHECKS_AFTER_INCLUDES:
 
 
 # Code provenance: a script rule reruns when any project module its script imports
-# changes, not only the script itself (pipeline/provenance.py).
+# changes, not only the script itself (pipeline/core/provenance.py).
 for _rule in list(workflow.rules):
     if _rule.script and not str(_rule.script).startswith(("http:", "https:")):
         _script = Path(_rule.basedir.get_path_or_uri(secret_free=True), _rule.script)

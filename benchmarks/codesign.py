@@ -24,8 +24,8 @@ from casadi_models import kinematics
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.settings import section_with_defaults
 from pipeline.codesign.study import evaluator, task_study
-from pipeline.config import load_config
-from pipeline.toolkit.optimise import NSGA2Settings, run_nsga2
+from pipeline.workflow.precheck import load_config
+from pipeline.toolkit.optimisation import NSGA2Settings, run_nsga2
 from pipeline.tomato_harvest.settings import settings as tomato_settings
 from pipeline.tomato_harvest.study import ik_seed, task_space_study
 from pipeline.tomato_harvest.reachability import arm_length_mm, evaluate_design

@@ -11,11 +11,11 @@ from pathlib import Path
 
 from casadi_models import load_arm
 from pipeline.fmu.build import build_fmu
-from pipeline.fmu.model import fmu_parameters
-from pipeline.fmu.reference import REFERENCE_CASE as CASE
-from pipeline.fmu.reference import integrate_scipy, read_reference
+from pipeline.fmu.servo.model import fmu_parameters
+from pipeline.fmu.servo.reference import REFERENCE_CASE as CASE
+from pipeline.fmu.servo.reference import integrate_scipy, read_reference
 from pipeline.fmu.simulate import ServoFMU
-from pipeline.trajectory import joint_arrays
+from pipeline.toolkit.trajectory import joint_arrays
 
 
 def best_of(fn, repeats: int) -> float:

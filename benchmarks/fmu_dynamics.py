@@ -18,9 +18,9 @@ from scipy.integrate import solve_ivp
 
 from casadi_models import load_arm
 from casadi_models.dynamics import build_dynamics
-from pipeline.fmu.dynamics_check import DynamicsFMU
-from pipeline.fmu.dynamics_model import DynamicsSettings, build_dynamics_fmu, dynamics_parameters
-from pipeline.fmu.dynamics_verify import quintic
+from pipeline.fmu.dynamics.check import DynamicsFMU
+from pipeline.fmu.dynamics.model import DynamicsSettings, build_dynamics_fmu, dynamics_parameters
+from pipeline.fmu.dynamics.verify import quintic
 
 ARM = "apple6"
 SETTINGS = DynamicsSettings("pd_gravity", omega=20.0, zeta=1.0, h_max=1e-3)

@@ -1,9 +1,9 @@
-"""IK benchmark: the engine against seed 000's PSO, per-pose IPOPT and roboticstoolbox.
+"""IK benchmark: the engine against Peng et al.'s PSO, per-pose IPOPT and roboticstoolbox.
 
 Draws the same reachable full-pose targets (FK of seeded random joint vectors within the
 limits) for tomato7 and apple6 and prints, from one run in one process, solves/s, median
 us per solve, success rate (true errors below 1e-5 m and 1e-5 rad) and speed ratios to
-PSO and IPOPT; then seed 000's Table 3 (PSO time and fitness against the iteration cap).
+PSO and IPOPT; then Peng et al.'s Table 3 (PSO time and fitness against the iteration cap).
 
     .venv/bin/python benchmarks/ik.py                 # full size (config/config.yaml)
     .venv/bin/python benchmarks/ik.py --config config/smoke.yaml
@@ -13,8 +13,8 @@ from __future__ import annotations
 import argparse
 import json
 
-from pipeline.config import load_config
-from pipeline.ik_baselines import run_benchmark
+from pipeline.workflow.precheck import load_config
+from pipeline.ik.baselines import run_benchmark
 
 COLUMNS = ("arm", "method", "threads", "solves_per_s", "median_us", "success_rate", "ratio_vs_pso", "ratio_vs_ipopt")
 

@@ -17,9 +17,9 @@ import time
 
 import numpy as np
 
-from casadi_models.arm import load_arm
-from pipeline.config import load_config
-from pipeline.sampling import rng_from
+from casadi_models.arm_files import load_arm
+from pipeline.workflow.precheck import load_config
+from pipeline.toolkit.sampling import rng_from
 from casadi_models.posture_nlp import build_posture_nlp, solve_forms
 from pipeline.tomato_prune.baseline import paper_posture
 from pipeline.tomato_prune.casadi_check import agreement

@@ -31,9 +31,11 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from .arm import Arm, load_arm
+from .arm import Arm
+from .arm_files import load_arm
+from .codegen import compile_library
 from .inertia import bodies
-from .kinematics import link_transforms
+from .kinematics import frames, link_transforms
 
 
 def joint_axes(arm: Arm, p) -> list[tuple]:
@@ -125,7 +127,6 @@ def coriolis_matrix(M: ca.SX, q: ca.SX, qd: ca.SX) -> ca.SX:
 
 def potential_energy(arm: Arm, q, p):
     """V(q) = -sum_i m_i g . c_i(q), the bodies' centres of mass in the base frame [J]."""
-    from .kinematics import frames
     g = ca.DM(arm.dynamics.gravity)
     Ts = frames(arm, q, p)
     return -sum(m * ca.dot(g, ca.mtimes(Ts[i + 1][:3, :3], c) + Ts[i + 1][:3, 3])
@@ -195,7 +196,6 @@ class Dynamics:
         C(q, qd) is large (tens of thousands of operations for 7 joints) and is compiled only
         with ``with_coriolis``; otherwise the symbolic one is kept.
         """
-        from .codegen import compile_library
         names = [k for k in FUNCTIONS if with_coriolis or k != "coriolis_fn"]
         cg = ca.CodeGenerator("dynamics.c")
         for k in names:

@@ -23,6 +23,8 @@ from typing import Any, Sequence
 import casadi as ca
 import numpy as np
 
+from .arm import ArmFileError
+
 MASS_UNITS = {"kg": 1.0, "g": 1e-3}
 INERTIA_UNITS = {"kg m^2": 1.0, "kg cm^2": 1e-4, "kg mm^2": 1e-6}
 MOTOR_COLUMNS = ("gear_ratio", "rated_torque", "peak_torque", "max_speed", "rotor_inertia", "viscous", "coulomb")
@@ -33,8 +35,7 @@ MAX_SIZE_M = 0.5  # largest tube or module diameter / module length accepted [m]
 TRIANGLE_SLACK = 1e-3
 
 
-def _error(path, fieldname: str, problem: str):
-    from .arm import ArmFileError  # arm.py imports this module
+def _error(path, fieldname: str, problem: str) -> ArmFileError:
     return ArmFileError(path, fieldname, problem)
 
 
@@ -114,6 +115,10 @@ class Dynamics:
     payload: Payload | None = None
     source: str = ""
     assumptions: tuple[str, ...] = field(default_factory=tuple)
+
+    def section(self, n: int) -> Dynamics:
+        """The inertial data of the first ``n`` joints (:func:`section`)."""
+        return section(self, n)
 
 
 def section(dyn: Dynamics, n: int) -> Dynamics:

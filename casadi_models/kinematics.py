@@ -12,7 +12,8 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from .arm import Arm, Entry, load_arm
+from .arm import Arm, Entry
+from .arm_files import load_arm
 
 
 def dh_standard(theta, d, a, alpha):

@@ -23,8 +23,9 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from .arm import Arm, load_arm
-from .posture_nlp import tool_function
+from .arm import Arm
+from .arm_files import load_arm
+from .posture_nlp import DONE_COS, solve_best, tool_function
 
 
 def smallest_limits(travel: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
@@ -170,7 +171,6 @@ def minimax_front(nlp, D: np.ndarray, l: np.ndarray, q_ref: np.ndarray, band_deg
     targets at the design bounds (all must be reachable there); ``starts`` extra start postures
     (k, n). The coupled NLP :func:`minimax_design` started at ``best`` / ``q`` refines the grid
     answer."""
-    from .posture_nlp import DONE_COS, solve_best
 
     arm = nlp.arm
     lim = design_limits(arm)

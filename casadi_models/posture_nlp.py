@@ -30,7 +30,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from .arm import Arm, load_arm
+from .arm import Arm
+from .arm_files import load_arm
 from .kinematics import frames
 from .posture_sqp import PostureSQP, build_posture_sqp
 

@@ -1,7 +1,7 @@
 """The one YAML loader of the project: strict, and every error names the file and line.
 
 Used for config files, schemas, arm files, task files and any other YAML the pipeline
-reads (``pipeline.yamlio`` re-exports it for the pipeline's own modules). Compared with
+reads (``pipeline.core.yamlio`` re-exports it for the pipeline's own modules). Compared with
 ``yaml.safe_load`` it refuses
 
 - a duplicate key in any mapping (PyYAML silently keeps the last value),

@@ -29,7 +29,7 @@ report:
   paper_notes: config/paper_notes.yaml   # papers per study and the inconsistencies found in them
 
 # Batched IK engine and its benchmark (issue 3). Targets are FK of random joint vectors
-# within the limits (reachable by construction). Assumption: seed 000's PSO fitness
+# within the limits (reachable by construction). Assumption: Peng et al.'s PSO fitness
 # (Eq. 10) adds position in metres to RPY angles in radians; the paper states no unit.
 ik:
   arms: [tomato7, apple6]
@@ -44,7 +44,7 @@ ik:
   restarts: 100
   table3_poses: 5
   table3_iterations: [50, 100, 200, 500, 1000, 5000]
-  # Table 3 read as PSO along a path (issue 13; seed 000, Section 2.4): the paper's swarm (60
+  # Table 3 read as PSO along a path (issue 13; Peng et al. 2024, Section 2.4): the paper's swarm (60
   # particles, lambda 0.5, c1 = c2 = 2, threshold 1e-5) unchanged; paths and spread are ours.
   table3_path:
     iterations: [50, 200]
@@ -97,7 +97,7 @@ fmu_check:
       energy_tolerance_rel: 1.0e-6
 
 apple_pick:
-  # Guo et al., INMATEH 71 (2023), seed 002. Lengths m, angles deg, times s.
+  # Guo et al., INMATEH 71 (2023), Guo et al. 2023. Lengths m, angles deg, times s.
   arm: apple6
   # Assumption (not stated in the paper): base frame 1.5 m above the ground, so the
   # shoulder (base + d1 = 0.09 m) sits near the middle of the fruit band 0.6-2.6 m.
@@ -160,7 +160,7 @@ apple_pick:
     tolerance_m: 1.0e-9
     numeric_match_rad: 1.0e-4
 tomato_prune:
-  # Ma et al., Agriculture 2024, 14, 359 (seed 001). Lengths mm, angles deg.
+  # Ma et al., Agriculture 2024, 14, 359. Lengths mm, angles deg.
   arm: prrpr
   task_space:
     n_points: 1000               # "1000 spatial points in the target pruning space" (Section 4)
@@ -278,7 +278,7 @@ tomato_prune:
       tool_speed_m_s: 0.5            # [m/s]
       margin: 0.9                    # each segment uses at most 90 % of every limit
 vine_prune:
-  # Molaei & Ghatrehsamani, AgriEngineering 2022, 4, 606-625 (seed 003). Lengths m, angles deg.
+  # Molaei & Ghatrehsamani, AgriEngineering 2022, 4, 606-625. Lengths m, angles deg.
   arm_section: prubot_arm4     # Table 2 (design l2, l3); Eq. 15-16 are its indices
   arm: prubot7                 # Table 1 with l1 = 0.45, l2 = l3 = 0.7, l4 = 0.44 m
   task_space:
@@ -378,7 +378,7 @@ vine_prune:
       margin: 0.9                    # each segment uses at most 90 % of every limit
 
 tomato_harvest:
-  # Peng et al., Plants 2024, 13, 3211 (seed 000). Lengths mm, angles deg (as in the paper).
+  # Peng et al., Plants 2024, 13, 3211. Lengths mm, angles deg (as in the paper).
   arm: tomato7                   # d7 includes the 175 mm end-effector; design bounds = Eq. 14
   task_space:
     # Trap: Z 497-977 mm (base frame) = ripe-fruit band 1150-1630 mm above ground - 653 mm base height.

@@ -1,7 +1,7 @@
 # Papers behind each study and the inconsistencies found in them, for the PDF report's
 # closing table. Studies extend this file: add your paper under `studies` and one entry
 # per inconsistency under `notes` (fields: study, issue, handling). Read by
-# pipeline.report_pdf.load_paper_notes, which refuses unknown fields.
+# pipeline.reporting.pdf.load_paper_notes, which refuses unknown fields.
 studies:
   arms:
     title: Arm models

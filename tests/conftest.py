@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from casadi_models.arm import ARMS_DIR
+from casadi_models.arm_files import ARMS_DIR
 
 
 @pytest.fixture
@@ -27,7 +27,7 @@ def write_yaml(tmp_path: Path):
 @pytest.fixture(scope="session")
 def fk_dir(tmp_path_factory) -> Path:
     """The FMU's CasADi-generated FK C code, generated once per session."""
-    from pipeline.fmu.codegen import generate_fk_c
+    from pipeline.fmu.servo.codegen import generate_fk_c
     d = tmp_path_factory.mktemp("fk")
     generate_fk_c(d)
     return d
@@ -35,7 +35,7 @@ def fk_dir(tmp_path_factory) -> Path:
 
 def _build_fmus(tmp_path_factory, fk_dir, fmi_version: int) -> dict[str, Path]:
     from pipeline.fmu.build import build_fmu
-    from pipeline.fmu.reference import REFERENCE_CASE
+    from pipeline.fmu.servo.reference import REFERENCE_CASE
     d = tmp_path_factory.mktemp(f"fmus{fmi_version}")
     return {a: build_fmu(a, d / f"arm_servo_{a}.fmu", REFERENCE_CASE.servo, fk_dir=fk_dir, fmi_version=fmi_version)
             for a in ("apple6", "prrpr")}

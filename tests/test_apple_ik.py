@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from casadi_models import kinematics, load_arm
-from pipeline.apple.analytic_ik import admissible, analytic_ik, geometry_of, nearest_branch
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.apple_pick.analytic_ik import admissible, analytic_ik, geometry_of, nearest_branch
+from pipeline.toolkit.sampling import rng_from, sample_joints
 
 ARM = load_arm("apple6")
 KIN = kinematics("apple6")

@@ -4,14 +4,15 @@ import pandas as pd
 import pytest
 
 from casadi_models import kinematics, load_arm
-from pipeline.apple import checks as ck
-from pipeline.apple.orchard import apples_from_config, orchard_from_config, sample_canopy
-from pipeline.apple.picking import UnreachableViaPoint, plan_picks
-from pipeline.apple.settings import section_with_defaults, trajectory_settings
-from pipeline.apple.study import trajectory_study
-from pipeline.config import ConfigError, check_config
-from pipeline.sampling import rng_from
-from pipeline.trajectory import joint_arrays, quintic, trajectory_frame, via_point_trajectory
+from pipeline.apple_pick import checks as ck
+from pipeline.apple_pick.orchard import apples_from_config, orchard_from_config, sample_canopy
+from pipeline.apple_pick.motions import UnreachableViaPoint, plan_picks
+from pipeline.apple_pick.settings import section_with_defaults, trajectory_settings
+from pipeline.apple_pick.study import trajectory_study
+from pipeline.core.config import ConfigError
+from pipeline.workflow.precheck import check_config
+from pipeline.toolkit.sampling import rng_from
+from pipeline.toolkit.trajectory import joint_arrays, quintic, trajectory_frame, via_point_trajectory
 
 ARM = load_arm("apple6")
 KIN = kinematics("apple6")

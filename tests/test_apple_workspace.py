@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 
 from casadi_models import kinematics, load_arm
-from pipeline.apple.analytic_ik import admissible, analytic_ik
-from pipeline.apple.settings import dexterous_settings, section_with_defaults
-from pipeline.apple.workspace import (Hypothesis, cone_directions, extents, reachable_directions,
+from pipeline.apple_pick.analytic_ik import admissible, analytic_ik
+from pipeline.apple_pick.settings import dexterous_settings, section_with_defaults
+from pipeline.apple_pick.workspace import (Hypothesis, cone_directions, extents, reachable_directions,
                                       sample_workspace)
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.toolkit.sampling import rng_from, sample_joints
 
 ARM = load_arm("apple6")
 KIN = kinematics("apple6")

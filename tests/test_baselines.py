@@ -8,13 +8,14 @@ import yaml
 
 from casadi_models.ik import IKOptions
 from casadi_models.kinematics import kinematics
-from pipeline.apple.settings import section_with_defaults as apple_defaults
+from pipeline.apple_pick.settings import section_with_defaults as apple_defaults
 from pipeline.baselines import apple, tomato, vine
 from pipeline.baselines.mounting import mount_tool
 from pipeline.baselines.study import comparison_table
 from pipeline.baselines.summary import headline
-from pipeline.config import ROOT, ConfigError, check_config
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.core.config import ROOT, ConfigError
+from pipeline.workflow.precheck import check_config
+from pipeline.toolkit.sampling import rng_from, sample_joints
 from pipeline.toolkit.reach import banded_spec
 from pipeline.toolkit.stems import acceptable_poses
 

@@ -5,8 +5,8 @@ import pytest
 from casadi_models import load_arm
 from casadi_models.kinematics import build_kinematics, kinematics
 from pipeline.baselines.mounting import arm_section, mount_tool
-from pipeline.dh_reference import dh_product
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.arms.dh_reference import dh_product
+from pipeline.toolkit.sampling import rng_from, sample_joints
 
 
 @pytest.mark.parametrize("name, position_mm, z_axis", [

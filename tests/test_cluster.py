@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from casadi_models.ik import MIN_TARGETS_PER_THREAD, env_threads, threads_for
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -182,7 +182,7 @@ def test_slurm_max_threads_follows_the_profile_partition(tmp_path):
 
 
 def test_slurm_profile_works_without_accounting_and_keeps_job_logs():
-    from pipeline.yamlio import load_yaml
+    from pipeline.core.yamlio import load_yaml
     prof = load_yaml(ROOT / "profiles/slurm/config.yaml")
     assert prof["slurm-status-command"] == "squeue" and prof["slurm-keep-successful-logs"] is True
     assert prof["rerun-incomplete"] is True

@@ -15,12 +15,13 @@ import yaml
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.settings import section_with_defaults
 from pipeline.codesign.study import motion_study, optimise_study, read_targets, targets_table, task_study
-from pipeline.config import ROOT, ConfigError, check_config
+from pipeline.core.config import ROOT, ConfigError
+from pipeline.workflow.precheck import check_config
 from pipeline.fmu.build import build_fmu
-from pipeline.fmu.check import Tolerances, check_manifest
-from pipeline.fmu.codegen import generate_fk_c
-from pipeline.fmu.model import ServoSettings
-from pipeline.sampling import rng_from
+from pipeline.fmu.servo.check import Tolerances, check_manifest
+from pipeline.fmu.servo.codegen import generate_fk_c
+from pipeline.fmu.servo.model import ServoSettings
+from pipeline.toolkit.sampling import rng_from
 from pipeline.tomato_harvest.settings import section_with_defaults as tomato_defaults
 from pipeline.tomato_harvest.study import optimise_study as tomato_optimise
 from pipeline.tomato_harvest.study import task_space_study
@@ -203,7 +204,7 @@ def test_case_errors_name_the_field(tmp_path, patch, field):
 
 
 def test_beta_rule_stops_nsga2_when_the_best_stops_changing():
-    from pipeline.toolkit.optimise import NSGA2Settings, run_nsga2
+    from pipeline.toolkit.optimisation import NSGA2Settings, run_nsga2
     f = lambda d: ([float(np.sum(d)), 1.0], [])  # noqa: E731  the best weighted sum settles fast
     capped = run_nsga2(f, ["a", "b"], [100, 100], [200, 200], ["s", "c"], ["min", "min"], NSGA2Settings(8, 40), 3)
     stopped = run_nsga2(f, ["a", "b"], [100, 100], [200, 200], ["s", "c"], ["min", "min"],

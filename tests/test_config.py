@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from pipeline.config import ROOT, ConfigError, check_config, load_config, number_pair_fields
+from pipeline.core.config import ROOT, ConfigError, number_pair_fields
+from pipeline.workflow.precheck import check_config, load_config
 
 
 def test_smoke_overrides_full_and_defaults_fill():
@@ -104,7 +105,7 @@ def test_every_two_number_field_says_whether_it_is_a_range():
     fields = list(number_pair_fields())
     assert len(fields) >= 25
     missing = [f for f, own, _ in fields if "x-range" not in own]
-    assert not missing, f"add x-range (see pipeline/config.py) to: {missing}"
+    assert not missing, f"add x-range (see pipeline/core/config.py) to: {missing}"
     for f, own, resolved in fields:
         if own["x-range"] is not False and "default" in resolved:
             lo, hi = resolved["default"]
@@ -128,7 +129,7 @@ def test_bad_config_file_names_file_and_line(tmp_path, text, problem):
 
 
 def test_missing_config_file_is_a_clear_message():
-    r = subprocess.run([sys.executable, "-m", "pipeline.config", "run-name", "config/config.yaml", "nope.yaml"],
+    r = subprocess.run([sys.executable, "-m", "pipeline.workflow.precheck", "run-name", "config/config.yaml", "nope.yaml"],
                        cwd=ROOT, capture_output=True, text=True)
     assert r.returncode != 0 and "Traceback" not in r.stderr
     assert "nope.yaml: no such file" in r.stderr

@@ -12,16 +12,17 @@ import pytest
 from fmpy.validation import validate_fmu
 
 from casadi_models import available_arms, kinematics, load_arm
-from pipeline.config import ConfigError, load_config
+from pipeline.core.config import ConfigError
+from pipeline.workflow.precheck import load_config
 from pipeline.fmu.build import SOURCE_DIR, build_fmu, fmu_sha256, model_identifier
-from pipeline.fmu.check import ManifestError, Tolerances, check_manifest
-from pipeline.fmu.codegen import generic_pose
-from pipeline.fmu.model import fmu_parameters, pose_rows
-from pipeline.fmu.reference import REFERENCE_CASE, TOLERANCE, compare, compute_reference, read_reference
+from pipeline.fmu.servo.check import ManifestError, Tolerances, check_manifest
+from pipeline.fmu.servo.codegen import generic_pose
+from pipeline.fmu.servo.model import fmu_parameters, pose_rows
+from pipeline.fmu.servo.reference import REFERENCE_CASE, TOLERANCE, compare, compute_reference, read_reference
 from pipeline.fmu.simulate import ServoFMU
 from pipeline.fmu.summarise import summarise
-from pipeline.fmu.verify import simulate_reference, verify_fk
-from pipeline.trajectory import joint_arrays, quintic, via_point_trajectory, write_trajectory
+from pipeline.fmu.servo.verify import simulate_reference, verify_fk
+from pipeline.toolkit.trajectory import joint_arrays, quintic, via_point_trajectory, write_trajectory
 
 SERVO = REFERENCE_CASE.servo
 TOL = Tolerances(joint_rad=0.01, joint_m=0.005, tool_position_m=0.01, pick_position_m=0.002)

@@ -10,9 +10,9 @@ from fmpy.validation import validate_fmu
 
 from casadi_models import load_arm
 from casadi_models.dynamics import build_dynamics
-from pipeline.fmu.dynamics_check import DynamicsFMU, check_torques, torque_table
-from pipeline.fmu.dynamics_model import DynamicsSettings, build_dynamics_fmu, dynamics_parameters
-from pipeline.fmu.dynamics_verify import quintic
+from pipeline.fmu.dynamics.check import DynamicsFMU, check_torques, torque_table
+from pipeline.fmu.dynamics.model import DynamicsSettings, build_dynamics_fmu, dynamics_parameters
+from pipeline.fmu.dynamics.verify import quintic
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANAR = str(ROOT / "tests/fixtures/arms/planar2.yaml")
@@ -286,7 +286,7 @@ def test_pd_gravity_matches_an_independent_scipy_integration(planar):
 
 
 def test_arm_without_motors_is_refused_before_any_job():
-    from pipeline.config import ConfigError
+    from pipeline.core.config import ConfigError
     from pipeline.fmu.workflow import check_dynamics_arms
 
     check_dynamics_arms(["apple6", PLANAR], [{"arm": "tomato7"}], "config.yaml")

@@ -19,11 +19,11 @@ from fmpy.validation import validate_fmu
 
 from casadi_models import kinematics, load_arm
 from pipeline.fmu.build import model_identifier
-from pipeline.fmu.check import check_manifest, load_reference, read_manifest
-from pipeline.fmu.model import POSE_NAMES, fmu_parameters, pose_rows
-from pipeline.fmu.reference import REFERENCE_CASE, read_reference
+from pipeline.fmu.servo.check import check_manifest, load_reference, read_manifest
+from pipeline.fmu.servo.model import POSE_NAMES, fmu_parameters, pose_rows
+from pipeline.fmu.servo.reference import REFERENCE_CASE, read_reference
 from pipeline.fmu.simulate import ServoFMU, input_signals
-from pipeline.trajectory import joint_arrays, via_point_trajectory, write_trajectory
+from pipeline.toolkit.trajectory import joint_arrays, via_point_trajectory, write_trajectory
 
 SERVO = REFERENCE_CASE.servo
 STEP = 0.01
@@ -252,7 +252,7 @@ def _manifest(tmp_path: Path) -> Path:
 
 def test_ecos_cosimulates_a_manifest_like_fmpy(tmp_path, fmus):
     ecospy = pytest.importorskip("ecospy")
-    from pipeline.fmu.check import Tolerances
+    from pipeline.fmu.servo.check import Tolerances
     path = _manifest(tmp_path)
     tol = Tolerances(joint_rad=0.01, joint_m=0.005, tool_position_m=0.01, pick_position_m=0.002)
     check, sims = check_manifest(path, {"apple6": str(fmus["apple6"])}, SERVO, tol, STEP)

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from casadi_models import codegen
-from casadi_models.arm import available_arms
+from casadi_models.arm_files import available_arms
 from casadi_models.ik import (AxisFreeTarget, ConeTarget, IKOptions, PositionTarget, engine, pose_errors,
                               solve_ik)
 from casadi_models.kinematics import build_kinematics, kinematics
-from pipeline.ik_baselines import reachable_targets
+from pipeline.ik.baselines import reachable_targets
 
 TOL = IKOptions()
 

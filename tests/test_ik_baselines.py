@@ -1,17 +1,17 @@
-"""IK baselines (seed 000's PSO, per-pose IPOPT, roboticstoolbox) and the benchmark writer."""
+"""IK baselines (Peng et al.'s PSO, per-pose IPOPT, roboticstoolbox) and the benchmark writer."""
 import json
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from casadi_models.arm import available_arms
+from casadi_models.arm_files import available_arms
 from casadi_models.ik import pose_errors
 from casadi_models.kinematics import kinematics
-from pipeline.ik_baselines import (PAPER_TABLE3, IpoptSolver, PSOOptions, pso_fitness, pso_single, reachable_targets,
+from pipeline.ik.baselines import (PAPER_TABLE3, IpoptSolver, PSOOptions, pso_fitness, pso_single, reachable_targets,
                                    rpy, rtb_available, rtb_robot, run_benchmark, solve_pso, solve_rtb,
                                    write_benchmark)
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 
 def test_rpy_matches_intrinsic_zyx_euler_angles():

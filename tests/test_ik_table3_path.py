@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from casadi_models.kinematics import kinematics
-from pipeline.ik_baselines import PSOOptions, pso_single, table3_path
+from pipeline.ik.baselines import PSOOptions, pso_single, table3_path
 
 
 def test_swarm_started_near_a_posture_stays_in_its_box_before_moving():

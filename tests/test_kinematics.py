@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from casadi_models import available_arms, build_kinematics, load_arm
-from pipeline.dh_reference import apple6_closed_form_position, dh_product
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.arms.dh_reference import apple6_closed_form_position, dh_product
+from pipeline.toolkit.sampling import rng_from, sample_joints
 
 
 @pytest.mark.parametrize("name", available_arms())

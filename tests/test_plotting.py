@@ -1,4 +1,4 @@
-"""Figures print legibly: pipeline.plotting.save fits every figure to the report's page
+"""Figures print legibly: pipeline.core.plotting.save fits every figure to the report's page
 and records its smallest font; the report check measures size x font of each figure."""
 import json
 
@@ -7,9 +7,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from pipeline.plotting import MIN_PRINT_FONT_PT, save  # noqa: E402
-from pipeline.report_check import check_figure_fonts  # noqa: E402
-from pipeline.report_pdf import TEXT_WIDTH_MM, image_width_mm, print_font_pt  # noqa: E402
+from pipeline.core.plotting import MIN_PRINT_FONT_PT, save  # noqa: E402
+from pipeline.reporting.check import check_figure_fonts  # noqa: E402
+from pipeline.reporting.pdf import TEXT_WIDTH_MM, image_width_mm, print_font_pt  # noqa: E402
 
 
 def _wide(path, legend_pt=6):

@@ -5,10 +5,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from casadi_models.arm import load_arm
+from casadi_models.arm_files import load_arm
 from casadi_models.minimax import design_limits, minimax_design, smallest_design_limits, smallest_limits
 from casadi_models.posture_nlp import build_posture_nlp, solve_batch, solve_forms
-from pipeline.dh_reference import dh_product
+from pipeline.arms.dh_reference import dh_product
 from pipeline.tomato_prune.casadi_check import agreement, exact_minimax
 from pipeline.tomato_prune.geometry import prrpr_geometry
 from pipeline.tomato_prune.posture import solve_posture

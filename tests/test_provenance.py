@@ -1,7 +1,7 @@
 """Code provenance: a rule's digest follows every project module its script imports."""
 from pathlib import Path
 
-from pipeline.provenance import ROOT, module_closure, source_digest
+from pipeline.core.provenance import ROOT, module_closure, source_digest
 
 digest = source_digest.__wrapped__  # uncached, so a test can edit files between calls
 

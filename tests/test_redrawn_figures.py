@@ -12,9 +12,9 @@ import pytest  # noqa: E402
 from matplotlib.collections import PathCollection  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-import pipeline.plotting as plotting  # noqa: E402
-from pipeline.plotting import MIN_PRINT_FONT_PT  # noqa: E402
-from pipeline.report_pdf import image_width_mm, print_font_pt  # noqa: E402
+import pipeline.core.plotting as plotting  # noqa: E402
+from pipeline.core.plotting import MIN_PRINT_FONT_PT  # noqa: E402
+from pipeline.reporting.pdf import image_width_mm, print_font_pt  # noqa: E402
 
 
 @pytest.fixture
@@ -66,7 +66,7 @@ def test_vine_workspace_2d_views_failed_cut_points_on_top_with_counts(captured, 
 
 
 def test_apple_workspace_has_a_colour_bar_and_the_papers_spans(captured, tmp_path):
-    from pipeline.apple import figures as af
+    from pipeline.apple_pick import figures as af
 
     P = np.random.default_rng(2).uniform(-0.9, 0.9, (400, 3))
     ext = {a: {"min": float(P[:, i].min()), "max": float(P[:, i].max()), "span": float(np.ptp(P[:, i]))}

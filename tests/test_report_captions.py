@@ -5,8 +5,9 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.config import ROOT, load_config
-from pipeline.report_pdf import render_rst
+from pipeline.core.config import ROOT
+from pipeline.workflow.precheck import load_config
+from pipeline.reporting.pdf import render_rst
 
 CAPTIONS = sorted(p for p in (ROOT / "pipeline" / "report").glob("*.rst") if p.name != "workflow.rst")
 RAW_PYTHON = re.compile(r"\[\s*['\"\d-]|\{\s*'|'\s*\]|\]\s*\]")

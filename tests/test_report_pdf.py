@@ -10,12 +10,13 @@ from snakemake.utils import validate
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from pipeline.config import ROOT, ConfigError, load_config  # noqa: E402
-from pipeline.report_check import (check_html_report, check_pdf_tables, check_pdf_text,  # noqa: E402
+from pipeline.core.config import ROOT, ConfigError  # noqa: E402
+from pipeline.workflow.precheck import load_config
+from pipeline.reporting.check import (check_html_report, check_pdf_tables, check_pdf_text,  # noqa: E402
                                    parse_report_html, pdf_text)
-from pipeline.report_pdf import (ReportError, build_report, difference, format_number,  # noqa: E402
+from pipeline.reporting.pdf import (ReportError, build_report, difference, format_number,  # noqa: E402
                                  load_paper_notes, match_pattern, pattern_regex, render_rst)
-from pipeline.summary import Headline, write_summary  # noqa: E402
+from pipeline.core.summary import Headline, write_summary  # noqa: E402
 
 pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None, reason="needs poppler-utils (bin/system-deps)")
 
@@ -65,9 +66,9 @@ def _project(tmp: Path) -> list[dict]:
     bench = tmp / "results" / "benchmarks" / "fk_check"
     bench.mkdir(parents=True)
     (bench / "prrpr.tsv").write_text("s\th:m:s\n2.5\t0:00:02\n")
-    return [dict(path="results/apple_pick/{arm}/speed.png", caption="pipeline/report/speed.rst",
+    return [dict(path="results/apple_pick/{arm}/speed.png", caption="pipeline/reporting/captions/speed.rst",
                  category="apple_pick", subcategory="trajectories", labels={"arm": "{arm}"}),
-            dict(path="results/fmu_check/checks.csv", caption="pipeline/report/checks.rst",
+            dict(path="results/fmu_check/checks.csv", caption="pipeline/reporting/captions/checks.rst",
                  category="fmu_check", subcategory="co-simulation", labels={})]
 
 
@@ -177,8 +178,8 @@ def test_bad_paper_notes_name_file_and_field(tmp_path):
 
 
 def test_caption_with_unknown_fields_is_an_error():
-    with pytest.raises(ReportError, match="pipeline/report/x.rst"):
-        render_rst("{{ snakemake.params.n }}", "pipeline/report/x.rst", {"seed": 1})
+    with pytest.raises(ReportError, match="pipeline/reporting/captions/x.rst"):
+        render_rst("{{ snakemake.params.n }}", "pipeline/reporting/captions/x.rst", {"seed": 1})
 
 
 def test_report_config_is_validated(tmp_path):
@@ -220,7 +221,7 @@ def test_html_report_check_finds_missing_and_extra_files(tmp_path):
 
 def test_summary_of_another_run_is_flagged(built):
     tmp, out, context, summaries, config = built
-    from pipeline.report_pdf import build_context
+    from pipeline.reporting.pdf import build_context
     other = {"apple_pick": dict(summaries["apple_pick"], config="full")}
     ctx = build_context(config=config, figures=[], summaries=other, notes={"studies": {}, "notes": []},
                         runtime={"total_s": 0.0, "n_jobs": 0, "per_rule": {}}, revision="x", workflow_html="")
@@ -229,7 +230,7 @@ def test_summary_of_another_run_is_flagged(built):
 
 
 def test_wide_tables_fit_the_page(tmp_path):
-    from pipeline.report_pdf import read_table
+    from pipeline.reporting.pdf import read_table
     wide = tmp_path / "wide.csv"
     header = ",".join(f"c{j}" for j in range(12))
     wide.write_text(header + "\n" + "\n".join(",".join(str(i * 100 + j) for j in range(12)) for i in range(3)))

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.config import ROOT
-from pipeline.report_browser import browser_available, walk_report
-from pipeline.report_check import check_reports, html_report_files, parse_report_html
+from pipeline.core.config import ROOT
+from pipeline.reporting.browser import browser_available, walk_report
+from pipeline.reporting.check import check_reports, html_report_files, parse_report_html
 
 pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None, reason="needs poppler-utils (bin/system-deps)")
 
@@ -25,7 +25,7 @@ rule demo_plot:
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(3, 2))
         ax.plot([0, 1], [0, len(wildcards.arm)]); ax.set_xlabel("t [s]"); ax.set_ylabel("q [rad]")
-        from pipeline.plotting import save
+        from pipeline.core.plotting import save
         save(fig, output.figure)
 
 
@@ -44,7 +44,7 @@ rule demo_summary:
     output:
         "results/smoke/demo/summary.json",
     run:
-        from pipeline.summary import Headline, write_summary
+        from pipeline.core.summary import Headline, write_summary
         write_summary(output[0], study="demo", config_name=config["run_name"], seed=config["seed"],
                       runtime_s=0.25, headline=[Headline("plots", "1", 3.0, float(len(input)), "one arm less")],
                       details={}, assumptions=["none really"], method="Two plots of a straight line.")

@@ -1,4 +1,4 @@
-"""Interrupted runs resume (profiles' rerun-incomplete, pipeline.resume's stale-lock check)
+"""Interrupted runs resume (profiles' rerun-incomplete, pipeline.core.resume's stale-lock check)
 and a failing job leaves the other results of the run in place, on a tiny workflow in a
 temporary folder driven by the real profiles/local."""
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.resume import live_snakemake, lock_files, main as resume_main
+from pipeline.core.resume import live_snakemake, lock_files, main as resume_main
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from casadi_models import kinematics, load_arm
-from pipeline.config import ROOT, load_config
+from pipeline.core.config import ROOT
+from pipeline.workflow.precheck import load_config
 from pipeline.fmu.build import build_fmu
-from pipeline.fmu.check import Tolerances, check_manifest
-from pipeline.fmu.codegen import generate_fk_c
-from pipeline.fmu.reference import REFERENCE_CASE
-from pipeline.sampling import rng_from
+from pipeline.fmu.servo.check import Tolerances, check_manifest
+from pipeline.fmu.servo.codegen import generate_fk_c
+from pipeline.fmu.servo.reference import REFERENCE_CASE
+from pipeline.toolkit.sampling import rng_from
 from pipeline.tomato_harvest import motions as th_motions
 from pipeline.tomato_harvest.settings import section_with_defaults as tomato_section
 from pipeline.tomato_harvest.settings import settings as tomato_settings
@@ -21,7 +22,7 @@ from pipeline.tomato_prune.geometry import prrpr_geometry
 from pipeline.tomato_prune.posture import solve_posture
 from pipeline.tomato_prune.study import forms, task_space_study
 from pipeline.toolkit.motion import motion_settings, write_manifest
-from pipeline.trajectory import joint_arrays
+from pipeline.toolkit.trajectory import joint_arrays
 from pipeline.vine_prune import motions as vp_motions
 
 CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/smoke.yaml")

@@ -7,8 +7,9 @@ import pandas as pd
 import pytest
 
 from casadi_models import kinematics
-from pipeline.config import ROOT, ConfigError, load_config
-from pipeline.sampling import rng_from
+from pipeline.core.config import ROOT, ConfigError
+from pipeline.workflow.precheck import load_config
+from pipeline.toolkit.sampling import rng_from
 from pipeline.tomato_harvest import settings as S
 from pipeline.tomato_harvest.optimisation import choose, run_nsga2
 from pipeline.tomato_harvest.reachability import (DesignEval, arm_length_mm, discrete_angles, evaluate_design,

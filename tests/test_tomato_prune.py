@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import yaml
 
-from casadi_models.arm import load_arm
-from pipeline.config import ROOT, ConfigError, check_config, load_config
-from pipeline.dh_reference import dh_product
+from casadi_models.arm_files import load_arm
+from pipeline.core.config import ROOT, ConfigError
+from pipeline.workflow.precheck import check_config, load_config
+from pipeline.arms.dh_reference import dh_product
 from pipeline.tomato_prune.geometry import prrpr_geometry
-from pipeline.tomato_prune.optimise import optimise_lengths, pareto_front
+from pipeline.tomato_prune.optimisation import optimise_lengths, pareto_front
 from pipeline.tomato_prune.posture import axis_cost, solve_posture
 from pipeline.tomato_prune.reachability import reach_map
 from pipeline.tomato_prune.study import forms, study_settings, task_space_study

@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 
 from casadi_models import kinematics, load_arm
-from pipeline.fmu.check import read_manifest
+from pipeline.fmu.servo.check import read_manifest
 from pipeline.toolkit.motion import (LIMIT_MARGIN, Limits, Motion, Waypoint, approach_and_back, backed_off,
                                      build_manifest, inside_limits, limits_from_arm, motion_table, segment_durations,
                                      tool_speed, write_manifest)
-from pipeline.trajectory import joint_arrays
+from pipeline.toolkit.trajectory import joint_arrays
 
 DT = 0.01
 

@@ -19,10 +19,11 @@ from casadi_models.dynamics import build_dynamics
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.settings import section_with_defaults
 from pipeline.codesign.study import evaluator, motion_study, optimise_study, task_study
-from pipeline.config import ROOT, ConfigError, check_config
+from pipeline.core.config import ROOT, ConfigError
+from pipeline.workflow.precheck import check_config
 from pipeline.toolkit.motion import (Limits, TorqueInfeasible, TorqueSettings, limits_from_arm, motion_settings,
                                      segment_durations, torque_check, torque_durations, torque_report, torque_settings)
-from pipeline.trajectory import quintic, via_point_trajectory
+from pipeline.toolkit.trajectory import quintic, via_point_trajectory
 
 FULL = yaml.safe_load((ROOT / "config/config.yaml").read_text())
 ON = TorqueSettings(use=True, margin=0.8, which="peak", samples=101)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pipeline.trajectory import joint_arrays, limit_durations, via_point_trajectory
+from pipeline.toolkit.trajectory import joint_arrays, limit_durations, via_point_trajectory
 
 
 def test_durations_keep_the_limits_and_never_go_below_the_minimum():

@@ -7,7 +7,7 @@ import yourdfpy
 from casadi_models import ArmFileError, available_arms, build_kinematics, load_arm
 from casadi_models.dynamics import build_dynamics
 from casadi_models.urdf import load_urdf_arm, matrix_rpy, rpy_matrix, write_urdf
-from pipeline.urdf_check import check_urdf, chosen_design
+from pipeline.arms.urdf_check import check_urdf, chosen_design
 
 
 def _states(arm, n, seed):
@@ -126,7 +126,7 @@ def test_ik_engine_solves_the_urdf_arm():
     """The batched IK engine runs unchanged on general (URDF) joint transforms."""
     from casadi_models.ik import pose_errors, solve_ik
     from casadi_models.kinematics import kinematics
-    from pipeline.ik_baselines import reachable_targets
+    from pipeline.ik.baselines import reachable_targets
     kin = kinematics("panda.urdf")
     T, _ = reachable_targets(kin, 100, seed=3)
     res = solve_ik(kin, T, seed=1)

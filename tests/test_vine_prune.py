@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 import yaml
 
-from casadi_models.arm import arm_path, parse_arm
+from casadi_models.arm_files import arm_path, parse_arm
 from casadi_models.kinematics import build_kinematics, kinematics
 from casadi_models.views import section_view
-from pipeline.config import ConfigError, check_config
+from pipeline.core.config import ConfigError
+from pipeline.workflow.precheck import check_config
 from pipeline.vine_prune import indices as ix
 from pipeline.vine_prune.optimisation import DesignSpace, non_dominated, run_nsga2, sample_feasible
 from pipeline.vine_prune.settings import section_with_defaults

@@ -90,7 +90,8 @@ def test_bad_view_files_are_named(tmp_path):
 
 
 def test_bad_reading_is_named():
-    from pipeline.config import ConfigError, check_config
+    from pipeline.core.config import ConfigError
+    from pipeline.workflow.precheck import check_config
     cfg = yaml.safe_load(open("config/config.yaml"))
     cfg["vine_prune"]["readings"] = [{"name": "x", "joint2_twist_deg": 45}]
     with pytest.raises(ConfigError, match="joint2_twist_deg"):

@@ -1,9 +1,9 @@
-"""The one strict YAML loader (pipeline.yamlio): what safe_load lets through, refused."""
+"""The one strict YAML loader (pipeline.core.yamlio): what safe_load lets through, refused."""
 from pathlib import Path
 
 import pytest
 
-from pipeline.yamlio import YamlFileError, load_yaml, parse_yaml
+from pipeline.core.yamlio import YamlFileError, load_yaml, parse_yaml
 
 
 def test_nested_duplicate_is_refused_with_both_lines():

@@ -1,8 +1,8 @@
 # 6-DOF clamping-pull-off apple picking arm.
-# Source: Guo et al., INMATEH 71 (2023) (seed 002): Table 2 (standard DH) with ranges.
+# Source: Guo et al., INMATEH 71 (2023): Table 2 (standard DH) with ranges.
 name: apple6
 description: 6-DOF apple picking arm (Guo et al. 2023)
-source: "Guo et al. 2023 (seed 002), Table 2"
+source: "Guo et al. 2023, Table 2"
 convention: standard          # rows give a_i, alpha_i, d_i, theta_i (Denavit-Hartenberg)
 units: {length: mm, angle: deg}
 columns: [type, a, alpha, d, theta, lower, upper]

@@ -1,9 +1,9 @@
 # PRRPR tomato side-shoot pruning arm.
-# Source: Ma et al., Agriculture 2024, 14, 359 (seed 001): Table 1 (modified DH),
+# Source: Ma et al., Agriculture 2024, 14, 359: Table 1 (modified DH),
 # joint ranges of Section 3.1, design variables of Section 4.
 name: prrpr
 description: PRRPR upward-looking tomato pruning arm (Ma et al. 2024)
-source: "Ma et al. 2024 (seed 001), Table 1, Section 3.1, Section 4"
+source: "Ma et al. 2024, Table 1, Section 3.1, Section 4"
 convention: modified
 units: {length: mm, angle: deg}
 columns: [type, a, alpha, d, theta, lower, upper]

@@ -1,10 +1,10 @@
 # 7R 'Prubot' grapevine cane pruning arm.
-# Source: Molaei & Ghatrehsamani, AgriEngineering 2022, 4, 606-625 (seed 003):
+# Source: Molaei & Ghatrehsamani, AgriEngineering 2022, 4, 606-625:
 # Table 1 (standard DH), joint ranges of KUKA LBR iiwa (Section 6), final design
 # l2 = l3 = 0.7 m (Section 9), l1 = 0.45 m and l4 = 0.44 m (Section 10).
 name: prubot7
 description: 7R Prubot vine pruning arm with its 0.44 m end-effector (Molaei & Ghatrehsamani 2022)
-source: "Molaei & Ghatrehsamani 2022 (seed 003), Table 1, Sections 6, 8, 10"
+source: "Molaei & Ghatrehsamani 2022, Table 1, Sections 6, 8, 10"
 convention: standard
 units: {length: m, angle: deg}
 columns: [type, a, alpha, d, theta, lower, upper]

@@ -1,4 +1,4 @@
-# Arm section of the Prubot prototype (Molaei & Ghatrehsamani 2022, seed 003, Table 2), used to
+# Arm section of the Prubot prototype (Molaei & Ghatrehsamani 2022, Table 2), used to
 # derive the design indices: a view of prubot7.yaml (Table 1), so both share one source of
 # lengths, twists and ranges (casadi_models/views.py).
 #
@@ -18,7 +18,7 @@
 name: prubot_arm4
 view_of: prubot7
 description: 4R arm section of Prubot (Molaei & Ghatrehsamani 2022, Table 2), a view of prubot7
-source: "Molaei & Ghatrehsamani 2022 (seed 003), Table 2, Section 6"
+source: "Molaei & Ghatrehsamani 2022, Table 2, Section 6"
 joints: 4
 point: next_d
 zero_shift_deg: {"4": 90}

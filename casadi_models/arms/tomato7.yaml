@@ -1,9 +1,9 @@
 # 7-DOF anthropomorphic tomato harvesting arm.
-# Source: Peng et al., Plants 2024, 13, 3211 (seed 000): Table 2 (modified DH),
+# Source: Peng et al., Plants 2024, 13, 3211: Table 2 (modified DH),
 # Eq. 4 (joint limits), Eq. 14 (design bounds), Section 2.3.2 (initial design).
 name: tomato7
 description: 7-DOF tomato bunch harvesting arm (Peng et al. 2024)
-source: "Peng et al. 2024 (seed 000), Table 2, Eq. 4, Eq. 14"
+source: "Peng et al. 2024, Table 2, Eq. 4, Eq. 14"
 convention: modified          # rows give alpha_{i-1}, a_{i-1}, d_i, theta_i (Craig)
 units: {length: mm, angle: deg}
 columns: [type, a, alpha, d, theta, lower, upper]

@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   Top-level fields of the workflow configuration. Each study or step has its own
-  section, described by <section>.schema.yaml beside this file; pipeline.config adds
+  section, described by <section>.schema.yaml beside this file; pipeline.core.config adds
   those as properties and refuses unknown sections.
 type: object
 required: [run_name, seed, arms]

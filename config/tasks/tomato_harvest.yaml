@@ -1,9 +1,9 @@
-# tomato_harvest's picking task (Peng et al., Plants 2024, 13, 3211; seed 000) as a task file:
+# tomato_harvest's picking task (Peng et al., Plants 2024, 13, 3211) as a task file:
 # the same numbers as config/config.yaml tomato_harvest.task_space and .picking, so that the
 # codesign case tomato_harvest reproduces the study (same seed streams, same loop).
 name: tomato_harvest
 description: Tomato bunches in a greenhouse row, peduncles cut at 60-120 deg to the tool Z axis
-source: "Peng et al. 2024 (seed 000), Section 2.1.3 (|AB|, |AO|, |OC|), Section 2.3.1 (workspace, 100 bunches x 16 peduncles), Eq. 15 (60-120 deg)"
+source: "Peng et al. 2024, Section 2.1.3 (|AB|, |AO|, |OC|), Section 2.3.1 (workspace, 100 bunches x 16 peduncles), Eq. 15 (60-120 deg)"
 units: {length: mm, angle: deg}
 frame: base          # x along the row, y towards the plants, z up; base bottom 653 mm above the floor
 mount:

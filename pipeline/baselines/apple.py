@@ -20,7 +20,7 @@ from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.orchard import (Apple, Canopy, Orchard, approach_directions, back_off, orchard_from_config,
                                     sample_apples, sample_canopy)
 from pipeline.toolkit.geometry import frame_from_approach
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 Z_AXIS = (0.0, 0.0, 1.0)
 

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from pipeline.plotting import STUDY_COLOURS, save  # noqa: E402
+from pipeline.core.plotting import STUDY_COLOURS, save  # noqa: E402
 
 from .summary import PAPER_VALUES  # noqa: E402
 

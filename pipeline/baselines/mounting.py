@@ -12,8 +12,9 @@ from pathlib import Path
 
 import yaml
 
-from casadi_models.arm import LENGTH_UNITS, Arm, arm_path, load_arm
-from pipeline.yamlio import load_yaml
+from casadi_models.arm import LENGTH_UNITS, Arm
+from casadi_models.arm_files import arm_path, load_arm
+from pipeline.core.yamlio import load_yaml
 
 
 def mount_tool(name: str, tool_m: float, out_path: str | Path) -> Path:

@@ -13,7 +13,7 @@ import pandas as pd
 
 from casadi_models import kinematics, load_arm
 from casadi_models.ik import IKOptions
-from pipeline.sampling import rng_from, seed_from
+from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.reach import banded_spec
 from pipeline.toolkit.stems import poses
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_tolerances, write_summary
 
 STUDY = "baselines"
 METHOD = (

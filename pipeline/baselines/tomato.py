@@ -14,7 +14,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from casadi_models.kinematics import Kinematics
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 from pipeline.toolkit.reach import PostureFree, Reach, elbow_limit, posture_free, spherical_wrist_filter
 
 log = logging.getLogger("pipeline.baselines")

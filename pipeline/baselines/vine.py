@@ -17,7 +17,7 @@ import pandas as pd
 
 from casadi_models.arm import Arm
 from casadi_models.kinematics import build_kinematics
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 from pipeline.toolkit import indices as ix
 from pipeline.toolkit.row_reach import KINDS, reach_cut_points
 

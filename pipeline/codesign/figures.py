@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from pipeline.plotting import save  # noqa: E402
+from pipeline.core.plotting import save  # noqa: E402
 from pipeline.toolkit.tasks import SampledTask  # noqa: E402
 
 C = "#6a3d9a"

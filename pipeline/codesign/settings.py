@@ -7,11 +7,11 @@ import copy
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from casadi_models.arm import load_arm
+from casadi_models.arm_files import load_arm
 from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
 from pipeline.toolkit.objectives import TORQUE_NAMES
-from pipeline.toolkit.optimise import NSGA2Settings
+from pipeline.toolkit.optimisation import NSGA2Settings
 
 SECTION = "codesign"
 
@@ -123,10 +123,10 @@ def settings(section: Mapping[str, Any]) -> dict[str, Case]:
 
 def section_with_defaults(section: Mapping[str, Any] | None = None) -> dict:
     """A copy of ``codesign`` validated against its schema with the defaults filled (tests)."""
-    from pipeline.config import SCHEMA, _with_defaults
+    from pipeline.core.config import SCHEMA, _with_defaults
     from jsonschema import Draft202012Validator
 
-    from pipeline.yamlio import load_yaml
+    from pipeline.core.yamlio import load_yaml
 
     out = copy.deepcopy(dict(section or {}))
     schema = load_yaml(SCHEMA.parent / f"{SECTION}.schema.yaml")

@@ -16,9 +16,9 @@ import pandas as pd
 from casadi_models import kinematics, load_arm
 from casadi_models.ik import IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics
-from pipeline.sampling import rng_from, seed_from
+from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
-from pipeline.toolkit.optimise import OptimisationResult, choose_weighted, run_nsga2
+from pipeline.toolkit.optimisation import OptimisationResult, choose_weighted, run_nsga2
 from pipeline.toolkit.reach import Reach, elbow_limit, spherical_wrist_filter
 from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task, in_keep_out, load_task, resolve_task_path, sample_task
 from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.summary import Headline, write_summary
+from pipeline.core.summary import Headline, write_summary
 
 from .settings import Case
 

@@ -24,9 +24,10 @@ from typing import Any
 import fmpy
 import jinja2
 
-from casadi_models.arm import Arm, load_arm
-from pipeline.fmu.codegen import FK_NAME, generate_fk_c
-from pipeline.fmu.model import TIME_VR, UNITS, ServoSettings, fmu_parameters, variables
+from casadi_models.arm import Arm
+from casadi_models.arm_files import load_arm
+from pipeline.fmu.servo.codegen import FK_NAME, generate_fk_c
+from pipeline.fmu.servo.model import TIME_VR, UNITS, ServoSettings, fmu_parameters, variables
 
 log = logging.getLogger("pipeline.fmu.build")
 
@@ -220,7 +221,7 @@ def build_fmu(arm: Arm | str, out: str | Path, servo: ServoSettings, *, step_siz
 
     ``fk_dir`` holds ``arm_servo_fk.c/.h`` (generated here when None). The model
     identifier is :func:`model_identifier` of the arm; the start values are the arm's
-    (:func:`pipeline.fmu.model.fmu_parameters`), both in the model description and
+    (:func:`pipeline.fmu.servo.model.fmu_parameters`), both in the model description and
     compiled into the binary. The GUID is a hash of the sources and the model
     description, so any change in either gives a new GUID and a different archive.
     """

@@ -1,7 +1,7 @@
 """Co-simulate trajectories through an arm_servo FMU (FMI 2.0 or 3.0 Co-Simulation) with fmpy.
 
 :class:`FMUInstance` is the model-independent part (also under the arm_dynamics FMU's
-:class:`pipeline.fmu.dynamics_check.DynamicsFMU`). The FMU is extracted and instantiated once; every further run calls ``reset()`` and
+:class:`pipeline.fmu.dynamics.check.DynamicsFMU`). The FMU is extracted and instantiated once; every further run calls ``reset()`` and
 passes the same instance to :func:`fmpy.simulate_fmu` (fresh instantiations leak).
 An FMU error status (e.g. a NaN input) is returned as a failed :class:`SimResult`
 with the FMU's own message, never raised.
@@ -19,7 +19,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.simulation import instantiate_fmu
 
-from pipeline.fmu.model import FLAGS, POSE_NAMES
+from pipeline.fmu.servo.model import FLAGS, POSE_NAMES
 
 log = logging.getLogger("pipeline.fmu.simulate")
 
@@ -77,7 +77,7 @@ class FMUInstance:
     """One extracted, instantiated Co-Simulation FMU (FMI 2.0 or 3.0), reused for many runs.
 
     The model-independent part of :class:`ServoFMU` and of the arm_dynamics FMU's wrapper
-    (:mod:`pipeline.fmu.dynamics_check`). Use as a context manager (or call :meth:`close`)
+    (:mod:`pipeline.fmu.dynamics.check`). Use as a context manager (or call :meth:`close`)
     so that the instance is freed and the extraction folder removed.
     """
 

@@ -6,9 +6,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pipeline.fmu.check import pass_fail_table
-from pipeline.fmu.dynamics_check import torque_table
-from pipeline.summary import Headline, write_summary
+from pipeline.fmu.servo.check import pass_fail_table
+from pipeline.fmu.dynamics.check import torque_table
+from pipeline.core.summary import Headline, write_summary
+from pipeline.core.io import read_json
 
 METHOD = """
 Each arm becomes a Co-Simulation FMU (FMI 2.0) compiled with gcc from the sources in
@@ -158,7 +159,7 @@ def dynamics_rows(torques: list[dict[str, Any]], dyn_verifies: list[dict[str, An
 
 
 def _load(paths) -> list[dict[str, Any]]:
-    return [json.loads(Path(p).read_text()) for p in paths]
+    return [read_json(p) for p in paths]
 
 
 def summarise(checks: list[str], verifies: list[str], reference: str, skipped: list[str], out_json: str,
@@ -166,7 +167,7 @@ def summarise(checks: list[str], verifies: list[str], reference: str, skipped: l
               dynamics_verifies: list[str] = (), out_torques: str | None = None) -> dict[str, Any]:
     """Write the pass/fail and torque tables and the summary from the per-study checks (servo and
     torques) and the per-arm verifications (servo and dynamics FMUs)."""
-    checks_d, ver_d, ref = _load(checks), _load(verifies), json.loads(Path(reference).read_text())
+    checks_d, ver_d, ref = _load(checks), _load(verifies), read_json(reference)
     torques_d, dyn_d = _load(torques), _load(dynamics_verifies)
     table = pass_fail_table(checks_d)
     Path(out_table).parent.mkdir(parents=True, exist_ok=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterable
 
-from pipeline.config import ConfigError
+from pipeline.core.config import ConfigError
 
 
 CASE_STUDIES = ("codesign",)  # studies with one folder (and one manifest) per case
@@ -71,7 +71,7 @@ def check_manifests(manifests: list[str], results: str, rules: Iterable, sources
 def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
     """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` (or a codesign case's arm)
     that has no motors in its arm file: the dynamics FMU needs inertial data and motors."""
-    from casadi_models.arm import load_arm
+    from casadi_models.arm_files import load_arm
 
     named = [(f"fmu_check.dynamics.arms[{i}]", a) for i, a in enumerate(arms)]
     named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate(cases)]

@@ -1,8 +1,8 @@
-# Study apple_pick (Guo et al., INMATEH 71, 2023; seed 002): closed-form IK, Monte Carlo
+# Study apple_pick (Guo et al., INMATEH 71, 2023): closed-form IK, Monte Carlo
 # and dexterous workspace, orchard picking plans as jtraj quintics, trajectory checks.
 # The trajectories and their manifest are the input of the FMU check.
 
-from pipeline.apple.study import TRAJECTORIES as APPLE_TRAJECTORIES
+from pipeline.apple_pick.study import TRAJECTORIES as APPLE_TRAJECTORIES
 
 APPLE = config["apple_pick"]
 APPLE_DIR = f"{RESULTS}/apple_pick"

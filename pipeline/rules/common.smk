@@ -1,7 +1,7 @@
 # Shared helpers for the rule files.
 from pathlib import Path
 
-from casadi_models.arm import arm_path
+from casadi_models.arm_files import arm_path
 
 ENV = "../envs/pipeline.yaml"  # conda environment file, relative to pipeline/rules
 
@@ -23,17 +23,17 @@ TABLE_SUFFIXES = (".csv", ".tsv")
 def figure(path, caption, category, subcategory, **labels):
     """Register an output for both reports (call it inside an output section).
 
-    ``caption`` is the caption file name in pipeline/report/ (e.g. "arm_figure.rst").
+    ``caption`` is the caption file name in pipeline/reporting/captions/ (e.g. "arm_figure.rst").
     A CSV/TSV table is shown in the HTML report as ``<path>.html`` (rendered by the
     rules of pipeline/rules/tables.smk, so it displays instead of downloading).
     """
-    entry = dict(path=path, caption=f"pipeline/report/{caption}", category=category,
+    entry = dict(path=path, caption=f"pipeline/reporting/captions/{caption}", category=category,
                  subcategory=subcategory, labels=labels)
     FIGURES.append(entry)
     if path.endswith(TABLE_SUFFIXES):
         entry["html"] = f"{path}.html"
         return path
-    return report(path, caption=f"../report/{caption}", category=category,
+    return report(path, caption=f"../reporting/captions/{caption}", category=category,
                   subcategory=subcategory, labels=labels or None)
 
 

@@ -31,7 +31,7 @@ localrules:
 rule fmu_codegen:
     input:
         kinematics="casadi_models/kinematics.py",
-        codegen="pipeline/fmu/codegen.py",
+        codegen="pipeline/fmu/servo/codegen.py",
     output:
         c=f"{FMU_BUILD}/arm_servo/arm_servo_fk.c",
         h=f"{FMU_BUILD}/arm_servo/arm_servo_fk.h",
@@ -53,7 +53,7 @@ rule fmu_build:
         fk_h=rules.fmu_codegen.output.h,
         arm=lambda w: arm_file_relpath(w.arm),
         # the model-description generator is part of the FMU's source
-        generator=["pipeline/fmu/build.py", "pipeline/fmu/model.py"],
+        generator=["pipeline/fmu/build.py", "pipeline/fmu/servo/model.py"],
     output:
         fmu=f"{FMU_BUILD}/arm_servo_{{arm}}.fmu",
     params:
@@ -108,7 +108,7 @@ rule fmu_reference:
     input:
         fmu=f"{FMU_BUILD}/arm_servo_apple6.fmu",
         reference=[f"{FMU_SRC}/arm_servo_in.csv", f"{FMU_SRC}/arm_servo_ref.csv"],
-        equations="pipeline/fmu/reference.py",
+        equations="pipeline/fmu/servo/reference.py",
     output:
         json=f"{RESULTS}/fmu_check/reference.json",
         figure=figure(

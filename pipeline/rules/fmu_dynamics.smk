@@ -22,7 +22,7 @@ rule fmu_dynamics_codegen:
     input:
         arm=lambda w: arm_file_relpath(w.arm),
         dynamics=["casadi_models/dynamics.py", "casadi_models/inertia.py", "casadi_models/kinematics.py"],
-        codegen="pipeline/fmu/dynamics_codegen.py",
+        codegen="pipeline/fmu/dynamics/codegen.py",
     output:
         c=f"{FMU_BUILD}/arm_dynamics/{{arm}}/arm_dynamics_gen.c",
         h=f"{FMU_BUILD}/arm_dynamics/{{arm}}/arm_dynamics_gen.h",
@@ -43,7 +43,7 @@ rule fmu_dynamics_build:
         sources=expand(f"{DYN_SRC}/{{f}}", f=["model.h", "model.c", "equations.html.j2"]),
         common=FMU_COMMON,
         generated=rules.fmu_dynamics_codegen.output,
-        generator=["pipeline/fmu/build.py", "pipeline/fmu/dynamics_model.py"],
+        generator=["pipeline/fmu/build.py", "pipeline/fmu/dynamics/model.py"],
     output:
         fmu=f"{FMU_BUILD}/arm_dynamics_{{arm}}.fmu",
         fmu3=f"{FMU_BUILD}/fmi3/arm_dynamics_{{arm}}.fmu",

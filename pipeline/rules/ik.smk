@@ -1,5 +1,5 @@
-# Batched IK engine: benchmark against seed 000's PSO, per-pose IPOPT and roboticstoolbox,
-# and the reproduction of seed 000's Table 3.
+# Batched IK engine: benchmark against Peng et al.'s PSO, per-pose IPOPT and roboticstoolbox,
+# and the reproduction of Peng et al.'s Table 3.
 
 
 rule ik_benchmark:
@@ -21,7 +21,7 @@ rule ik_benchmark:
             "ik_table3.rst",
             category="ik",
             subcategory="benchmark",
-            figure="PSO time and fitness against iterations (seed 000, Table 3)",
+            figure="PSO time and fitness against iterations (Table 3)",
         ),
         summary=f"{RESULTS}/ik/summary.json",
     params:

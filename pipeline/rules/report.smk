@@ -35,9 +35,9 @@ rule report_pdf:
         targets=lambda wildcards: [t for t in TARGETS if t != PDF_REPORT],
         overview=rules.report_overview.output.page,
         paper_notes=config["report"]["paper_notes"],
-        workflow_rst="pipeline/report/workflow.rst",
-        template="pipeline/report/templates/report.html.j2",
-        css="pipeline/report/templates/report.css",
+        workflow_rst="pipeline/reporting/workflow.rst",
+        template="pipeline/reporting/templates/report.html.j2",
+        css="pipeline/reporting/templates/report.css",
     output:
         pdf=PDF_REPORT,
         html=f"{RESULTS}/report/report_pdf.html",

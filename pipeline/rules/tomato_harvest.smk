@@ -1,4 +1,4 @@
-# Study tomato_harvest (Peng et al., Plants 2024, 13, 3211; seed 000): task-space sampling,
+# Study tomato_harvest (Peng et al., Plants 2024, 13, 3211): task-space sampling,
 # posture-free picking reachability, NSGA-II over d1, d3, d5, d7, validation of Section 3.
 
 from pipeline.tomato_harvest.settings import settings as tomato_settings

@@ -1,4 +1,4 @@
-# Study tomato_prune (Ma et al., Agriculture 2024, 14, 359; seed 001): posture-optimal IK of
+# Study tomato_prune (Ma et al., Agriculture 2024, 14, 359): posture-optimal IK of
 # the PRRPR pruning arm over 210,000 branch growth forms, reachability v(d1max, d4max), the
 # Fig. 6/7 sweeps and the design of the two prismatic lengths.
 

@@ -1,4 +1,4 @@
-# Study vine_prune (Molaei & Ghatrehsamani, AgriEngineering 2022; seed 003): l2 + l3 bounds
+# Study vine_prune (Molaei & Ghatrehsamani, AgriEngineering 2022): l2 + l3 bounds
 # from the vine task space, global translational manipulability and isotropy of the 4R arm
 # section (Eq. 15-16 derived), NSGA-II design optimisation, workspace and cut-point
 # reachability of the 7R Prubot.

@@ -4,15 +4,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from pipeline.apple.checks import Violation
-from pipeline.apple.figures import plot_checks
-from pipeline.apple.study import checks_study
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
-from pipeline.trajectory import read_trajectory
+from pipeline.apple_pick.checks import Violation
+from pipeline.apple_pick.figures import plot_checks
+from pipeline.apple_pick.study import checks_study
+from pipeline.core.io import read_json, write_json
+from pipeline.core.logs import redirect_log
+from pipeline.toolkit.trajectory import read_trajectory
 
 with redirect_log(snakemake.log[0]):
-    manifest = json.loads(Path(snakemake.input.manifest).read_text())
+    manifest = read_json(snakemake.input.manifest)
     folder = Path(snakemake.input.manifest).parent
     tables = {e["name"]: read_trajectory(folder / e["file"]) for e in manifest["trajectories"]}
     result, violations, motion = checks_study(snakemake.params.section, manifest, tables)

@@ -1,8 +1,8 @@
 """Rule apple_ik_check: closed-form IK round trips and the numeric cross-check."""
-from pipeline.apple.figures import plot_ik_branches, plot_ik_check
-from pipeline.apple.study import ik_study
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.apple_pick.figures import plot_ik_branches, plot_ik_check
+from pipeline.apple_pick.study import ik_study
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     result, example = ik_study(snakemake.params.section, snakemake.params.seed)

@@ -4,11 +4,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from pipeline.apple.summary import write_apple_summary
-from pipeline.logs import redirect_log
+from pipeline.apple_pick.summary import write_apple_summary
+from pipeline.core.logs import redirect_log
+from pipeline.core.io import read_json
 
 with redirect_log(snakemake.log[0]):
-    load = lambda p: json.loads(Path(p).read_text())  # noqa: E731
+    load = read_json
     i = snakemake.input
     table = pd.read_csv(i.violations, dtype={"joint": "Int64"})
     violations = table.astype(object).where(table.notna(), None).to_dict("records")

@@ -1,9 +1,9 @@
 """Rule apple_trajectories: orchard scene, picking plans, quintic tables and manifest."""
 from casadi_models import build_kinematics
-from pipeline.apple.checks import tool_motion
-from pipeline.apple.figures import plot_segment, plot_sequence
-from pipeline.apple.study import trajectory_study
-from pipeline.logs import redirect_log
+from pipeline.apple_pick.checks import tool_motion
+from pipeline.apple_pick.figures import plot_segment, plot_sequence
+from pipeline.apple_pick.study import trajectory_study
+from pipeline.core.logs import redirect_log
 from pipeline.toolkit.motion import write_manifest
 
 with redirect_log(snakemake.log[0]):

@@ -1,10 +1,10 @@
 """Rule apple_workspace: Monte Carlo and dexterous workspace (Guo et al. 2023, Fig. 5-6)."""
 import pandas as pd
 
-from pipeline.apple.figures import plot_dexterous, plot_extents, plot_workspace
-from pipeline.apple.study import workspace_study
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.apple_pick.figures import plot_dexterous, plot_extents, plot_workspace
+from pipeline.apple_pick.study import workspace_study
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     section, out = snakemake.params.section, snakemake.output

@@ -1,10 +1,10 @@
 """Rule baselines_apple_pick: apple6 and commercial 6R arms on the orchard apples."""
 from pathlib import Path
 
-from pipeline.arms_check import write_json
+from pipeline.core.io import write_json
 from pipeline.baselines.figures import plot_apple
 from pipeline.baselines.study import apple_study
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     p, out = snakemake.params, snakemake.output

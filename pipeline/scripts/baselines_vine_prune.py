@@ -1,10 +1,10 @@
 """Rule baselines_vine_prune: prubot7 and commercial 7R arms on the vine cut-points."""
 from pathlib import Path
 
-from pipeline.arms_check import write_json
+from pipeline.core.io import write_json
 from pipeline.baselines.figures import plot_vine
 from pipeline.baselines.study import vine_study
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     p, out = snakemake.params, snakemake.output

@@ -4,18 +4,18 @@ from pathlib import Path
 
 import pandas as pd
 
-from pipeline.arms_check import write_json
+from pipeline.core.io import read_json, write_json
 from pipeline.codesign.figures import plot_motion
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.study import motion_study, read_targets
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 from pipeline.toolkit.motion import write_manifest
 
 with redirect_log(snakemake.log[0]):
     out, p = snakemake.output, snakemake.params
     case = case_settings(p.case, 0)
     st = read_targets(pd.read_parquet(snakemake.input.targets), case)
-    manifest, tables, result = motion_study(case, p.seed, st, json.loads(Path(snakemake.input.optimum).read_text()),
+    manifest, tables, result = motion_study(case, p.seed, st, read_json(snakemake.input.optimum),
                                             p.limits)
     write_manifest(out.manifest, manifest, tables)  # trajectories/<case>.csv beside it
     write_json(result, out.result)

@@ -1,11 +1,11 @@
 """Rule codesign_optimise: reach of the initial design, NSGA-II front, the chosen design."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
+from pipeline.core.io import write_json
 from pipeline.codesign.figures import plot_convergence, plot_front
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.study import optimise_study, read_targets
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     out = snakemake.output

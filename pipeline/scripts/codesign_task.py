@@ -1,9 +1,9 @@
 """Rule codesign_task: seeded targets of one case from its task file, and the task-space figure."""
-from pipeline.arms_check import write_json
+from pipeline.core.io import write_json
 from pipeline.codesign.figures import plot_task
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.study import targets_table, task_study
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     case = case_settings(snakemake.params.case, 0)

@@ -1,7 +1,8 @@
 """Rule fk_check: FK spot checks of one arm and its figure."""
-from pipeline.arms_check import check_fk, write_json
-from pipeline.logs import redirect_log
-from pipeline.plotting import plot_arm_postures
+from pipeline.arms.fk_check import check_fk
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
+from pipeline.arms.figures import plot_arm_postures
 
 with redirect_log(snakemake.log[0]):
     arm = snakemake.wildcards.arm

@@ -2,8 +2,8 @@
 from pathlib import Path
 
 from pipeline.fmu.build import build_fmu
-from pipeline.fmu.model import ServoSettings
-from pipeline.logs import redirect_log
+from pipeline.fmu.servo.model import ServoSettings
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     p = snakemake.params

@@ -1,11 +1,11 @@
 """Rule fmu_check: co-simulate every trajectory of one study's manifest through its arm's FMU."""
 import time
 
-from pipeline.arms_check import write_json
-from pipeline.fmu.check import Tolerances, check_manifest, simulated_table
-from pipeline.fmu.figures import plot_joints, plot_tool_paths
-from pipeline.fmu.model import ServoSettings
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.fmu.servo.check import Tolerances, check_manifest, simulated_table
+from pipeline.fmu.servo.figures import plot_joints, plot_tool_paths
+from pipeline.fmu.servo.model import ServoSettings
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     start, s, out = time.perf_counter(), snakemake.params.section, snakemake.output

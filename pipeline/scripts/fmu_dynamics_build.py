@@ -1,8 +1,8 @@
 """Rule fmu_dynamics_build: compile one arm's arm_dynamics FMU as FMI 2.0 and FMI 3.0 with gcc."""
 from pathlib import Path
 
-from pipeline.fmu.dynamics_model import DynamicsSettings, build_dynamics_fmu
-from pipeline.logs import redirect_log
+from pipeline.fmu.dynamics.model import DynamicsSettings, build_dynamics_fmu
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     p, out = snakemake.params, snakemake.output

@@ -1,10 +1,10 @@
 """Rule fmu_dynamics_verify: validate one arm's dynamics FMUs; static gravity, passive energy, FMI 2 = FMI 3."""
 import time
 
-from pipeline.arms_check import write_json
-from pipeline.fmu.dynamics_model import DynamicsSettings
-from pipeline.fmu.dynamics_verify import VerifySettings, verify_dynamics_fmu
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.fmu.dynamics.model import DynamicsSettings
+from pipeline.fmu.dynamics.verify import VerifySettings, verify_dynamics_fmu
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     start, s = time.perf_counter(), snakemake.params.section

@@ -1,10 +1,10 @@
 """Rule fmu_reference: the FMU reproduces its stored scipy reference result."""
-from pipeline.arms_check import write_json
-from pipeline.fmu.figures import plot_reference
-from pipeline.fmu.reference import read_reference
+from pipeline.core.io import write_json
+from pipeline.fmu.servo.figures import plot_reference
+from pipeline.fmu.servo.reference import read_reference
 from pipeline.fmu.simulate import ServoFMU
-from pipeline.fmu.verify import verify_reference
-from pipeline.logs import redirect_log
+from pipeline.fmu.servo.verify import verify_reference
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     with ServoFMU(snakemake.input.fmu) as fmu:

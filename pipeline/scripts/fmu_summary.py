@@ -1,6 +1,6 @@
 """Rule fmu_summary: pass/fail and torque tables and results/fmu_check/summary.json."""
 from pipeline.fmu.summarise import summarise
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     i, p, o = snakemake.input, snakemake.params, snakemake.output

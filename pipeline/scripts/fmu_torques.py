@@ -2,11 +2,11 @@
 import time
 
 from casadi_models import load_arm
-from pipeline.arms_check import write_json
-from pipeline.fmu.dynamics_check import check_torques, simulated_torques
-from pipeline.fmu.dynamics_model import DynamicsSettings
-from pipeline.fmu.figures import plot_torque_ratio
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.fmu.dynamics.check import check_torques, simulated_torques
+from pipeline.fmu.dynamics.model import DynamicsSettings
+from pipeline.fmu.servo.figures import plot_torque_ratio
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     start, s, out = time.perf_counter(), snakemake.params.section, snakemake.output

@@ -1,10 +1,10 @@
 """Rule fmu_verify: validate one arm's FMI 2.0 and 3.0 FMUs and compare their FK with the pipeline's FK."""
 import time
 
-from pipeline.arms_check import write_json
-from pipeline.fmu.model import ServoSettings
-from pipeline.fmu.verify import verify_fmu
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.fmu.servo.model import ServoSettings
+from pipeline.fmu.servo.verify import verify_fmu
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]):
     start, s = time.perf_counter(), snakemake.params.section

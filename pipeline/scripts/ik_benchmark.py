@@ -1,8 +1,8 @@
 """Rule ik_benchmark: run the IK benchmark and write its tables, figure and summary."""
 import time
 
-from pipeline.ik_baselines import plot_table3, run_benchmark, write_benchmark
-from pipeline.logs import redirect_log
+from pipeline.ik.baselines import plot_table3, run_benchmark, write_benchmark
+from pipeline.core.logs import redirect_log
 
 with redirect_log(snakemake.log[0]) as log:
     t0 = time.perf_counter()

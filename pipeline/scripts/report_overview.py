@@ -1,15 +1,15 @@
 """Rule report_overview: the verdict overview of every summary.json (HTML page and fragment)."""
 from pathlib import Path
 
-from pipeline.logs import redirect_log
-from pipeline.overview import overview, render_html, table_html, alerts_html
-from pipeline.report_pdf import load_summaries
+from pipeline.core.logs import redirect_log
+from pipeline.reporting.overview import overview, render_html, table_html, alerts_html
+from pipeline.reporting.pdf import load_summaries
 
 with redirect_log(snakemake.log[0]):
     cfg = snakemake.config
     view = overview(load_summaries(snakemake.params.results), cfg["report"]["study_order"])
     Path(snakemake.output.page).write_text(render_html(view, cfg["report"]["title"], cfg["run_name"]))
-    # The fragment goes into the HTML report's front page (pipeline/report/workflow.rst).
+    # The fragment goes into the HTML report's front page (pipeline/reporting/workflow.rst).
     Path(snakemake.output.fragment).write_text(
         "<style>.overview .agrees{color:#006d2c}.overview .differs{color:#b30000}"
         ".overview .no-tolerance{color:#b35900}.overview .beyond{color:#555}"

@@ -1,8 +1,8 @@
 """Rule report_pdf: the PDF report from every summary.json and registered figure."""
 from pathlib import Path
 
-from pipeline.logs import redirect_log
-from pipeline.report_pdf import build_report
+from pipeline.core.logs import redirect_log
+from pipeline.reporting.pdf import build_report
 
 with redirect_log(snakemake.log[0]):
     build_report(

@@ -1,8 +1,8 @@
 """Rule tomato_harvest_optimise: NSGA-II over d1, d3, d5, d7 (Peng et al. 2024, Section 2.3.2)."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_harvest.figures import plot_pareto
 from pipeline.tomato_harvest.study import optimise_study
 

@@ -1,7 +1,7 @@
 """Rule tomato_harvest_task_space: picking models and poses (Peng et al. 2024, Section 2.3.1, Fig. 6)."""
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
-from pipeline.sampling import rng_from
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
+from pipeline.toolkit.sampling import rng_from
 from pipeline.tomato_harvest.figures import plot_bunch
 from pipeline.tomato_harvest.settings import settings
 from pipeline.tomato_harvest.study import STUDY, task_space_study

@@ -4,14 +4,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import read_json, write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_harvest.figures import plot_comparison, plot_spheres, plot_sweeps, plot_traversal
 from pipeline.tomato_harvest.study import validation_study
 
 with redirect_log(snakemake.log[0]):
     i, out = snakemake.input, snakemake.output
-    load = lambda p: json.loads(Path(p).read_text())  # noqa: E731
+    load = read_json
     result, sweeps, spheres, sdata, trav = validation_study(snakemake.params.section, snakemake.params.seed,
                                                             pd.read_parquet(i.poses), load(i.optimum),
                                                             threads=snakemake.threads)

@@ -5,8 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import read_json, write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.figures import plot_casadi
 from pipeline.tomato_prune.study import casadi_study, posture_result
 
@@ -19,5 +19,5 @@ with redirect_log(snakemake.log[0]):
     result, arrays = casadi_study(section, task, snakemake.params.seed, closed_form)
     write_json(result, out.result)
     np.savez_compressed(out.arrays, **arrays)
-    opt = json.loads(Path(snakemake.input.optimise).read_text())
+    opt = read_json(snakemake.input.optimise)
     plot_casadi(arrays, result, opt, section["paper"], out.figure)

@@ -4,9 +4,10 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.motions import motions_study
 from pipeline.toolkit.motion import write_manifest
+from pipeline.core.io import read_json
 
 with redirect_log(snakemake.log[0]):
     i = snakemake.input
@@ -14,6 +15,6 @@ with redirect_log(snakemake.log[0]):
         task = dict(z)
     with np.load(i.arrays) as z:
         posture = dict(z)
-    design = tuple(json.loads(Path(i.posture).read_text())["design_m"])
+    design = tuple(read_json(i.posture)["design_m"])
     manifest, tables = motions_study(snakemake.params.section, task, posture, design, snakemake.params.seed)
     write_manifest(snakemake.output.manifest, manifest, tables)

@@ -1,10 +1,10 @@
 """Rule tomato_prune_optimise: the design of d1max, d4max (Section 4) and the Fig. 6/7 sweeps."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.figures import plot_optimisation, plot_sweeps
-from pipeline.tomato_prune.optimise import sweep_d4
+from pipeline.tomato_prune.optimisation import sweep_d4
 from pipeline.tomato_prune.reachability import load_map
 from pipeline.tomato_prune.study import optimise_study
 

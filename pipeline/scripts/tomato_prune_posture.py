@@ -2,8 +2,8 @@
 FK check (Section 5.1 steps 3-4), the paper's solver on a subsample; task-space, posture, Fig. 8 figures."""
 import numpy as np
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.figures import plot_direction_map, plot_posture, plot_task_space
 from pipeline.tomato_prune.study import posture_study
 

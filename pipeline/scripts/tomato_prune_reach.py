@@ -3,8 +3,8 @@ import time
 
 import numpy as np
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.reachability import save_map
 from pipeline.tomato_prune.study import reach_study
 

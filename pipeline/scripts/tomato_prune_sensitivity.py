@@ -2,8 +2,8 @@
 task-space reading, with the paper's own solver (issue 13 item 5); table and figure."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.figures import plot_sensitivity
 from pipeline.tomato_prune.study import sensitivity_study
 

@@ -1,7 +1,7 @@
 """Rule tomato_prune_task_space: seeded cut points x fixed branch directions (Ma et al. 2024, Section 4)."""
 import numpy as np
 
-from pipeline.logs import redirect_log
+from pipeline.core.logs import redirect_log
 from pipeline.tomato_prune.study import task_space_study
 
 with redirect_log(snakemake.log[0]) as log:

@@ -2,8 +2,9 @@
 import json
 
 from casadi_models import load_arm
-from pipeline.logs import redirect_log
-from pipeline.urdf_check import check_urdf, chosen_design, write_json
+from pipeline.core.logs import redirect_log
+from pipeline.arms.urdf_check import check_urdf, chosen_design
+from pipeline.core.io import write_json
 
 with redirect_log(snakemake.log[0]):
     p = snakemake.params

@@ -1,8 +1,8 @@
 """Rule vine_evaluation: Prubot workspace (Fig. 10) and cut-point reachability (Section 10)."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.vine_prune.evaluation import KINDS, evaluation_study
 from pipeline.vine_prune.figures import plot_workspace
 

@@ -1,8 +1,8 @@
 """Rule vine_indices: Eq. 2-4 bounds, Eq. 15 fit, Eq. 16 check, ratio tables (Sections 4, 5, 7)."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.vine_prune.figures import plot_indices
 from pipeline.vine_prune.settings import check
 from pipeline.vine_prune.study import indices_study, surrogate_check

@@ -4,14 +4,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import read_json, write_json
+from pipeline.core.logs import redirect_log
 from pipeline.vine_prune.figures import plot_feasible, plot_front
 from pipeline.vine_prune.study import optimisation_study
 
 with redirect_log(snakemake.log[0]):
     section, seed, out = snakemake.params.section, snakemake.params.seed, snakemake.output
-    indices = json.loads(Path(snakemake.input.indices).read_text())
+    indices = read_json(snakemake.input.indices)
     table = {k: v.to_numpy() for k, v in pd.read_csv(snakemake.input.table).items()}
     result, data = optimisation_study(section, seed, indices, table)
     write_json(result, out.result)

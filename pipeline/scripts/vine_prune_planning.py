@@ -1,8 +1,8 @@
 """Rule vine_planning: native OMPL planner comparison, Tests 1-2 (Section 10-11, Figs. 14-16)."""
 import pandas as pd
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.vine_prune.figures import plot_planning
 from pipeline.vine_prune.planning import planning_study
 

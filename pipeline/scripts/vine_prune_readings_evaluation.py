@@ -1,8 +1,8 @@
 """Rule vine_readings_evaluation: cut-point reachability of the 7R arm under each twist reading (issue 13)."""
 from pathlib import Path
 
-from pipeline.arms_check import write_json
-from pipeline.logs import redirect_log
+from pipeline.core.io import write_json
+from pipeline.core.logs import redirect_log
 from pipeline.vine_prune.study import readings_evaluation
 
 with redirect_log(snakemake.log[0]):

@@ -7,7 +7,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from pipeline.plotting import STUDY_COLOURS, plt, save
+from pipeline.core.plotting import STUDY_COLOURS, plt, save
 
 from .settings import DESIGN_NAMES, REGIONS, TaskSpace
 from .summary import PAPER_SWEEP_PEAKS

@@ -21,10 +21,10 @@ from typing import Any, Mapping
 import numpy as np
 import pandas as pd
 
-from casadi_models.arm import load_arm
+from casadi_models.arm_files import load_arm
 from casadi_models.ik import AxisFreeTarget, IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics, kinematics
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 from pipeline.toolkit.motion import (Motion, Waypoint, approach_and_back, backed_off, build_manifest, inside_limits,
                                      motion_settings, segment_durations)
 

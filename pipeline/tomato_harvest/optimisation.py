@@ -11,8 +11,8 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from pipeline.toolkit.optimise import NSGA2Settings, OptimisationResult, choose_weighted
-from pipeline.toolkit.optimise import run_nsga2 as toolkit_nsga2
+from pipeline.toolkit.optimisation import NSGA2Settings, OptimisationResult, choose_weighted
+from pipeline.toolkit.optimisation import run_nsga2 as toolkit_nsga2
 
 from .settings import DESIGN_NAMES, NSGA2, Choice
 
@@ -22,7 +22,7 @@ NAMES = ("sigma_deg", "L_mm")
 
 def run_nsga2(objectives: Objectives, lower_mm: np.ndarray, upper_mm: np.ndarray, opts: NSGA2,
               seed: int) -> OptimisationResult:
-    """Seeded NSGA-II (:func:`pipeline.toolkit.optimise.run_nsga2`) of min (sigma, L); the front
+    """Seeded NSGA-II (:func:`pipeline.toolkit.optimisation.run_nsga2`) of min (sigma, L); the front
     sorted by L."""
     res = toolkit_nsga2(lambda d: (objectives(d), ()), DESIGN_NAMES, lower_mm, upper_mm, NAMES, ("min", "min"),
                         NSGA2Settings(opts.pop_size, opts.n_gen, opts.pc, opts.pm, opts.eta_c, opts.eta_m), seed)

@@ -146,7 +146,7 @@ def section_with_defaults(section: Mapping[str, Any] | None = None) -> dict:
     (the Snakefile does the same for the workflow; tests use this)."""
     from snakemake.utils import validate
 
-    from pipeline.config import SCHEMA
+    from pipeline.core.config import SCHEMA
 
     out = copy.deepcopy(dict(section or {}))
     validate(out, str(SCHEMA.parent / f"{SECTION}.schema.yaml"))

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from casadi_models import kinematics, load_arm
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 from .optimisation import OptimisationResult, choose, run_nsga2
 from .reachability import DesignEval, arm_length_mm, evaluate_design, evaluate_discrete, picking_angle_deg

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping, NamedTuple
 
-from pipeline.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_tolerances, write_summary
 
 from .settings import DESIGN_NAMES
 
@@ -179,7 +179,7 @@ with uniform peduncle spheres (Fig. 8) and over a grid traversal of the workspac
 """
 
 
-# Tolerances, stated before looking at our values (pipeline.summary.with_tolerances).
+# Tolerances, stated before looking at our values (pipeline.core.summary.with_tolerances).
 _DESIGN = ("5%", "a stochastic optimiser's chosen design is reproducible to a few percent of each length")
 _SIGMA = (0.5, "0.5 deg: sigma is a mean over sampled task poses and the paper's sample is not published")
 _REACH = (2.0, "2 pp: the sampling error of a share over 1600 task poses is ~0.7 pp; the sample is not published")

@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
 from casadi_models.kinematics import kinematics
-from pipeline.plotting import STUDY_COLOURS, draw_arm, save, set_equal_3d
+from pipeline.core.plotting import STUDY_COLOURS, draw_arm, save, set_equal_3d
 
 from .reachability import ReachMap
 

@@ -16,9 +16,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from casadi_models.arm import load_arm
+from casadi_models.arm_files import load_arm
 from casadi_models.kinematics import kinematics
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 from pipeline.toolkit.motion import (Motion, MotionSettings, Waypoint, approach_and_back, build_manifest,
                                      inside_limits, motion_settings, segment_durations)
 

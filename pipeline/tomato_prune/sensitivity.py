@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 from .baseline import paper_posture
 from .geometry import PrrprGeometry
-from .optimise import literal_minimax, optimise_lengths
+from .optimisation import literal_minimax, optimise_lengths
 from .posture import assemble, axis_cost, solve_posture
 from .reachability import reach_map, share_at
 from .settings import Settings, TaskSpace

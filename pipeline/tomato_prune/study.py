@@ -8,9 +8,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from casadi_models.arm import load_arm
+from casadi_models.arm_files import load_arm
 from casadi_models.kinematics import kinematics
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 from casadi_models.minimax import design_limits, minimax_design, minimax_front, smallest_limits
 from casadi_models.posture_nlp import DONE_COS, build_posture_nlp, cold_starts, solve_best, solve_forms
@@ -19,7 +19,7 @@ from .baseline import paper_posture
 from .casadi_check import agreement, exact_minimax
 from .sensitivity import sensitivity_table
 from .geometry import prrpr_geometry
-from .optimise import literal_minimax, optimise_lengths, plateau, sweep_d4
+from .optimisation import literal_minimax, optimise_lengths, plateau, sweep_d4
 from .posture import PostureResult, assemble, axis_cost, solve_posture
 from .reachability import ReachMap, reach_map, share_at
 from .settings import MM, Settings, settings

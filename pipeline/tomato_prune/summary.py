@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
-from pipeline.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_tolerances, write_summary
 
 from .sensitivity import closest_reading
 from .study import STUDY
@@ -217,7 +217,7 @@ def sensitivity_headline(rows: list[Mapping[str, Any]], paper: Mapping[str, floa
     ]
 
 
-# Tolerances, stated before looking at our values (pipeline.summary.with_tolerances).
+# Tolerances, stated before looking at our values (pipeline.core.summary.with_tolerances).
 _LENGTH = ("5%", "the paper's plateaus (Figs. 6-7) fix the lengths only to within a few percent")
 _REACH = (2.0, "2 pp: the sampling error of a share over 1000 seeded cut points x 210 directions is ~1 pp, "
                "and the paper resolves its plateaus to ~0.1-2 pp")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 from .settings import TaskSpace
 

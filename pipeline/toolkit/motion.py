@@ -2,17 +2,17 @@
 
 A motion is a list of joint-space waypoints (IK solutions: home, pre-approach, target,
 pre-approach, ...) joined by jtraj quintic segments (zero velocity and acceleration at
-every waypoint, :func:`pipeline.trajectory.quintic`). Segment durations are either fixed
+every waypoint, :func:`pipeline.toolkit.trajectory.quintic`). Segment durations are either fixed
 or the shortest that keep joint speed, joint acceleration and tool speed limits
-(:func:`pipeline.trajectory.limit_durations`), and with a ``torque_limits`` block also the
+(:func:`pipeline.toolkit.trajectory.limit_durations`), and with a ``torque_limits`` block also the
 joint torque limits of the arm's motors (:func:`torque_durations`). A study hands its motions to
 :func:`build_manifest` and :func:`write_manifest`, which give one trajectory table (CSV)
-per motion and the ``manifest.json`` that the FMU check (``pipeline.fmu.check``) co-simulates.
+per motion and the ``manifest.json`` that the FMU check (``pipeline.fmu.servo.check``) co-simulates.
 
 Units are SI throughout: joints in rad (revolute) or m (prismatic), times in s,
 speeds per s, accelerations per s^2, tool speed in m/s.
 
-Manifest shape (``pipeline.fmu.check.read_manifest`` validates it)::
+Manifest shape (``pipeline.fmu.servo.check.read_manifest`` validates it)::
 
     {"study": str, "arm": str, "design": {name: value in SI}, "trajectories": [
         {"name", "file", "description",
@@ -32,7 +32,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from pipeline.trajectory import limit_durations, quintic, via_point_trajectory, write_trajectory
+from pipeline.toolkit.trajectory import limit_durations, quintic, via_point_trajectory, write_trajectory
 
 __all__ = ["Limits", "Motion", "MotionSettings", "TorqueInfeasible", "TorqueSettings", "TorqueTiming", "Waypoint", "approach_and_back", "backed_off", "build_manifest",
            "inside_limits", "limits_from_arm", "manifest_entry", "motion_settings", "motion_table", "segment_durations", "tool_speed",

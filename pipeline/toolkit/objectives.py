@@ -52,7 +52,7 @@ import numpy as np
 from casadi_models.kinematics import Kinematics
 from casadi_models.minimax import design_limits, smallest_design_limits, smallest_limits
 
-from pipeline.trajectory import quintic
+from pipeline.toolkit.trajectory import quintic
 
 from .motion import Limits, TorqueSettings, segment_durations, timing_dynamics, torque_check
 from .reach import Reach

@@ -16,7 +16,7 @@ import numpy as np
 
 from casadi_models.ik import ConeTarget, IKOptions, solve_ik
 from casadi_models.kinematics import kinematics
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.toolkit.sampling import rng_from, sample_joints
 
 log = logging.getLogger("pipeline.toolkit.row_reach")
 KINDS = ("trunk", "head", "cane")  # cut-point kinds of a vine row (the cut_points.csv vocabulary)

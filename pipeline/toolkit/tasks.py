@@ -29,7 +29,7 @@ import pandas as pd
 
 from casadi_models.ik import ConeTarget, IKOptions, PositionTarget, solve_ik
 from casadi_models.kinematics import Kinematics
-from pipeline.yamlio import YamlFileError, load_yaml
+from pipeline.core.yamlio import YamlFileError, load_yaml
 
 from .geometry import frame_from_approach
 from .reach import PostureFree, Prefilter, Reach, posture_free

@@ -1,4 +1,4 @@
-"""Study vine_prune: Molaei & Ghatrehsamani, AgriEngineering 2022 (seed 003), 'Prubot'.
+"""Study vine_prune: Molaei & Ghatrehsamani, AgriEngineering 2022, 'Prubot'.
 
 Modules: ``settings`` (validated config), ``task_space`` (Eq. 2-4), ``indices`` (local and
 global translational manipulability and isotropy, Eq. 5-16), ``optimisation`` (Eq. 17-20,

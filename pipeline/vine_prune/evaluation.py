@@ -15,7 +15,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from casadi_models.kinematics import kinematics
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.toolkit.sampling import rng_from, sample_joints
 from pipeline.toolkit.row_reach import KINDS, base_pose, reach_cut_points, to_base  # noqa: F401
 
 log = logging.getLogger("pipeline.vine_prune")

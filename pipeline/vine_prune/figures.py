@@ -6,7 +6,7 @@ from typing import Mapping
 import matplotlib.pyplot as plt
 import numpy as np
 
-from pipeline.plotting import STUDY_COLOURS, save
+from pipeline.core.plotting import STUDY_COLOURS, save
 
 from . import indices as ix
 

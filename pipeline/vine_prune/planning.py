@@ -43,7 +43,7 @@ import numpy as np
 
 from casadi_models.ik import ConeTarget, IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics, kinematics
-from pipeline.sampling import rng_from, sample_joints
+from pipeline.toolkit.sampling import rng_from, sample_joints
 
 from .collision import RobotModel, Scene, clearance_function, is_free, robot_model, vine_scene
 from .evaluation import base_pose, cut_points, to_base

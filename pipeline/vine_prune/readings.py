@@ -14,9 +14,10 @@ from typing import Any, Mapping
 
 import yaml
 
-from casadi_models.arm import Arm, arm_path, load_arm, parse_arm
+from casadi_models.arm import Arm
+from casadi_models.arm_files import arm_path, load_arm, parse_arm
 from casadi_models.views import section_view, with_twist
-from pipeline.yamlio import load_yaml
+from pipeline.core.yamlio import load_yaml
 
 INDEX_KEYS = ("manipulability_form", "isotropy_weighting", "breakpoints_deg")
 ARM_KEYS = ("joint2_twist_deg", "q4_zero_shift_deg")

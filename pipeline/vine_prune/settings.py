@@ -14,7 +14,7 @@ def section_with_defaults(section: Mapping[str, Any] | None = None) -> dict:
     """
     from snakemake.utils import validate
 
-    from pipeline.config import SCHEMA
+    from pipeline.core.config import SCHEMA
 
     out = copy.deepcopy(dict(section or {}))
     validate(out, str(SCHEMA.parent / f"{SECTION}.schema.yaml"))

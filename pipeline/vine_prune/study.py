@@ -8,7 +8,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from casadi_models.kinematics import build_kinematics, kinematics
-from pipeline.sampling import rng_from
+from pipeline.toolkit.sampling import rng_from
 
 from . import indices as ix
 from . import readings as rd

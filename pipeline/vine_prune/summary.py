@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_tolerances, write_summary
 
 from . import STUDY
 
@@ -262,7 +262,7 @@ reproducible; planners are ranked by success and validity checks, with wall time
 """
 
 
-# Tolerances, stated before looking at our values (pipeline.summary.with_tolerances).
+# Tolerances, stated before looking at our values (pipeline.core.summary.with_tolerances).
 _PRINTED = ("printed", "the pipeline recomputes the paper's own arithmetic")
 TOL_DESIGN = {
     "minimum reach": _PRINTED, "lower bound on l2": _PRINTED, "upper bound on l2": _PRINTED,

@@ -6,7 +6,7 @@ cores: 2
 printshellcmds: true
 keep-going: false
 # Resume after an interruption (Ctrl-C, SIGKILL, a failed job): outputs left incomplete are
-# rerun, finished ones kept. bin/run also removes a stale lock (pipeline/resume.py).
+# rerun, finished ones kept. bin/run also removes a stale lock (pipeline/core/resume.py).
 rerun-incomplete: true
 # Snakemake's own default, written out: any change to code, input, mtime, params or
 # software environment reruns the affected jobs.

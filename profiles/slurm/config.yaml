@@ -17,7 +17,7 @@ latency-wait: 60          # s to wait for outputs to appear on the shared file s
 printshellcmds: true
 keep-going: false
 # Resume after an interruption (Ctrl-C, SIGKILL, a failed job): outputs left incomplete are
-# rerun, finished ones kept. bin/run also removes a stale lock (pipeline/resume.py).
+# rerun, finished ones kept. bin/run also removes a stale lock (pipeline/core/resume.py).
 rerun-incomplete: true
 rerun-triggers: [code, input, mtime, params, software-env]
 

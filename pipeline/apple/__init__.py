@@ -1,7 +1,0 @@
-"""Study apple_pick (Guo et al., INMATEH 71, 2023; seed 002).
-
-Modules: ``analytic_ik`` (closed-form IK of the 6R arm, Eq. 4-9), ``workspace``
-(Monte Carlo and dexterous workspace, Fig. 5-6), ``orchard`` (task model and seeded
-apples), ``picking`` (via points and quintic sequences, Fig. 7-9), ``checks``
-(trajectory checks) and ``report`` (summary.json).
-"""

@@ -1,0 +1,82 @@
+"""Code provenance of rule scripts: a digest of every project module a script uses.
+
+Snakemake reruns a job when its script file changes, but the logic lives in the
+``pipeline`` and ``casadi_models`` packages that the short adapter scripts import. The
+Snakefile gives every script rule a ``source_digest`` param computed here, so that a
+change to any project module the script imports (directly or through other project
+modules) reruns the job, and a change elsewhere does not. A module's compiled companion
+(``<module>.c``, ``.cpp`` or ``.h`` beside ``<module>.py``, e.g. ``vine_prune/native.cpp``)
+counts as part of the module.
+"""
+from __future__ import annotations
+
+import ast
+import hashlib
+from functools import lru_cache
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGES = ("pipeline", "casadi_models")
+COMPANIONS = (".c", ".cpp", ".h")
+
+
+def _module_file(name: str, root: Path) -> Path | None:
+    """The source file of a project module name, or None if it is not a project module."""
+    if name.split(".")[0] not in PACKAGES:
+        return None
+    base = root.joinpath(*name.split("."))
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _imports(path: Path, root: Path) -> set[str]:
+    """Project modules imported by one file (absolute and relative imports)."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    # The package a relative import starts from: the file's folder, for modules and __init__ alike.
+    package = list(path.relative_to(root).parts[:-1])
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = package[: len(package) - node.level + 1]
+                mod = ".".join(anchor + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            names.add(mod)
+            names.update(f"{mod}.{a.name}" for a in node.names)  # "from pkg import module"
+    return {n for n in names if n.split(".")[0] in PACKAGES}
+
+
+def module_closure(script: str | Path, root: Path = ROOT) -> list[Path]:
+    """Every project source file ``script`` depends on, itself included, sorted."""
+    script = Path(script).resolve()
+    seen: set[Path] = set()
+    todo = [script]
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        for name in _imports(f, root) if f.is_relative_to(root) else set():
+            parts = name.split(".")
+            # Importing pkg.sub.mod also runs pkg/__init__.py and pkg/sub/__init__.py.
+            for k in range(1, len(parts) + 1):
+                dep = _module_file(".".join(parts[:k]), root)
+                if dep is not None and dep not in seen:
+                    todo.append(dep)
+    companions = {f.with_suffix(s) for f in seen for s in COMPANIONS if f.suffix == ".py"}
+    return sorted(seen | {f for f in companions if f.is_file()})
+
+
+@lru_cache(maxsize=None)
+def source_digest(script: str | Path, root: Path = ROOT) -> str:
+    """SHA-256 (first 16 hex digits) over the paths and contents of ``module_closure``."""
+    h = hashlib.sha256()
+    for f in module_closure(script, root):
+        h.update(str(f.relative_to(root) if f.is_relative_to(root) else f).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]

@@ -1,0 +1,143 @@
+"""Figures of the FMU check: reference vs simulated joints, tool paths, reference-result match."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from casadi_models import build_kinematics, load_arm
+from pipeline.fmu.servo.model import joint_unit
+from pipeline.fmu.simulate import SimResult
+from pipeline.core.plotting import STUDY_COLOURS, plt, save, set_equal_3d
+from pipeline.toolkit.trajectory import joint_arrays, read_trajectory
+
+
+def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> None:
+    """One row per trajectory: reference (dashed) and simulated (solid) joints, and the tracking error."""
+    arm = load_arm(check["arm"])
+    rows = check["trajectories"]
+    fig, axes = plt.subplots(len(rows), 2, figsize=(10, 2.6 * len(rows) + 0.4), squeeze=False)
+    cmap = plt.get_cmap("tab10")
+    unit = {"R": "rad", "P": "m"}.get(arm.joint_types[0], "") if len(set(arm.joint_types)) == 1 else "rad or m"
+    for (ax, ax_e), r in zip(axes, rows):
+        t, q, _, _ = joint_arrays(read_trajectory(Path(check["manifest"]).parent / r["file"]))
+        sim = sims[r["name"]]
+        for i in range(arm.n):
+            ax.plot(t, q[:, i], "--", color=cmap(i), lw=1)
+            if sim.ok:
+                ax.plot(sim.t, sim.q[:, i], "-", color=cmap(i), lw=1, label=f"q{i + 1} [{joint_unit(arm, i)}]")
+                err = np.abs(sim.q[:, i] - np.interp(sim.t, t, q[:, i]))
+                ax_e.semilogy(sim.t, np.maximum(err, 1e-12), color=cmap(i), lw=1, label=f"joint {i + 1}")
+        verdict = "PASS" if r["passed"] else "FAIL"
+        ax.set_title(f"{check['study']} / {r['name']}: {verdict}")
+        ax.set_xlabel("t [s]"); ax.set_ylabel(f"joint position [{unit}]")
+        ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:60]}")
+        ax_e.set_xlabel("t [s]"); ax_e.set_ylabel(f"error [{unit}]")
+        for ev in r.get("picks", []):
+            for a in (ax, ax_e):
+                a.axvline(ev["t_s"], color="0.5", lw=0.6, ls=":")
+    axes[0, 0].legend(ncol=3, fontsize=6, loc="best")
+    axes[0, 0].plot([], [], "k--", lw=1, label="reference (dashed)")
+    fig.suptitle(f"Reference (dashed) vs FMU (solid), arm {arm.name}, step {check['communication_step_s']} s")
+    fig.tight_layout()
+    save(fig, out)
+
+
+def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) -> None:
+    """3-D tool paths of every trajectory: planned (FK of the reference) and simulated, pick points marked."""
+    arm = load_arm(check["arm"])
+    kin = build_kinematics(arm)
+    p = arm.design_vector(check["design"])
+    fig = plt.figure(figsize=(6.5, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    cmap, pts = plt.get_cmap("tab10"), []
+    for k, r in enumerate(check["trajectories"]):
+        t, q, _, _ = joint_arrays(read_trajectory(Path(check["manifest"]).parent / r["file"]))
+        good = np.all(np.isfinite(q), axis=1)
+        P = kin.positions(q[good], p)
+        ax.plot(P[:, 0], P[:, 1], P[:, 2], "--", color=cmap(k), lw=1, label=f"{r['name']} planned")
+        pts.append(P)
+        sim = sims[r["name"]]
+        if sim.ok:
+            S = sim.pose[:, :3]
+            ax.plot(S[:, 0], S[:, 1], S[:, 2], "-", color=cmap(k), lw=1.5, label=f"{r['name']} FMU")
+            pts.append(S)
+        for ev in r.get("picks", []):
+            qe = np.array([[np.interp(ev["t_s"], t, q[:, i]) for i in range(arm.n)]])
+            pe = kin.positions(qe, p)[0]
+            ax.scatter(*pe, color=cmap(k), marker="o", s=20)
+            ax.text(*pe, ev["label"], fontsize=6)
+    if pts:
+        set_equal_3d(ax, np.vstack(pts))
+    ax.set_xlabel("x [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]")
+    ax.set_title(f"Tool paths, {check['study']} ({arm.name}); dots: pick points")
+    ax.legend(fontsize=6, loc="upper left")
+    save(fig, out)
+
+
+def plot_reference(ref: pd.DataFrame, sim: pd.DataFrame, out: str | Path) -> None:
+    """Stored scipy reference vs FMU on the reference case: joints and velocities, with differences."""
+    n = sum(1 for c in ref.columns if c.startswith("q") and c[1:].isdigit())
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    cmap = plt.get_cmap("tab10")
+    for i in range(n):
+        for row, v, unit in ((0, "q", "rad"), (1, "qd", "rad/s")):
+            c = f"{v}{i + 1}"
+            axes[row, 0].plot(ref["time"], ref[c], color=cmap(i), lw=1.5, label=f"joint {i + 1}")
+            axes[row, 0].plot(sim["time"], sim[c], "k:", lw=0.8)
+            axes[row, 0].set_ylabel(f"{v} [{unit}]")
+            axes[row, 1].semilogy(sim["time"], np.maximum(np.abs(sim[c] - ref[c]), 1e-16), color=cmap(i), lw=1)
+            axes[row, 1].set_ylabel(f"|{v} FMU - {v} scipy| [{unit}]")
+    axes[0, 0].legend(fontsize=6, ncol=2)
+    axes[0, 0].set_title("scipy reference (colour) and FMU (dotted)")
+    axes[0, 1].set_title("difference FMU - scipy")
+    for ax in axes[1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle("arm_servo reference result (fmus/arm_servo/arm_servo_ref.csv)", color=STUDY_COLOURS["fmu_check"])
+    fig.tight_layout()
+    save(fig, out)
+
+
+def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
+    """Torque demand / peak torque vs time per joint for the study's worst trajectory (dynamics FMU).
+
+    ``check`` is a :func:`pipeline.fmu.dynamics.check.check_torques` record, ``sims`` its
+    simulations by trajectory name.
+    """
+    from pipeline.fmu.dynamics.check import worst_trajectory
+
+    fig, ax = plt.subplots(figsize=(9, 4.4))
+    worst = worst_trajectory(check)
+    if worst is None:
+        ax.text(0.5, 0.5, "no trajectory co-simulated without an FMU error", ha="center", va="center",
+                transform=ax.transAxes)
+        ax.set_xlabel("t [s]"); ax.set_ylabel("|tau_cmd| / tau_peak [-]")
+    else:
+        sim = sims[worst["name"]]
+        load = sim.signals["load"]
+        cmap = plt.get_cmap("tab10")
+        for i in range(load.shape[1]):
+            ax.plot(sim.t, load[:, i], color=cmap(i), lw=1.2,
+                    label=f"joint {i + 1} (peak {worst['peak_limit'][i]:.4g} {worst['joint_units'][i]})")
+            ts, tv = worst["first_saturation_s"][i], worst["first_speed_limit_s"][i]
+            if ts is not None:
+                ax.axvline(ts, color=cmap(i), lw=0.8, ls=":")
+            if tv is not None:
+                ax.axvline(tv, color=cmap(i), lw=0.8, ls="-.")
+        ax.axhline(1.0, color="k", lw=1, ls="--", label="peak torque")
+        ax.plot([], [], "k:", lw=0.8, label="first torque saturation")
+        ax.plot([], [], "k-.", lw=0.8, label="first speed beyond max")
+        why = "PASS" if worst["passed"] else "FAIL (" + "; ".join(
+            ("torque" if w.startswith("torque") else "speed") for w in worst["reasons"]) + ")"
+        ax.set_title(f"{check['study']} / {worst['name']} (worst of {len(check['trajectories'])}): {why}\n"
+                     f"max {worst['max_peak_ratio']:.3g} x peak torque, {worst['max_speed_ratio']:.3g} x max speed")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("|tau_cmd| / tau_peak [-]")
+        ax.set_ylim(bottom=0.0, top=max(1.1, 1.05 * float(load.max())))
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    controller = check["controller"].replace("_", " ")
+    fig.suptitle(f"Torque demand of the arm_dynamics FMU, arm {check['arm']}, {controller} control",
+                 color=STUDY_COLOURS["fmu_check"])
+    fig.tight_layout(rect=(0, 0, 1, 0.94))  # room for the suptitle
+    save(fig, out)

@@ -1,0 +1,73 @@
+"""The pre-check of a run: every config file, arm file and task file checked before any job.
+
+The Snakefile and ``bin/run`` (``python -m pipeline.workflow.precheck run-name ...``) call
+:func:`check_config`, so both refuse the same inputs with the same one-line messages
+naming the file and the field. It sits above the studies (it may read any study's or
+the toolkit's files); the schema helpers it uses are in :mod:`pipeline.core.config`.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Iterable
+
+from casadi_models.arm import ArmFileError
+from casadi_models.arm_files import load_arm
+from pipeline.core.config import (SCHEMA, ConfigError, Draft202012Validator, _allowed, _arm_fields, _field,
+                                  _merge, _non_finite, _registry, _with_defaults, full_schema, read_config_file)
+from pipeline.toolkit.tasks import TaskFileError, load_task, resolve_task_path
+
+
+def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
+                 schema_path: Path = SCHEMA) -> dict:
+    """Validate ``config`` in place (filling defaults) and return it.
+
+    Raises :class:`ConfigError` naming the config file(s), the field and the allowed
+    range. Also loads every arm named in ``config['arms']``.
+    """
+    where = " + ".join(str(s) for s in sources)
+    schema = full_schema(schema_path)
+    cls = _with_defaults(Draft202012Validator)
+    validator = cls(schema, registry=_registry(schema_path))
+    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
+    if errors:
+        e = errors[0]
+        raise ConfigError(f"config ({where}): field '{_field(e)}': {e.message}{_allowed(e)}")
+    bad = _non_finite(config)
+    if bad:
+        raise ConfigError(f"config ({where}): field '{bad}': must be a finite number (got NaN or infinity)")
+    for fieldname, name in _arm_fields(config):
+        try:
+            load_arm(name)
+        except ArmFileError as exc:
+            raise ConfigError(f"config ({where}): field '{fieldname}': arm {name!r} is invalid: {exc}") from None
+    for fieldname, name in _arm_fields(config, key_name="task", list_key=None):
+        try:
+            load_task(resolve_task_path(name))
+        except TaskFileError as exc:
+            raise ConfigError(f"config ({where}): field '{fieldname}': task file {name!r} is invalid: {exc}") from None
+    return config
+
+
+def load_config(*files: str | Path) -> dict:
+    """Merge YAML config files (later ones override earlier ones) and validate them."""
+    merged: dict[str, Any] = {}
+    for f in files:
+        _merge(merged, read_config_file(f))
+    return check_config(merged, [str(f) for f in files])
+
+
+
+def run_name(*files: str | Path) -> str:
+    """The validated ``run_name`` of merged config files (outputs go to results/<run_name>/)."""
+    return load_config(*files)["run_name"]
+
+
+if __name__ == "__main__":  # python -m pipeline.workflow.precheck run-name FILE [FILE ...]  (bin/run)
+    import sys
+
+    if len(sys.argv) < 3 or sys.argv[1] != "run-name":
+        sys.exit("usage: python -m pipeline.workflow.precheck run-name CONFIG [OVERRIDE ...]")
+    try:
+        print(run_name(*sys.argv[2:]))
+    except ConfigError as e:
+        sys.exit(f"config error: {e}")
