@@ -58,7 +58,7 @@ def _project(tmp: Path) -> list[dict]:
         _figure(tmp / "results" / "apple_pick" / arm / "speed.png")
     table = tmp / "results" / "fmu_check" / "checks.csv"
     table.write_text("trajectory,max_error_rad,passed\nt1,1.5e-07,True\nt2,0.31,False\n")
-    captions = tmp / "pipeline" / "report"
+    captions = tmp / "pipeline" / "reporting" / "captions"
     captions.mkdir(parents=True)
     (captions / "speed.rst").write_text(
         "Joint speed of arm ``{{ snakemake.wildcards.arm }}``, seed {{ snakemake.config['seed'] }}.\n")

@@ -59,7 +59,7 @@ def workflow(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("workflow")
     shutil.copy(ROOT / "Snakefile", tmp)
     shutil.copytree(ROOT / "config", tmp / "config")
-    shutil.copytree(ROOT / "pipeline" / "report", tmp / "pipeline" / "report")
+    shutil.copytree(ROOT / "pipeline" / "reporting", tmp / "pipeline" / "reporting")
     shutil.copytree(ROOT / "pipeline" / "envs", tmp / "pipeline" / "envs")
     (tmp / "pipeline" / "rules").mkdir()
     (tmp / "pipeline" / "scripts").mkdir()
@@ -67,8 +67,8 @@ def workflow(tmp_path_factory):
               "scripts/report_overview.py", "scripts/table_html.py"):
         shutil.copy(ROOT / "pipeline" / f, tmp / "pipeline" / f)
     (tmp / "pipeline" / "rules" / "demo.smk").write_text(DEMO)
-    (tmp / "pipeline" / "report" / "demo_table.rst").write_text("Reach of two arms (a demo table).\n")
-    (tmp / "pipeline" / "report" / "demo.rst").write_text(
+    (tmp / "pipeline" / "reporting" / "captions" / "demo_table.rst").write_text("Reach of two arms (a demo table).\n")
+    (tmp / "pipeline" / "reporting" / "captions" / "demo.rst").write_text(
         "Demo plot of ``{{ snakemake.wildcards.arm }}`` (run {{ snakemake.config['run_name'] }}).\n")
     args = ["--cores", "2", "--configfile", "config/smoke.yaml"]
     run = subprocess.run(SNAKEMAKE + args, cwd=tmp, capture_output=True, text=True)
