@@ -17,7 +17,7 @@ from typing import Callable
 import pytest
 import yaml
 
-from casadi_models.arm import ARMS_DIR
+from casadi_models.arm_files import ARMS_DIR
 
 
 def pytest_addoption(parser):
@@ -85,7 +85,7 @@ def write_yaml(tmp_path: Path):
 @pytest.fixture(scope="session")
 def fk_dir(tmp_path_factory) -> Path:
     """The FMU's CasADi-generated FK C code, generated once per session."""
-    from pipeline.fmu.codegen import generate_fk_c
+    from pipeline.fmu.servo.codegen import generate_fk_c
     return shared_dir(tmp_path_factory, "fk", generate_fk_c)
 
 
@@ -94,7 +94,7 @@ FMU_ARMS = ("apple6", "prrpr")
 
 def _build_fmus(tmp_path_factory, fk_dir, fmi_version: int) -> dict[str, Path]:
     from pipeline.fmu.build import build_fmu
-    from pipeline.fmu.reference import REFERENCE_CASE
+    from pipeline.fmu.servo.reference import REFERENCE_CASE
 
     def build(d: Path) -> None:
         for a in FMU_ARMS:
