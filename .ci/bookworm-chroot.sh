@@ -11,7 +11,8 @@
 #   setup  bin/setup (the venv and the pinned Python packages) and `pip check`
 #   slurm  tests/slurm/cluster.sh start + a one-line sbatch job + stop (munge, slurmctld
 #          and slurmd as root, the generated slurm.conf's proctrack/linuxproc, task/none)
-#   tests  the tests that need system packages (browser, PDF, FMU importers, OMPL)
+#   tests  the tests that need system packages (browser, PDF, FMU importers, OMPL; test_ci
+#          skips with its reason: Debian 12 has no Go new enough, none is installed)
 # Needs root, debootstrap and Debian's package mirror.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -81,8 +82,10 @@ slurm)
     for _ in $(seq 60); do [ -s $out ] && break; sleep 1; done
     echo "  job $id: $(cat $out)"; test -s $out' ;;
 tests)
-  echo "[chroot] tests that need system packages"
-  in_root '.venv/bin/python -m pytest -q -x -p no:cacheprovider tests/test_report_pdf.py tests/test_fmu_interop.py tests/test_vine_prune_planning.py -k "browser or pdf or ecos or source or ompl or planner"' ;;
+  echo "[chroot] the tests that need system packages: browser and PDF (chromium, poppler, pango),"
+  echo "         FMU importers (libtbb, cmake), OMPL planners (libompl-dev, g++), the workflow lint (go, if any)"
+  in_root 'bash bin/setup >/dev/null && .venv/bin/python -m pytest -q -p no:cacheprovider -rs -n 2 --dist loadscope \
+    tests/test_report_workflow.py tests/test_report_pdf.py tests/test_fmu_interop.py tests/test_vine_prune_planning.py tests/test_ci.py' ;;
 *) echo "unknown step $s" >&2; exit 2 ;;
 esac; done
 echo "[chroot] done: ${steps[*]}"
