@@ -37,7 +37,7 @@ fi
 if [ "${KEEP:-0}" != 1 ]; then
   umount_all; rm -rf "$root"; mkdir -p "$root"; tar -C "$root" -xf "$root.tar"
 fi
-trap umount_all EXIT
+umount_all; trap umount_all EXIT
 mount -t proc proc "$root/proc"; mount -t sysfs sys "$root/sys"
 mount --bind /dev "$root/dev"; mount --bind /dev/pts "$root/dev/pts"
 cp /etc/resolv.conf "$root/etc/resolv.conf"
@@ -64,7 +64,7 @@ deps)
   echo "[chroot] bin/system-deps (second call: must find nothing missing)"
   in_root 'bash bin/system-deps | tee /tmp/second; grep -q "nothing missing" /tmp/second'
   echo "[chroot] what .ci/run uses, present:"
-  in_root 'set -e; for c in python3.11 gcc g++ git cmake pdftoppm pdftotext chromium; do printf "  %-10s %s\n" $c "$(command -v $c)"; done
+  in_root 'set -e; for c in python3.11 gcc g++ git cmake unzip pdftoppm pdftotext chromium; do printf "  %-10s %s\n" $c "$(command -v $c)"; done
     chromium --headless --no-sandbox --version 2>/dev/null || chromium --version
     ls /usr/lib/chromium/chromedriver /usr/bin/chromedriver 2>/dev/null | head -1
     python3.11 -c "import venv, ensurepip; print(\"  venv + ensurepip\")"
