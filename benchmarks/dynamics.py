@@ -8,7 +8,14 @@ random states of one arm. Timed:
 - ours, per call: the generated C of ``rnea`` called once per state from Python (casadi.external);
 - pinocchio C++: ``pinocchio::rnea`` in a C++ loop (a small shim compiled with g++ against the
   ``pin`` wheel's libpinocchio, the model built from our exported URDF's joints and inertias);
-- pinocchio Python: ``pinocchio.rnea`` called once per state from Python.
+- pinocchio Python: ``pinocchio.rnea`` called once per state from Python;
+- MuJoCo: ``mujoco.mj_inverse`` called once per state from Python on the same exported URDF
+  (MuJoCo's URDF importer; armature, damping, limits and contacts off, so ``qfrc_inverse``
+  is the rigid-body inverse dynamics; mj_inverse also computes the mass matrix, so it does
+  more than an RNEA). Its torques are checked against ours like pinocchio's.
+
+Gravity is the exported URDF's (-9.81 m/s^2 along the world link's z; its ``world_to_base``
+joint turns the arm's base so that this is the arm file's gravity), in pinocchio and MuJoCo.
 
     .venv/bin/python benchmarks/dynamics.py                # panda, 20000 states
     .venv/bin/python benchmarks/dynamics.py --arm tomato7 --n 5000
@@ -109,10 +116,35 @@ def pinocchio_shim() -> ctypes.CDLL | None:
 
 
 def pinocchio_model(arm, p, tmp: Path):
+    """pinocchio's model of the exported URDF, gravity the URDF convention (pinocchio's default)."""
     import pinocchio as pin
     model = pin.buildModelFromUrdf(str(write_urdf(arm, tmp / f"{arm.name}.urdf", p)))
-    model.gravity.linear = np.asarray(arm.dynamics.gravity, float)
     return pin, model
+
+
+def mujoco_model(arm, p, tmp: Path):
+    """MuJoCo's model of the exported URDF for rigid-body inverse dynamics (no armature, damping,
+    limits or contacts); None when mujoco is not installed (pyproject's test extra)."""
+    try:
+        import mujoco
+    except ImportError:
+        return None, None
+    model = mujoco.MjModel.from_xml_path(str(write_urdf(arm, tmp / f"{arm.name}_mj.urdf", p)))
+    model.dof_armature[:] = 0.0
+    model.dof_damping[:] = 0.0
+    model.dof_frictionloss[:] = 0.0
+    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
+    return mujoco, model
+
+
+def mujoco_inverse(mujoco, model, data, Q, V, A) -> np.ndarray:
+    """qfrc_inverse (k, n) of states Q, V, A by one mj_inverse call each."""
+    out = np.empty_like(Q)
+    for i in range(len(Q)):
+        data.qpos[:], data.qvel[:], data.qacc[:] = Q[i], V[i], A[i]
+        mujoco.mj_inverse(model, data)
+        out[i] = data.qfrc_inverse
+    return out
 
 
 def shim_arrays(model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -179,13 +211,14 @@ def main() -> None:
                  k * rate(lambda: [single(Q[i], V[i], A[i], p) for i in range(k)])))
     with tempfile.TemporaryDirectory() as tmp:
         pin, model = pinocchio_model(arm, p, Path(tmp))
+        mujoco, mj_model = mujoco_model(arm, p, Path(tmp))
     data = model.createData()
     ref = np.array([pin.rnea(model, data, Q[i], V[i], A[i]) for i in range(N)])
     err = float(np.abs(tau - ref).max() / max(1.0, np.abs(ref).max()))
     shim = pinocchio_shim()
     if shim is not None:
         pl, ty, bo = shim_arrays(model)
-        g = np.asarray(arm.dynamics.gravity, float)
+        g = np.asarray(model.gravity.linear, float)
         Qc, Vc, Ac = (np.ascontiguousarray(x) for x in (Q, V, A))
         out = np.zeros_like(Qc)
         t_pin = min(shim.pin_rnea_bench(n, pl, ty, bo, g, N, Qc, Vc, Ac, out, 1) for _ in range(5))
@@ -193,9 +226,20 @@ def main() -> None:
         rows.append(("pinocchio C++ loop", 1.0 / t_pin))
     rows.append(("pinocchio Python, one call per state",
                  k * rate(lambda: [pin.rnea(model, data, Q[i], V[i], A[i]) for i in range(k)])))
-    base = rows[3][1] if shim is not None else rows[-1][1]
+    err_mj = None
+    if mujoco is not None:
+        mj_data = mujoco.MjData(mj_model)
+        tau_mj = mujoco_inverse(mujoco, mj_model, mj_data, Q, V, A)
+        err_mj = float(np.abs(tau - tau_mj).max() / max(1.0, np.abs(tau_mj).max()))
+        rows.append(("MuJoCo mj_inverse, one call per state (Python)",
+                     k * rate(lambda: mujoco_inverse(mujoco, mj_model, mj_data, Q[:k], V[:k], A[:k]))))
+    base = rows[3][1]   # pinocchio C++ (or pinocchio Python without the shim)
     print(f"arm {arm.name} ({n} joints, design {dict(zip(arm.design_names, p.round(6).tolist()))} m), {N} states, seed {args.seed}")
     print(f"largest torque difference ours vs pinocchio: {err:.2e} of the largest torque")
+    if err_mj is not None:
+        print(f"largest torque difference ours vs MuJoCo mj_inverse: {err_mj:.2e} of the largest torque")
+    else:
+        print("MuJoCo not installed (pip install -e '.[test]'): its row is left out")
     print(f"{'method':<50} {'evals/s':>14} {'ratio':>8}")
     for name, r in rows:
         print(f"{name:<50} {r:>14,.0f} {r / base:>8.2f}")

@@ -1,14 +1,34 @@
 """URDF out and in: any arm as URDF with inertials and limits; a URDF serial chain as an arm.
 
 Export (:func:`arm_to_urdf`): one link per body, named ``link1..linkn`` between
-``base_link`` and ``tool``. For the modified (Craig) convention and URDF arms each link
+``base_link`` and ``tool``.
+
+Gravity (the convention of these URDFs): URDF has no gravity element and every URDF
+tool (pinocchio, MuJoCo, Gazebo, Drake) takes gravity as -9.81 m/s^2 along the root
+link's z. The root is therefore a link ``world`` and a fixed joint ``world_to_base``
+rotates ``base_link`` (the arm file's base frame) so that the world's -z is the
+direction of the arm file's gravity: a tool that assumes -z gravity gets the model's
+torques (prubot7: gravity -y0 in the base frame, so base_link is turned +90 deg about x).
+The magnitude is the URDF tools' 9.81 m/s^2; :func:`arm_to_urdf` refuses another one.
+
+Motors: a ``<transmission>`` per actuated joint (``transmission_interface/SimpleTransmission``,
+the ros_control layout) whose actuator gives ``mechanicalReduction`` (the gear ratio,
+motor turns per joint turn), ``rotorInertia`` (kg m^2, motor side; reflected as
+ratio^2 * inertia) and ``motorLimits`` (``ratedTorque``, ``peakTorque`` [N m or N] and
+``maxSpeed`` [rad/s or m/s], joint side like the arm file's motor block). The joint's
+``<limit effort velocity>`` are the peak torque and maximum speed, its ``<dynamics
+damping friction>`` the viscous and Coulomb friction. For the modified (Craig) convention and URDF arms each link
 frame is the joint's frame; the standard convention moves the frame before the joint's
 rotation ``Rz(q)`` (``B_i = Tz(d) Tx(a) Rx(alpha)`` goes into the next joint's origin),
 because a URDF joint rotates about an axis through its own frame origin.
 
 Import (:func:`load_urdf_arm`): the chain from the root link to a tip link; fixed joints
 are merged into the next joint's origin (or into the tool transform after the last
-joint) and their links' inertials into the moving body. The arm has ``convention
+joint) and their links' inertials into the moving body. When the chain passes through a
+link named ``base_link`` (the ``base_link`` argument) by fixed joints only, that link is
+the arm's base frame (the frame of the kinematics); gravity is always the URDF
+convention, -9.81 m/s^2 along the root's z, expressed in the base frame. Transmissions
+give the motors (gear ratio, rotor inertia, rated and peak torque, speed, friction). The arm has ``convention
 "general"``: each joint has an origin (4x4, parent link to joint frame) and an axis;
 the kinematics and dynamics cores evaluate these general transforms directly.
 """
@@ -25,7 +45,12 @@ import numpy as np
 from .arm import Arm, ArmFileError, Joint
 from .inertia import Dynamics, LinkInertial, Motor, check_inertia, numeric_bodies
 
-GRAVITY = (0.0, 0.0, -9.81)
+GRAVITY = (0.0, 0.0, -9.81)   # the URDF tools' gravity, in the root (world) frame
+G0 = 9.81
+WORLD_LINK = "world"
+BASE_JOINT = "world_to_base"
+TRANSMISSION_TYPE = "transmission_interface/SimpleTransmission"
+HARDWARE_INTERFACE = "hardware_interface/EffortJointInterface"
 
 
 @dataclass(frozen=True)
@@ -105,6 +130,22 @@ def _dh_layout(arm: Arm, p: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarr
     return origins, offsets, prev @ _tz(arm.tool_d)
 
 
+def gravity_rotation(gravity: Sequence[float]) -> np.ndarray:
+    """The rotation R (world <- base) with R g_hat = -z: the smallest one (identity for gravity -z)."""
+    g = np.asarray(gravity, float)
+    n = np.linalg.norm(g)
+    if not n > 0:
+        raise ValueError(f"gravity {tuple(g)} has no direction")
+    a, b = g / n, np.array([0.0, 0.0, -1.0])
+    v, c = np.cross(a, b), float(np.dot(a, b))
+    if c < -1 + 1e-12:   # gravity +z: half a turn about x
+        return np.diag([1.0, -1.0, -1.0])
+    K = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    R = np.eye(3) + K + K @ K / (1 + c)
+    R[np.abs(R) < 1e-15] = 0.0
+    return R
+
+
 def _axis(arm: Arm, i: int) -> np.ndarray:
     return np.asarray(arm.origins[i].axis, float) if arm.convention == "general" else np.array([0.0, 0.0, 1.0])
 
@@ -112,6 +153,11 @@ def _axis(arm: Arm, i: int) -> np.ndarray:
 def _origin_xml(parent: ET.Element, T: np.ndarray) -> None:
     rpy = matrix_rpy(T[:3, :3])
     ET.SubElement(parent, "origin", xyz=_fmt(T[:3, 3]), rpy=_fmt(rpy, 15))
+
+
+def _num(x: float) -> str:
+    """A number written to read back exactly (motor data round trip)."""
+    return repr(float(x) + 0.0)
 
 
 def _fmt(values, digits: int = 12) -> str:
@@ -128,7 +174,21 @@ def arm_to_urdf(arm: Arm, p: Sequence[float] | None = None) -> str:
     robot = ET.Element("robot", name=arm.name)
     robot.append(ET.Comment(f" generated from {Path(arm.path).name or arm.name}; design "
                             f"{dict(zip(arm.design_names, (round(float(v), 9) for v in p)))} (SI) "))
+    gravity = arm.dynamics.gravity if arm.dynamics is not None else GRAVITY
+    if abs(float(np.linalg.norm(gravity)) - G0) > 1e-9:
+        raise ValueError(f"arm {arm.name}: |gravity| = {np.linalg.norm(gravity):g} m/s^2; a URDF carries only "
+                         f"the direction (the tools use {G0})")
+    robot.append(ET.Comment(
+        f" gravity: -z of link {WORLD_LINK} (the URDF tools' convention); joint {BASE_JOINT} rotates base_link "
+        f"(the arm file's base frame) so that this is the arm file's gravity {tuple(float(g) for g in gravity)} "
+        "m/s^2 in base_link. Motors: <transmission> (mechanicalReduction = gear ratio, rotorInertia kg m^2 "
+        "motor side, motorLimits joint side) "))
+    ET.SubElement(robot, "link", name=WORLD_LINK)
     ET.SubElement(robot, "link", name="base_link")
+    joint = ET.SubElement(robot, "joint", name=BASE_JOINT, type="fixed")
+    ET.SubElement(joint, "parent", link=WORLD_LINK)
+    ET.SubElement(joint, "child", link="base_link")
+    _origin_xml(joint, homogeneous(gravity_rotation(gravity)))
     parent = "base_link"
     for i in range(arm.n):
         link = ET.SubElement(robot, "link", name=f"link{i + 1}")
@@ -152,13 +212,24 @@ def arm_to_urdf(arm: Arm, p: Sequence[float] | None = None) -> str:
                       effort=f"{mot.peak_torque if mot else 0:.12g}",
                       velocity=f"{mot.max_speed if mot else 0:.12g}")
         if mot and (mot.viscous or mot.coulomb):
-            ET.SubElement(joint, "dynamics", damping=f"{mot.viscous:.12g}", friction=f"{mot.coulomb:.12g}")
+            ET.SubElement(joint, "dynamics", damping=_num(mot.viscous), friction=_num(mot.coulomb))
         parent = f"link{i + 1}"
     ET.SubElement(robot, "link", name="tool")
     joint = ET.SubElement(robot, "joint", name="tool_joint", type="fixed")
     ET.SubElement(joint, "parent", link=parent)
     ET.SubElement(joint, "child", link="tool")
     _origin_xml(joint, tool)
+    for i, mot in enumerate(motors or ()):
+        tr = ET.SubElement(robot, "transmission", name=f"transmission{i + 1}")
+        ET.SubElement(tr, "type").text = TRANSMISSION_TYPE
+        jt = ET.SubElement(tr, "joint", name=f"joint{i + 1}")
+        ET.SubElement(jt, "hardwareInterface").text = HARDWARE_INTERFACE
+        act = ET.SubElement(tr, "actuator", name=f"motor{i + 1}")
+        ET.SubElement(act, "hardwareInterface").text = HARDWARE_INTERFACE
+        ET.SubElement(act, "mechanicalReduction").text = _num(mot.gear_ratio)
+        ET.SubElement(act, "rotorInertia").text = _num(mot.rotor_inertia)
+        ET.SubElement(act, "motorLimits", ratedTorque=_num(mot.rated_torque), peakTorque=_num(mot.peak_torque),
+                      maxSpeed=_num(mot.max_speed))
     ET.indent(robot)
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
 
@@ -229,8 +300,63 @@ def _chain(joints: list[ET.Element], root: str, tip: str | None) -> list[ET.Elem
     return max(all_paths, key=lambda pp: (moving(pp), len(pp)))
 
 
-def load_urdf_arm(path: str | Path, tip_link: str | None = None, name: str | None = None) -> Arm:
-    """A URDF serial chain (root link to ``tip_link``, default the leaf with most joints) as an arm."""
+def _number_el(el: ET.Element | None, path, where: str) -> float | None:
+    """The number in ``el``'s text (None when absent)."""
+    if el is None or el.text is None or not el.text.strip():
+        return None
+    try:
+        v = float(el.text)
+    except ValueError:
+        raise ArmFileError(path, where, f"got {el.text.strip()!r}; must be a number") from None
+    if not math.isfinite(v):
+        raise ArmFileError(path, where, f"got {v}; must be finite")
+    return v
+
+
+def _transmissions(root_el: ET.Element, path) -> dict[str, dict[str, float]]:
+    """Motor data by joint name from ``<transmission>`` elements (see the module docstring)."""
+    out: dict[str, dict[str, float]] = {}
+    for tr in root_el.findall("transmission"):
+        joints, acts = tr.findall("joint"), tr.findall("actuator")
+        if len(joints) != 1 or len(acts) != 1:
+            continue  # only simple (one joint, one actuator) transmissions carry a motor
+        where = f"transmission[{tr.get('name')}].actuator"
+        act = acts[0]
+        gear = _number_el(act.find("mechanicalReduction"), path, f"{where}.mechanicalReduction")
+        if gear is None:
+            gear = _number_el(tr.find("mechanicalReduction"), path, f"transmission[{tr.get('name')}].mechanicalReduction")
+        data = {"gear_ratio": 1.0 if gear is None else gear}
+        if not data["gear_ratio"] > 0:
+            raise ArmFileError(path, f"{where}.mechanicalReduction", f"got {data['gear_ratio']}; must be > 0")
+        rotor = _number_el(act.find("rotorInertia"), path, f"{where}.rotorInertia")
+        if rotor is not None:
+            if rotor < 0:
+                raise ArmFileError(path, f"{where}.rotorInertia", f"got {rotor}; must be >= 0")
+            data["rotor_inertia"] = rotor
+        lim = act.find("motorLimits")
+        if lim is not None:
+            for key, attr in (("rated_torque", "ratedTorque"), ("peak_torque", "peakTorque"), ("max_speed", "maxSpeed")):
+                if lim.get(attr) is not None:
+                    try:
+                        v = float(lim.get(attr))
+                    except ValueError:
+                        raise ArmFileError(path, f"{where}.motorLimits.{attr}", f"got {lim.get(attr)!r}; must be a number") from None
+                    if not (math.isfinite(v) and v > 0):
+                        raise ArmFileError(path, f"{where}.motorLimits.{attr}", f"got {v}; must be finite and > 0")
+                    data[key] = v
+        out[joints[0].get("name")] = data
+    return out
+
+
+def load_urdf_arm(path: str | Path, tip_link: str | None = None, name: str | None = None,
+                  base_link: str = "base_link") -> Arm:
+    """A URDF serial chain (root link to ``tip_link``, default the leaf with most joints) as an arm.
+
+    The arm's base frame is ``base_link`` when the chain reaches it from the root by fixed
+    joints only (as :func:`arm_to_urdf` writes), else the root link; its gravity is the
+    URDF convention (-9.81 m/s^2 along the root's z) in that frame, its motors the
+    ``<transmission>`` data (module docstring).
+    """
     path = Path(path)
     try:
         root_el = ET.parse(path).getroot()
@@ -245,6 +371,17 @@ def load_urdf_arm(path: str | Path, tip_link: str | None = None, name: str | Non
     chain = _chain(joints, roots[0], tip_link)
     if tip_link is not None and not chain:
         raise ArmFileError(path, "tip_link", f"link {tip_link!r} not below the root; links: {sorted(links)}")
+    R_base = np.eye(3)  # root -> base frame rotation
+    for k, j in enumerate(chain):
+        if j.get("type") != "fixed":
+            break
+        if j.find("child").get("link") == base_link:
+            for jj in chain[:k + 1]:
+                R_base = R_base @ _origin(jj.find("origin"), path, f"joint[{jj.get('name')}].origin")[:3, :3]
+            chain = chain[k + 1:]
+            break
+    gravity = tuple(float(x) + 0.0 for x in R_base.T @ np.asarray(GRAVITY))
+    trans = _transmissions(root_el, path)
     arm_joints, origins, motors, bodies = [], [], [], []
     F = np.eye(4)  # pose of the current link in the last moving body's frame
     for j in chain:
@@ -279,8 +416,15 @@ def load_urdf_arm(path: str | Path, tip_link: str | None = None, name: str | Non
         dyn = j.find("dynamics")
         damping = float(dyn.get("damping", 0)) if dyn is not None else 0.0
         friction = float(dyn.get("friction", 0)) if dyn is not None else 0.0
-        motors.append(Motor(1.0, effort, effort, velocity, 0.0, damping, friction) if effort > 0 and velocity > 0
-                      else None)
+        tr = trans.get(jname)
+        if tr is not None:
+            peak = tr.get("peak_torque", effort)
+            speed = tr.get("max_speed", velocity)
+            motors.append(Motor(tr["gear_ratio"], tr.get("rated_torque", peak), peak, speed, tr.get("rotor_inertia", 0.0),
+                                damping, friction) if peak > 0 and speed > 0 else None)
+        else:
+            motors.append(Motor(1.0, effort, effort, velocity, 0.0, damping, friction) if effort > 0 and velocity > 0
+                          else None)
         arm_joints.append(Joint("P" if jtype == "prismatic" else "R", 0.0, 0.0, 0.0, 0.0, lo, hi))
         origins.append(JointOrigin(tuple((F @ T).reshape(-1)), tuple(axis / np.linalg.norm(axis))))
         F = np.eye(4)
@@ -302,7 +446,7 @@ def load_urdf_arm(path: str | Path, tip_link: str | None = None, name: str | Non
             if problem:
                 raise ArmFileError(path, f"link[{chain_child(chain, i)}].inertial", problem)
             links_inertial.append(LinkInertial(m, tuple(c), (I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])))
-        dynamics = Dynamics(GRAVITY, links=tuple(links_inertial),
+        dynamics = Dynamics(gravity, links=tuple(links_inertial),
                             motors=tuple(motors) if all(m is not None for m in motors) else None,
                             source=f"URDF {path.name}")
     return Arm(name=name or root_el.get("name") or path.stem, convention="general", joints=tuple(arm_joints),

@@ -4,6 +4,10 @@ The URDF written by :func:`casadi_models.urdf.write_urdf` is read by ``yourdfpy`
 tool link) and by pinocchio (FK and, when the arm has inertial data, its C++ RNEA), and by
 our own URDF importer (the general-transform path of the kinematics core); all three are
 compared with the CasADi kinematics and dynamics of the arm file at the same design.
+Gravity is the URDF convention (-9.81 m/s^2 along the ``world`` link's z) in pinocchio and
+in the import: the exported ``world_to_base`` rotation must carry the arm file's gravity
+direction for the torques to agree. The import's motors (from the ``<transmission>``
+elements) are compared with the arm file's.
 """
 from __future__ import annotations
 
@@ -16,7 +20,7 @@ import numpy as np
 
 from casadi_models import build_kinematics, load_arm
 from casadi_models.dynamics import build_dynamics
-from casadi_models.urdf import load_urdf_arm, write_urdf
+from casadi_models.urdf import GRAVITY, load_urdf_arm, write_urdf
 from pipeline.sampling import rng_from, sample_joints
 
 
@@ -52,16 +56,14 @@ def check_urdf(arm_file: str | Path, urdf_path: str | Path, *, n_random: int, to
         robot.update_cfg(dict(zip(names, q)))
         err_yourdfpy = max(err_yourdfpy, float(np.abs(robot.get_transform("tool", "base_link") - T).max()))
     back = load_urdf_arm(urdf, tip_link="tool")
-    if arm.dynamics is not None:  # URDF states no gravity: give the import the arm file's
-        back = replace(back, dynamics=replace(back.dynamics, gravity=arm.dynamics.gravity))
     err_import = float(np.abs(build_kinematics(back).fk(Q) - T_ours).max())
-    gravity = arm.dynamics.gravity if arm.dynamics is not None else (0.0, 0.0, -9.81)
-    pin, model, data = _pinocchio(urdf, gravity)
-    tool = model.getFrameId("tool")
+    pin, model, data = _pinocchio(urdf, GRAVITY)   # the URDF convention, as any URDF user
+    tool, base = model.getFrameId("tool"), model.getFrameId("base_link")
     err_pin_fk = 0.0
     for q, T in zip(Q, T_ours):
         pin.framesForwardKinematics(model, data, q)
-        err_pin_fk = max(err_pin_fk, float(np.abs(data.oMf[tool].homogeneous - T).max()))
+        T_pin = data.oMf[base].inverse() * data.oMf[tool]
+        err_pin_fk = max(err_pin_fk, float(np.abs(T_pin.homogeneous - T).max()))
     out: dict[str, Any] = {
         "arm": arm.name, "label": label or arm.name, "urdf": Path(urdf).name,
         "design": {k: float(v) for k, v in zip(arm.design_names, p)},
@@ -81,7 +83,12 @@ def check_urdf(arm_file: str | Path, urdf_path: str | Path, *, n_random: int, to
         out["torque_tolerance_rel"] = torque_tolerance_rel
         out["largest_torque"] = scale
         out["total_mass_kg"] = float(sum(inertia.mass for inertia in pin_inertias(model)))
+        out["gravity_import_error"] = float(np.abs(np.subtract(back.dynamics.gravity, arm.dynamics.gravity)).max())
         ok = ok and max(out["rnea_max_error_rel"].values()) <= torque_tolerance_rel
+        ok = ok and out["gravity_import_error"] <= 1e-12
+        if arm.dynamics.motors:
+            out["motors_round_trip"] = motors_match(arm.dynamics.motors, back.dynamics.motors)
+            ok = ok and out["motors_round_trip"]
     shipped = Path(arm.path).with_suffix(".urdf")
     if design is None and Path(arm.path).suffix == ".yaml" and shipped.exists():
         out["shipped_urdf"] = compare_shipped_urdf(arm, shipped, Q, rng)
@@ -107,6 +114,15 @@ def compare_shipped_urdf(arm, urdf: Path, Q: np.ndarray, rng: np.random.Generato
         err = np.abs(build_dynamics(general, coriolis=False).rnea(Q, qd, qdd) - tau).max()
         out["rnea_max_error_rel"] = float(err) / max(1.0, float(np.abs(tau).max()))
     return out
+
+
+def motors_match(ours, back, rel: float = 1e-9) -> bool:
+    """Whether the URDF import's motors equal the arm file's (gear, torques, speed, rotor inertia, friction)."""
+    if back is None or len(back) != len(ours):
+        return False
+    fields = ("gear_ratio", "rated_torque", "peak_torque", "max_speed", "rotor_inertia", "viscous", "coulomb")
+    return all(abs(getattr(a, f) - getattr(b, f)) <= rel * max(1.0, abs(getattr(a, f)))
+               for a, b in zip(ours, back) for f in fields)
 
 
 def pin_inertias(model) -> list:

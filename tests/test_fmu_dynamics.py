@@ -210,7 +210,7 @@ def test_fmi2_and_fmi3_give_identical_outputs(fmus):
     ("gear_ratio2", 0.0, "gear_ratio2 = 0; must be > 0"),
     ("rotor_inertia1", -1e-6, "rotor_inertia1 = -1e-06 kg m2; must be >= 0"),
     ("tau_peak2", float("nan"), "tau_peak2 = nan; must be > 0"),
-    ("h_max", 0.0, "h_max = 0 s; must be > 0"),
+    ("h_max", 0.0, "h_max = 0 s; must be >= 1e-09 s"),
 ])
 def test_bad_parameter_is_refused_with_its_name(planar, name, value, message):
     arm = load_arm(PLANAR)

@@ -1,4 +1,6 @@
 """URDF out and in: exported arms read back by yourdfpy and pinocchio; a shipped URDF arm."""
+import re
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -133,3 +135,67 @@ def test_ik_engine_solves_the_urdf_arm():
     pos, rot = pose_errors(kin, res.q, T)
     assert res.success.mean() >= 0.99
     assert (pos[res.success] <= 1e-6).all()
+
+
+DYNAMIC_ARMS = [a for a in available_arms() if load_arm(a).dynamics is not None and load_arm(a).dynamics.motors]
+
+
+@pytest.mark.parametrize("name", DYNAMIC_ARMS)
+def test_exported_urdf_carries_the_gravity_direction(name, tmp_path):
+    """A URDF user with the usual gravity (-9.81 along the root's z: pinocchio's default) gets the
+    arm file's gravity torques; before, prubot7 (gravity -y0) was off by 164 N m."""
+    arm = load_arm(name)
+    path = write_urdf(arm, tmp_path / f"{name}.urdf")
+    model = pin.buildModelFromUrdf(str(path))
+    assert np.allclose(model.gravity.linear, [0, 0, -9.81])   # not set: the URDF convention
+    data = model.createData()
+    q = _states(arm, 6, 4)[0]
+    g = build_dynamics(arm, coriolis=False).gravity(q)
+    ref = np.array([pin.computeGeneralizedGravity(model, data, qk) for qk in q])
+    assert np.abs(ref - g).max() <= 1e-9 * max(1.0, np.abs(g).max())
+    back = load_urdf_arm(path, tip_link="tool")
+    assert back.dynamics.gravity == pytest.approx(arm.dynamics.gravity, abs=1e-12)
+    assert np.abs(build_dynamics(back, coriolis=False).gravity(q) - g).max() <= 1e-9 * max(1.0, np.abs(g).max())
+
+
+def test_prubot7_base_is_turned_so_that_world_minus_z_is_its_gravity(tmp_path):
+    import xml.etree.ElementTree as ET
+    root = ET.parse(write_urdf(load_arm("prubot7"), tmp_path / "p.urdf")).getroot()
+    j = root.find("joint[@name='world_to_base']")
+    assert j.find("parent").get("link") == "world" and j.find("child").get("link") == "base_link"
+    R = rpy_matrix([float(x) for x in j.find("origin").get("rpy").split()])
+    assert R @ np.array([0, -9.81, 0]) == pytest.approx([0, 0, -9.81])
+
+
+@pytest.mark.parametrize("name", DYNAMIC_ARMS)
+def test_transmissions_round_trip(name, tmp_path):
+    """Gear ratio, rotor inertia, rated and peak torque, speed and friction: arm file -> URDF -> arm."""
+    arm = load_arm(name)
+    path = write_urdf(arm, tmp_path / f"{name}.urdf")
+    back = load_urdf_arm(path, tip_link="tool")
+    assert back.dynamics.motors == arm.dynamics.motors
+    # the ros_control layout: one SimpleTransmission per joint, the reduction in its actuator
+    import xml.etree.ElementTree as ET
+    tr = ET.parse(path).getroot().findall("transmission")
+    assert [t.find("joint").get("name") for t in tr] == [f"joint{i + 1}" for i in range(arm.n)]
+    assert all(t.findtext("type") == "transmission_interface/SimpleTransmission" for t in tr)
+    assert [float(t.find("actuator").findtext("mechanicalReduction")) for t in tr] == [
+        m.gear_ratio for m in arm.dynamics.motors]
+
+
+@pytest.mark.parametrize("snippet, where", [
+    ("<mechanicalReduction>fast</mechanicalReduction>", "transmission[t1].actuator.mechanicalReduction"),
+    ("<mechanicalReduction>-3</mechanicalReduction>", "transmission[t1].actuator.mechanicalReduction"),
+    ("<rotorInertia>-1e-6</rotorInertia>", "transmission[t1].actuator.rotorInertia"),
+    ('<motorLimits peakTorque="0"/>', "transmission[t1].actuator.motorLimits.peakTorque"),
+])
+def test_bad_transmission_names_its_field(tmp_path, snippet, where):
+    text = f"""<robot name="r"><link name="a"/>
+      <joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="5" velocity="2"/></joint>
+      <link name="b"><inertial><mass value="1"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3"/></inertial></link>
+      <transmission name="t1"><type>transmission_interface/SimpleTransmission</type><joint name="j"/>
+        <actuator name="m1">{snippet}</actuator></transmission></robot>"""
+    path = tmp_path / "bad.urdf"
+    path.write_text(text)
+    with pytest.raises(ArmFileError, match=rf"field '{re.escape(where)}"):
+        load_arm(path)

@@ -204,8 +204,8 @@ static int advance(ModelState *s, double dt, double h, int depth, Evaluation *e,
 }
 
 int model_do_step(ModelState *s, double h, char *buf, int len) {
-    int m = (int)ceil(h / s->h_max - 1e-9);
-    if (m < 1) m = 1;
+    int m = fmu_substeps(h, s->h_max, buf, len);   /* refused above FMU_MAX_SUBSTEPS (model_api.h) */
+    if (m < 0) return -1;
     double dt = h / m;
     Evaluation e;
     clear_step_outputs(s);
@@ -236,7 +236,8 @@ int model_do_step(ModelState *s, double h, char *buf, int len) {
 const char *model_check_parameters(const ModelState *s, char *buf, int len) {
     CHECK(s->controller >= CTRL_PASSIVE && s->controller <= CTRL_PD_GRAVITY,
           "controller = %d; allowed 0 (passive), 1 (computed torque), 2 (PD + gravity)", s->controller);
-    CHECK(isfinite(s->h_max) && s->h_max > 0.0, "h_max = %g s; must be > 0", s->h_max);
+    CHECK(isfinite(s->h_max) && s->h_max >= FMU_H_MAX_FLOOR, "h_max = %g s; must be >= %g s (the floor of "
+          "model_api.h)", s->h_max, FMU_H_MAX_FLOOR);
     for (int k = 0; k < N_DESIGN; k++) CHECK(isfinite(s->p[k]), "design parameter %d is not finite", k + 1);
     for (int i = 0; i < N; i++) {
         int j = i + 1;
@@ -320,7 +321,8 @@ void *model_variable(ModelState *s, unsigned vr, VarType type, VarKind *kind) {
     unsigned g = vr / 100, i = vr % 100;
     switch (type) {
     case VAR_REAL: return real_variable(s, g, i, kind);
-    case VAR_INT:
+    case VAR_INT: return NULL;   /* the only int is the Enumeration `controller` */
+    case VAR_ENUM:
         *kind = VAR_PARAMETER;
         return g == G_SCALAR && i == VR_CONTROLLER ? &s->controller : NULL;
     case VAR_BOOL:

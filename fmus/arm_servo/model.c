@@ -140,8 +140,8 @@ static void advance(ModelState *s, double tau, double h, int depth) {
 }
 
 int model_do_step(ModelState *s, double h, char *buf, int len) {
-    int m = (int)ceil(h / s->h_max - 1e-9);
-    if (m < 1) m = 1;
+    int m = fmu_substeps(h, s->h_max, buf, len);   /* refused above FMU_MAX_SUBSTEPS (model_api.h) */
+    if (m < 0) return -1;
     double dt = h / m;
     clear_flags(s);
     for (int k = 0; k < m; k++) advance(s, k * dt, dt, 0);
@@ -164,7 +164,8 @@ const char *model_check_parameters(const ModelState *s, char *buf, int len) {
     CHECK(s->convention == 0 || s->convention == 1, "convention = %d; allowed 0 (standard) or 1 (modified)",
           s->convention);
     CHECK(isfinite(s->tool_d), "tool_d is not finite");
-    CHECK(isfinite(s->h_max) && s->h_max > 0.0, "h_max = %g s; must be > 0", s->h_max);
+    CHECK(isfinite(s->h_max) && s->h_max >= FMU_H_MAX_FLOOR, "h_max = %g s; must be >= %g s (the floor of "
+          "model_api.h)", s->h_max, FMU_H_MAX_FLOOR);
     for (int i = 0; i < s->n; i++) {
         int j = i + 1;
         CHECK(s->type[i] == 0 || s->type[i] == 1, "type%d = %d; allowed 0 (R) or 1 (P)", j, s->type[i]);
@@ -224,8 +225,10 @@ static double *real_variable(ModelState *s, unsigned g, unsigned i, VarKind *kin
     }
 }
 
+/* n_joints, convention and the joint types are structural: constants of the FMU, set from the
+ * arm file by the build (start_values.h), readable but not settable. */
 static int *int_variable(ModelState *s, unsigned g, unsigned i, VarKind *kind) {
-    *kind = VAR_PARAMETER;
+    *kind = VAR_CONSTANT;
     if (g == G_SCALAR && i == VR_N_JOINTS) return &s->n;
     if (g == G_SCALAR && i == VR_CONVENTION) return &s->convention;
     if (g == G_TYPE && i < N_MAX) return &s->type[i];
@@ -247,6 +250,7 @@ void *model_variable(ModelState *s, unsigned vr, VarType type, VarKind *kind) {
     case VAR_REAL: return real_variable(s, g, i, kind);
     case VAR_INT: return int_variable(s, g, i, kind);
     case VAR_BOOL: return bool_variable(s, g, i, kind);
+    case VAR_ENUM: return NULL;   /* arm_servo has no Enumeration */
     }
     return NULL;
 }

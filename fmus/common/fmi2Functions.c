@@ -20,6 +20,16 @@ typedef struct {
     double t_start;
 } Instance;
 
+/* An FMU state: the model state, the instance's mode and start time (so a state taken before
+ * initialisation restores an instance that is not initialised) and the instantiation token
+ * (a state of another FMU or build is refused). */
+typedef struct {
+    char token[64];
+    Mode mode;
+    double t_start;
+    ModelState s;
+} FmuState;
+
 static void logmsg(Instance *c, fmi2Status st, const char *cat, const char *fmt, ...) {
     if (!c->cb.logger || (st == fmi2OK && !c->logging)) return;
     char buf[512];
@@ -46,7 +56,8 @@ static fmi2Status bad_vr(Instance *c, const char *fn, fmi2ValueReference vr) {
 static void *settable(Instance *c, const char *fn, fmi2ValueReference vr, VarType type) {
     VarKind kind;
     void *p = model_variable(&c->s, vr, type, &kind);
-    if (!p || kind == VAR_OUTPUT) { bad_vr(c, fn, vr); return NULL; }
+    if (!p && type == VAR_INT) p = model_variable(&c->s, vr, VAR_ENUM, &kind);  /* fmi2: Enumeration as Integer */
+    if (!p || kind == VAR_OUTPUT || kind == VAR_CONSTANT) { bad_vr(c, fn, vr); return NULL; }
     if (kind == VAR_PARAMETER && c->mode != M_INSTANTIATED && c->mode != M_INIT) {
         char buf[160];
         snprintf(buf, sizeof buf, "%s: value reference %u is a parameter, fixed after initialisation", fn,
@@ -119,6 +130,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
     char buf[256];
     if (c->mode != M_INIT) return fail(c, "%s", "fmi2ExitInitializationMode: wrong state");
     const char *msg = model_check_parameters(&c->s, buf, sizeof buf);
+    if (!msg) msg = fmu_check_bounds(&c->s, buf, sizeof buf);
     if (!msg) msg = model_check_inputs(&c->s, buf, sizeof buf);
     if (msg) return fail(c, "invalid value: %s", msg);
     model_initialize(&c->s, c->t_start);
@@ -167,6 +179,7 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     VarKind kind;
     for (size_t k = 0; k < n; k++) {
         int *p = (int *)model_variable(&c->s, vr[k], VAR_INT, &kind);
+        if (!p) p = (int *)model_variable(&c->s, vr[k], VAR_ENUM, &kind);
         if (!p) return bad_vr(c, "fmi2GetInteger", vr[k]);
         value[k] = *p;
     }
@@ -218,16 +231,27 @@ fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size
 
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state) {
     Instance *c = (Instance *)comp;
-    if (!*state) *state = c->cb.allocateMemory(1, sizeof(ModelState));
+    if (c->mode == M_ERROR) return fail(c, "%s", "fmi2GetFMUstate: the instance is in error (reset it first)");
+    if (!*state) *state = c->cb.allocateMemory(1, sizeof(FmuState));
     if (!*state) return fail(c, "%s", "fmi2GetFMUstate: out of memory");
-    memcpy(*state, &c->s, sizeof(ModelState));
+    FmuState *f = (FmuState *)*state;
+    memset(f->token, 0, sizeof f->token);
+    snprintf(f->token, sizeof f->token, "%s", INSTANTIATION_TOKEN);
+    f->mode = c->mode;
+    f->t_start = c->t_start;
+    memcpy(&f->s, &c->s, sizeof(ModelState));
     return fmi2OK;
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state) {
     Instance *c = (Instance *)comp;
-    memcpy(&c->s, state, sizeof(ModelState));
-    c->mode = M_STEP;
+    const FmuState *f = (const FmuState *)state;
+    if (!f) return fail(c, "%s", "fmi2SetFMUstate: no state");
+    if (strncmp(f->token, INSTANTIATION_TOKEN, sizeof f->token) != 0)
+        return fail(c, "%s", "fmi2SetFMUstate: the state belongs to another FMU (instantiation token differs)");
+    memcpy(&c->s, &f->s, sizeof(ModelState));
+    c->mode = f->mode;   /* e.g. a state of Instantiated mode restores an instance to initialise */
+    c->t_start = f->t_start;
     return fmi2OK;
 }
 
@@ -239,22 +263,25 @@ fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state) {
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, size_t *size) {
     (void)comp; (void)state;
-    *size = sizeof(ModelState);
+    *size = sizeof(FmuState);
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byte bytes[], size_t size) {
-    if (size < sizeof(ModelState)) return fail((Instance *)comp, "%s", "fmi2SerializeFMUstate: buffer too small");
-    memcpy(bytes, state, sizeof(ModelState));
+    if (size < sizeof(FmuState)) return fail((Instance *)comp, "%s", "fmi2SerializeFMUstate: buffer too small");
+    memcpy(bytes, state, sizeof(FmuState));
     return fmi2OK;
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], size_t size, fmi2FMUstate *state) {
     Instance *c = (Instance *)comp;
-    if (size != sizeof(ModelState)) return fail(c, "%s", "fmi2DeSerializeFMUstate: wrong size");
-    if (!*state) *state = c->cb.allocateMemory(1, sizeof(ModelState));
+    if (size != sizeof(FmuState)) return fail(c, "%s", "fmi2DeSerializeFMUstate: wrong size");
+    const FmuState *f = (const FmuState *)(const void *)bytes;
+    if (strncmp(f->token, INSTANTIATION_TOKEN, sizeof f->token) != 0)
+        return fail(c, "%s", "fmi2DeSerializeFMUstate: the state belongs to another FMU (instantiation token differs)");
+    if (!*state) *state = c->cb.allocateMemory(1, sizeof(FmuState));
     if (!*state) return fail(c, "%s", "fmi2DeSerializeFMUstate: out of memory");
-    memcpy(*state, bytes, sizeof(ModelState));
+    memcpy(*state, bytes, sizeof(FmuState));
     return fmi2OK;
 }
 

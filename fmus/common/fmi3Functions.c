@@ -25,6 +25,15 @@ typedef struct {
     fmi3Boolean logging;
 } Instance;
 
+/* An FMU state: the model state, the instance's mode (so a state taken before initialisation
+ * restores an instance that is not initialised) and the instantiation token (a state of
+ * another FMU or build is refused). */
+typedef struct {
+    char token[64];
+    Mode mode;
+    ModelState s;
+} FmuState;
+
 static void logmsg(Instance *c, fmi3Status st, const char *cat, const char *fmt, ...) {
     if (!c->log || (st == fmi3OK && !c->logging)) return;
     char buf[512];
@@ -53,7 +62,7 @@ static fmi3Status bad_vr(Instance *c, const char *fn, fmi3ValueReference vr) {
 static void *settable(Instance *c, const char *fn, fmi3ValueReference vr, VarType type) {
     VarKind kind;
     void *p = model_variable(&c->s, vr, type, &kind);
-    if (!p || kind == VAR_OUTPUT) { bad_vr(c, fn, vr); return NULL; }
+    if (!p || kind == VAR_OUTPUT || kind == VAR_CONSTANT) { bad_vr(c, fn, vr); return NULL; }
     if (kind == VAR_PARAMETER && c->mode != M_INSTANTIATED && c->mode != M_INIT) {
         char buf[160];
         snprintf(buf, sizeof buf, "%s: value reference %u is a parameter, fixed after initialisation", fn,
@@ -146,6 +155,7 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
     char buf[256], msg2[300];
     if (c->mode != M_INIT) return fail(c, "fmi3ExitInitializationMode: wrong state");
     const char *msg = model_check_parameters(&c->s, buf, sizeof buf);
+    if (!msg) msg = fmu_check_bounds(&c->s, buf, sizeof buf);
     if (!msg) msg = model_check_inputs(&c->s, buf, sizeof buf);
     if (msg) {
         snprintf(msg2, sizeof msg2, "invalid value: %s", msg);
@@ -247,6 +257,38 @@ fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference vr[], 
     return fmi3OK;
 }
 
+/* Enumerations are read and written as Int64 in FMI 3.0. */
+fmi3Status fmi3GetInt64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, fmi3Int64 values[],
+                        size_t nValues) {
+    Instance *c = (Instance *)instance;
+    VarKind kind;
+    if (nValues != nvr) return fail(c, "fmi3GetInt64: variables are scalars (nValues != nValueReferences)");
+    for (size_t k = 0; k < nvr; k++) {
+        int *p = (int *)model_variable(&c->s, vr[k], VAR_ENUM, &kind);
+        if (!p) return bad_vr(c, "fmi3GetInt64", vr[k]);
+        values[k] = (fmi3Int64)*p;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetInt64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const fmi3Int64 values[],
+                        size_t nValues) {
+    Instance *c = (Instance *)instance;
+    if (nValues != nvr) return fail(c, "fmi3SetInt64: variables are scalars (nValues != nValueReferences)");
+    for (size_t k = 0; k < nvr; k++) {
+        int *p = (int *)settable(c, "fmi3SetInt64", vr[k], VAR_ENUM);
+        if (!p) return fmi3Error;
+        if (values[k] < -2147483647 - 1 || values[k] > 2147483647) {
+            char buf[160];
+            snprintf(buf, sizeof buf, "fmi3SetInt64: value %lld of value reference %u is out of range",
+                     (long long)values[k], (unsigned)vr[k]);
+            return fail(c, buf);
+        }
+        *p = (int)values[k];
+    }
+    return fmi3OK;
+}
+
 /* The model has no variables of these types: any value reference is unknown. */
 #define NO_SUCH_TYPE(fn, T, CONST)                                                                      \
     fmi3Status fn(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, CONST T values[],  \
@@ -260,7 +302,6 @@ NO_SUCH_TYPE(fmi3GetUInt8, fmi3UInt8, )
 NO_SUCH_TYPE(fmi3GetInt16, fmi3Int16, )
 NO_SUCH_TYPE(fmi3GetUInt16, fmi3UInt16, )
 NO_SUCH_TYPE(fmi3GetUInt32, fmi3UInt32, )
-NO_SUCH_TYPE(fmi3GetInt64, fmi3Int64, )
 NO_SUCH_TYPE(fmi3GetUInt64, fmi3UInt64, )
 NO_SUCH_TYPE(fmi3GetString, fmi3String, )
 NO_SUCH_TYPE(fmi3SetFloat32, fmi3Float32, const)
@@ -269,7 +310,6 @@ NO_SUCH_TYPE(fmi3SetUInt8, fmi3UInt8, const)
 NO_SUCH_TYPE(fmi3SetInt16, fmi3Int16, const)
 NO_SUCH_TYPE(fmi3SetUInt16, fmi3UInt16, const)
 NO_SUCH_TYPE(fmi3SetUInt32, fmi3UInt32, const)
-NO_SUCH_TYPE(fmi3SetInt64, fmi3Int64, const)
 NO_SUCH_TYPE(fmi3SetUInt64, fmi3UInt64, const)
 NO_SUCH_TYPE(fmi3SetString, fmi3String, const)
 
@@ -316,16 +356,25 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *state) {
     Instance *c = (Instance *)instance;
-    if (!*state) *state = malloc(sizeof(ModelState));
+    if (c->mode == M_ERROR) return fail(c, "fmi3GetFMUState: the instance is in error (reset it first)");
+    if (!*state) *state = malloc(sizeof(FmuState));
     if (!*state) return fail(c, "fmi3GetFMUState: out of memory");
-    memcpy(*state, &c->s, sizeof(ModelState));
+    FmuState *f = (FmuState *)*state;
+    memset(f->token, 0, sizeof f->token);
+    snprintf(f->token, sizeof f->token, "%s", INSTANTIATION_TOKEN);
+    f->mode = c->mode;
+    memcpy(&f->s, &c->s, sizeof(ModelState));
     return fmi3OK;
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state) {
     Instance *c = (Instance *)instance;
-    memcpy(&c->s, state, sizeof(ModelState));
-    c->mode = M_STEP;
+    const FmuState *f = (const FmuState *)state;
+    if (!f) return fail(c, "fmi3SetFMUState: no state");
+    if (strncmp(f->token, INSTANTIATION_TOKEN, sizeof f->token) != 0)
+        return fail(c, "fmi3SetFMUState: the state belongs to another FMU (instantiation token differs)");
+    memcpy(&c->s, &f->s, sizeof(ModelState));
+    c->mode = f->mode;   /* e.g. a state of Instantiated mode restores an instance to initialise */
     return fmi3OK;
 }
 
@@ -337,24 +386,27 @@ fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *state) {
 
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState state, size_t *size) {
     (void)instance; (void)state;
-    *size = sizeof(ModelState);
+    *size = sizeof(FmuState);
     return fmi3OK;
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState state, fmi3Byte serializedState[],
                                  size_t size) {
-    if (size < sizeof(ModelState)) return fail((Instance *)instance, "fmi3SerializeFMUState: buffer too small");
-    memcpy(serializedState, state, sizeof(ModelState));
+    if (size < sizeof(FmuState)) return fail((Instance *)instance, "fmi3SerializeFMUState: buffer too small");
+    memcpy(serializedState, state, sizeof(FmuState));
     return fmi3OK;
 }
 
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
                                    fmi3FMUState *state) {
     Instance *c = (Instance *)instance;
-    if (size != sizeof(ModelState)) return fail(c, "fmi3DeserializeFMUState: wrong size");
-    if (!*state) *state = malloc(sizeof(ModelState));
+    if (size != sizeof(FmuState)) return fail(c, "fmi3DeserializeFMUState: wrong size");
+    const FmuState *f = (const FmuState *)(const void *)serializedState;
+    if (strncmp(f->token, INSTANTIATION_TOKEN, sizeof f->token) != 0)
+        return fail(c, "fmi3DeserializeFMUState: the state belongs to another FMU (instantiation token differs)");
+    if (!*state) *state = malloc(sizeof(FmuState));
     if (!*state) return fail(c, "fmi3DeserializeFMUState: out of memory");
-    memcpy(*state, serializedState, sizeof(ModelState));
+    memcpy(*state, serializedState, sizeof(FmuState));
     return fmi3OK;
 }
 

@@ -15,16 +15,30 @@
 
 #include "model.h"
 
-typedef enum { VAR_REAL, VAR_INT, VAR_BOOL } VarType;
+/* VAR_ENUM: an Enumeration variable (an int in the model; FMI 2 reads and writes it with
+ * fmi2Get/SetInteger, FMI 3 with fmi3Get/SetInt64). */
+typedef enum { VAR_REAL, VAR_INT, VAR_BOOL, VAR_ENUM } VarType;
 
 /* What the importer may do with a variable. */
 typedef enum {
     VAR_PARAMETER,   /* set before initialisation ends, then fixed */
     VAR_INPUT,       /* set at any time */
-    VAR_OUTPUT       /* read only */
+    VAR_OUTPUT,      /* read only */
+    VAR_CONSTANT     /* read only: a structural setting of the FMU (variability "constant") */
 } VarKind;
 
-/* A start value of fmu_config.h: value reference, type and value (ints and Booleans in
+/* Work bounds of one doStep, the same for every model of fmus/ (README of each model):
+ * a communication step needs ceil(h / h_max) internal steps, computed in double precision;
+ * more than FMU_MAX_SUBSTEPS are refused with a message (not run, and never an int overflow),
+ * and h_max below FMU_H_MAX_FLOOR [s] is refused at initialisation. */
+#define FMU_MAX_SUBSTEPS 100000.0
+#define FMU_H_MAX_FLOOR 1e-9
+
+/* The number of internal steps of a doStep of h [s] at internal step h_max [s] (>= 1), or -1
+ * with a message in buf when it exceeds FMU_MAX_SUBSTEPS. */
+int fmu_substeps(double h, double h_max, char *buf, int len);
+
+/* A start value of start_values.h: value reference, type and value (ints and Booleans in
  * `i`, reals in `r`). */
 typedef struct {
     unsigned vr;
@@ -32,6 +46,14 @@ typedef struct {
     int i;
     double r;
 } StartValue;
+
+/* The min/max attributes of a Real parameter of the model description (start_values.h):
+ * checked by fmu_check_bounds when initialisation ends. */
+typedef struct {
+    unsigned vr;
+    const char *name;
+    double min, max;
+} Bound;
 
 /* Storage of variable `vr` of `type` in `s` (double *, int * or bool *) and its kind, or
  * NULL if the model has no such variable. */
@@ -58,6 +80,10 @@ double model_time(const ModelState *s);
 /* The glue's start-value helper (fmu_support.c): clear `s`, then write every start
  * value of fmu_config.h into it. */
 void fmu_set_start_values(ModelState *s);
+
+/* NULL when every Real parameter lies in its [min, max] of the model description, else a
+ * message in buf naming the variable, its value and the allowed range. */
+const char *fmu_check_bounds(ModelState *s, char *buf, int len);
 
 /* For the arm models' model_check_inputs (fmu_support.c): NULL when the references q_ref,
  * qd_ref, qdd_ref of joints 1..n are finite, else a message in buf naming the input and the

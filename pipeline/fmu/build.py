@@ -10,8 +10,11 @@ identifier and zips everything (deterministically: same inputs -> same bytes).
 """
 from __future__ import annotations
 
+import datetime
 import hashlib
 import logging
+import math
+import os
 import re
 import shutil
 import subprocess
@@ -46,7 +49,38 @@ PLATFORM = {2: fmpy.platform, 3: fmpy.platform_tuple}  # binaries/<this>/ (linux
 # (model_do_step, ...) cannot bind across two FMUs loaded into one process.
 CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-fvisibility=hidden")
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # fixed timestamps make the archive reproducible
-C_TYPE = {"Real": "VAR_REAL", "Integer": "VAR_INT", "Boolean": "VAR_BOOL"}
+C_TYPE = {"Real": "VAR_REAL", "Integer": "VAR_INT", "Boolean": "VAR_BOOL", "Enumeration": "VAR_ENUM"}
+# Who made the FMUs, stated in every modelDescription.xml.
+AUTHOR = "agri-arm-design project (open pipeline for designing agricultural robot arms)"
+# The project states no licence yet (no LICENSE file, no pyproject licence): say so rather than invent one.
+LICENSE = "no licence stated by the agri-arm-design project yet; ask its maintainers before redistributing"
+GENERATION_TOOL = "agri-arm-design pipeline/fmu/build.py"
+
+
+def project_version() -> str:
+    """The installed agri-arm-design version (pyproject), the FMU's ``version`` attribute."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("agri-arm-design")
+    except PackageNotFoundError:  # a source tree without installation
+        m = re.search(r'^version = "([^"]+)"', (ROOT / "pyproject.toml").read_text(), re.M)
+        return m.group(1) if m else "unknown"
+
+
+def generation_date() -> str:
+    """``generationDateAndTime`` (UTC, xs:dateTime), reproducible: ``SOURCE_DATE_EPOCH`` when set,
+    else the date of the last commit touching fmus/ or pipeline/fmu/, else 1980-01-01 (the zip date)."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is None:
+        try:
+            res = subprocess.run(["git", "-C", str(ROOT), "log", "-1", "--format=%ct", "--", "fmus", "pipeline/fmu"],
+                                 capture_output=True, text=True, timeout=10)
+            epoch = res.stdout.strip() or None
+        except (OSError, subprocess.SubprocessError):
+            epoch = None
+    if epoch is None:
+        return datetime.datetime(*ZIP_DATE, tzinfo=datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return datetime.datetime.fromtimestamp(int(epoch), datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 class BuildError(RuntimeError):
@@ -79,18 +113,24 @@ def model_structure(var: list[dict[str, Any]], fmi_version: int) -> tuple[list[d
 def render_model_description(fmi_version: int, identifier: str, guid: str, description: str,
                              var: list[dict[str, Any]], c_sources: list[str], step_size: float, stop_time: float,
                              model_dir: Path = SOURCE_DIR, time_vr: int = TIME_VR,
-                             units: dict[str, dict[str, int]] = UNITS) -> str:
+                             units: dict[str, dict[str, int]] = UNITS,
+                             type_definitions: list[dict[str, Any]] | None = None,
+                             date: str | None = None) -> str:
     """The modelDescription.xml of one FMU from the shared template of ``fmi_version``.
 
     ``units``: unit name -> SI base-unit exponents; ``time_vr``: value reference of the
-    independent variable (listed by FMI 3.0 only).
+    independent variable (listed by FMI 3.0 only); ``type_definitions``: Enumeration types
+    (name, description, items of name, value, description); ``date``: generationDateAndTime
+    (default :func:`generation_date`).
     """
     outputs, initial = model_structure(var, fmi_version)
     units = [{"name": k, "base": v} for k, v in units.items()]
     return _env(model_dir).get_template(f"fmi{fmi_version}ModelDescription.xml.j2").render(
         identifier=identifier, guid=guid, description=description, variables=var, outputs=outputs,
         initial_unknowns=initial, units=units, c_sources=c_sources, time_vr=time_vr,
-        step_size=repr(float(step_size)), stop_time=repr(float(stop_time)))
+        step_size=repr(float(step_size)), stop_time=repr(float(stop_time)),
+        type_definitions=type_definitions or [], author=AUTHOR, version=project_version(), license=LICENSE,
+        generation_tool=GENERATION_TOOL, date=date or generation_date())
 
 
 def config_header(identifier: str, guid: str) -> str:
@@ -112,14 +152,25 @@ def start_values_header(identifier: str, var: list[dict[str, Any]]) -> str:
         s = v["start"]
         if v["type"] == "Real":
             rows.append(f"    {{{v['vr']}, VAR_REAL, 0, {float(s)!r}}},  /* {v['name']} */")
-        elif v["type"] == "Integer":
-            rows.append(f"    {{{v['vr']}, VAR_INT, {int(s)}, 0.0}},  /* {v['name']} */")
+        elif v["type"] in ("Integer", "Enumeration"):
+            rows.append(f"    {{{v['vr']}, {C_TYPE[v['type']]}, {int(s)}, 0.0}},  /* {v['name']} */")
         else:
             rows.append(f"    {{{v['vr']}, VAR_BOOL, {int(s == 'true')}, 0.0}},  /* {v['name']} */")
+    bounds = []
+    for v in var:
+        if v["type"] != "Real" or v["causality"] != "parameter" or (v.get("min") is None and v.get("max") is None):
+            continue
+        lo = "-INFINITY" if v.get("min") is None else repr(float(v["min"]))
+        hi = "INFINITY" if v.get("max") is None else repr(float(v["max"]))
+        bounds.append(f'    {{{v["vr"]}, "{v["name"]}", {lo}, {hi}}},')
+    if not bounds:  # C has no empty arrays: a bound nothing violates
+        bounds.append('    {0u, "", -INFINITY, INFINITY},')
     return (f"/* Generated by pipeline/fmu/build.py for {identifier} from the same values as its\n"
             " * modelDescription.xml: the start value of every variable, applied at instantiation\n"
-            " * and by reset. Do not edit. */\n"
-            "static const StartValue START_VALUES[] = {\n" + "\n".join(rows) + "\n};\n")
+            " * and by reset, and the min/max of every bounded Real parameter, checked when\n"
+            " * initialisation ends. Do not edit. */\n"
+            "static const StartValue START_VALUES[] = {\n" + "\n".join(rows) + "\n};\n\n"
+            "static const Bound BOUNDS[] = {\n" + "\n".join(bounds) + "\n};\n")
 
 
 def build_description(identifier: str, c_sources: list[str]) -> str:
@@ -159,7 +210,8 @@ def _zip(files: dict[str, Path], out: Path) -> None:
 def package_fmu(out: str | Path, *, fmi_version: int, identifier: str, description: str,
                 var: list[dict[str, Any]], model_files: dict[str, Path], step_size: float, stop_time: float,
                 model_dir: Path, doc_context: dict[str, Any] | None = None,
-                units: dict[str, dict[str, int]] = UNITS, time_vr: int = TIME_VR) -> str:
+                units: dict[str, dict[str, int]] = UNITS, time_vr: int = TIME_VR,
+                type_definitions: list[dict[str, Any]] | None = None) -> str:
     """Build the Co-Simulation FMU ``out`` of one model; returns its GUID (instantiation token).
 
     ``model_files`` are the model's sources by file name (model.h, model.c, generated code);
@@ -183,7 +235,7 @@ def package_fmu(out: str | Path, *, fmi_version: int, identifier: str, descripti
         c_sources = sorted(p.name for p in src.glob("*.c"))
         blobs = [(src / n).read_bytes() for n in sorted(p.name for p in src.iterdir())]
         args = (fmi_version, identifier, "{}", description, var, c_sources, step_size, stop_time, model_dir,
-                time_vr, units)
+                time_vr, units, type_definitions, generation_date())
         guid = _guid(*blobs, render_model_description(*args).encode())
         (src / "fmu_config.h").write_text(config_header(identifier, guid))
         (src / "start_values.h").write_text(start_values_header(identifier, var))

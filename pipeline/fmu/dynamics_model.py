@@ -4,7 +4,9 @@ The value-reference layout mirrors ``fmus/arm_dynamics/model.h`` (100 * group + 
 :func:`dynamics_parameters` is the one place where an arm file (its motors), a design
 vector and the controller settings become FMU parameter values; the build writes them
 as start values and the torque check passes them again as ``start_values`` (so a
-manifest's design applies without a rebuild).
+manifest's design applies without a rebuild). :func:`dynamics_bounds` gives the ``min``/``max``
+of each Real parameter from the arm file (design box, joint ranges, positive motor data);
+``controller`` is an Enumeration (type ``Controller``, :data:`CONTROLLER_ITEMS`).
 """
 from __future__ import annotations
 
@@ -18,7 +20,8 @@ import numpy as np
 from casadi_models.arm import Arm, load_arm
 from pipeline.fmu.build import model_identifier, package_fmu
 from pipeline.fmu.dynamics_codegen import ARM_HEADER, GEN_NAME, generate_dynamics_c
-from pipeline.fmu.model import POSE_NAMES, UNITS as SERVO_UNITS, joint_unit
+from pipeline.fmu.model import (H_MAX_FLOOR, MAX_SUBSTEPS, POSE_NAMES, UNITS as SERVO_UNITS, _var, design_range,
+                                joint_range_envelope, joint_unit, pose_description)
 
 MODEL = "arm_dynamics"
 ROOT = Path(__file__).resolve().parents[2]
@@ -31,6 +34,14 @@ G = dict(q_ref=1, qd_ref=2, qdd_ref=3, q=4, qd=5, qdd=6, tau=7, tau_cmd=8, load=
          design=30, pose=40)
 TIME_VR = 99
 CONTROLLERS = {"passive": 0, "computed_torque": 1, "pd_gravity": 2}
+# The Enumeration type of `controller` (TypeDefinitions of the model description).
+CONTROLLER_ITEMS = (
+    ("passive", 0, "no control: tau = 0, the arm moves under gravity, its motors' reflected inertia and friction"),
+    ("computed_torque", 1, "computed torque: tau = M(q) v + h(q, qd) + friction, v = qdd_ref + kd e_d + kp e"),
+    ("pd_gravity", 2, "PD + gravity: tau = M_ii(q_start) (kp e + kd e_d) + g(q), constant gains"),
+)
+TYPE_DEFINITIONS = [{"name": "Controller", "description": "controller of the arm_dynamics FMU",
+                     "items": [dict(name=n, value=v, description=d) for n, v, d in CONTROLLER_ITEMS]}]
 FLAGS = ("tau_sat", "speed_limit")
 SIGNALS = ("q", "qd", "qdd", "tau", "tau_cmd", "load", "motor_torque", "motor_speed", "sat_time")
 UNITS = {**SERVO_UNITS,
@@ -73,6 +84,26 @@ def _fmt(x: float | int) -> str:
     return str(x) if isinstance(x, int) else repr(float(x))
 
 
+def dynamics_bounds(arm: Arm) -> dict[str, tuple[float, float]]:
+    """(min, max) of the dynamics FMU's Real parameters, by name, from the arm file.
+
+    Design variables: the design box (widened to the arm file's own value if outside,
+    :func:`pipeline.fmu.model.design_range`); initial positions: the joint ranges (their envelope
+    over the box); controller gains, peak torque, speed and gear ratio positive (min 0: the
+    FMU refuses 0 with its own message); rotor inertia and friction >= 0; ``h_max`` at least
+    :data:`pipeline.fmu.model.H_MAX_FLOOR`.
+    """
+    out: dict[str, tuple[float, float]] = {"h_max": (H_MAX_FLOOR, np.inf)}
+    out.update({name: design_range(v) for name, v in zip(design_names(arm), arm.design_variables)})
+    lo, hi = joint_range_envelope(arm)
+    for i in range(arm.n):
+        k = i + 1
+        out[f"q{k}_start"] = (float(lo[i]), float(hi[i]))
+        for name in ("omega", "zeta", "tau_peak", "max_speed", "gear_ratio", "rotor_inertia", "viscous", "coulomb"):
+            out[f"{name}{k}"] = (0.0, np.inf)
+    return out
+
+
 def design_names(arm: Arm) -> list[str]:
     """FMU parameter name of each design variable, ``p_<name>``."""
     return [f"p_{v.name}" for v in arm.design_variables]
@@ -103,12 +134,8 @@ def dynamics_parameters(arm: Arm, settings: DynamicsSettings, p: np.ndarray | No
     return {k: (v if isinstance(v, int) else float(v)) for k, v in out.items()}
 
 
-def _var(name, vr, causality, variability, type_, description, unit=None, start=None, initial=None):
-    # No output depends directly on an input: outputs are computed in doStep (or at
-    # initialisation) from the state, as in arm_servo.
-    return dict(name=name, vr=vr, causality=causality, variability=variability, type=type_,
-                description=description, unit=unit, start=start, initial=initial,
-                depends=[] if causality == "output" else None)
+# _var (pipeline.fmu.model): no output depends directly on an input; outputs are computed in
+# doStep (or at initialisation) from the state, as in arm_servo.
 
 
 def _joint_units(arm: Arm, i: int) -> dict[str, str | None]:
@@ -120,13 +147,16 @@ def _joint_units(arm: Arm, i: int) -> dict[str, str | None]:
 
 def variables(arm: Arm, params: dict[str, float | int]) -> list[dict[str, Any]]:
     """All scalar variables of the model description, in index order."""
+    bounds = dynamics_bounds(arm)
     par = lambda name, vr, type_, desc, unit=None: _var(  # noqa: E731
-        name, vr, "parameter", "fixed", type_, desc, unit, _fmt(params[name]), "exact")
-    out = [par("controller", 0, "Integer", "controller: 0 passive (tau = 0), 1 computed torque, 2 PD + gravity"),
-           par("h_max", 1, "Real", "largest internal RK4 step", "s")]
+        name, vr, "parameter", "fixed", type_, desc, unit, _fmt(params[name]), "exact", bounds.get(name))
+    out = [_var("controller", 0, "parameter", "fixed", "Enumeration", "controller (type Controller): passive, "
+                "computed_torque or pd_gravity", None, _fmt(params["controller"]), "exact", declared_type="Controller"),
+           par("h_max", 1, "Real", f"largest internal RK4 step (at least {H_MAX_FLOOR:g} s; a doStep needing more than "
+               f"{MAX_SUBSTEPS} internal steps is refused)", "s")]
     for e, (dv, name) in enumerate(zip(arm.design_variables, design_names(arm))):
-        out.append(par(name, 100 * G["design"] + e, "Real", f"design variable {dv.name} of arm {arm.name}",
-                       "m" if dv.kind == "length" else "rad"))
+        out.append(par(name, 100 * G["design"] + e, "Real", f"design variable {dv.name} of arm {arm.name} (design "
+                       f"box [{dv.lower:g}, {dv.upper:g}], nominal {dv.value:g}, SI)", "m" if dv.kind == "length" else "rad"))
     for i in range(arm.n):
         k, u = i + 1, _joint_units(arm, i)
         out_var = lambda name, g, desc, unit=None: _var(  # noqa: E731
@@ -144,8 +174,8 @@ def variables(arm: Arm, params: dict[str, float | int]) -> list[dict[str, Any]]:
                     "fraction of its peak torque)"),
             out_var(f"motor_torque{k}", "motor_torque", f"motor torque of joint {k}: tau{k} / gear_ratio{k}", "N.m"),
             out_var(f"motor_speed{k}", "motor_speed", f"motor speed of joint {k}: gear_ratio{k} * qd{k}", "rad/s"),
-            out_var(f"sat_time{k}", "sat_time", f"first time joint {k}'s torque saturated since initialisation "
-                    "(-1: never)", "s"),
+            out_var(f"sat_time{k}", "sat_time", f"first time joint {k}'s torque saturated since initialisation; "
+                    "-1 (not a time) while it has not saturated", "s"),
             _var(f"tau_sat{k}", 100 * G["tau_sat"] + i, "output", "discrete", "Boolean",
                  f"joint {k}'s torque demand beyond +-tau_peak{k} during the last step"),
             _var(f"speed_limit{k}", 100 * G["speed_limit"] + i, "output", "discrete", "Boolean",
@@ -164,8 +194,7 @@ def variables(arm: Arm, params: dict[str, float | int]) -> list[dict[str, Any]]:
             par(f"qd{k}_start", 100 * G["qd_start"] + i, "Real", f"initial velocity of joint {k}", u["qd"]),
         ]
     for e, name in enumerate(POSE_NAMES):
-        what = "tool position" if e < 3 else "tool rotation matrix entry"
-        out.append(_var(name, 100 * G["pose"] + e, "output", "continuous", "Real", f"{what} in the base frame",
+        out.append(_var(name, 100 * G["pose"] + e, "output", "continuous", "Real", pose_description(e),
                         "m" if e < 3 else None))
     return out
 
@@ -173,8 +202,10 @@ def variables(arm: Arm, params: dict[str, float | int]) -> list[dict[str, Any]]:
 def arm_description(arm: Arm) -> str:
     """The model description's one-line description of an arm's dynamics FMU."""
     kinds = "".join(j.type for j in arm.joints)
-    return (f"Rigid-body dynamics of the {arm.name} arm ({arm.n} joints {kinds}) with computed-torque or "
-            "PD + gravity control and motor torque saturation; M, h, g and tool pose from CasADi-generated C")
+    g = arm.dynamics.gravity
+    return (f"Rigid-body dynamics of the {arm.name} arm ({arm.n} joints {kinds}, gravity "
+            f"({g[0]:g}, {g[1]:g}, {g[2]:g}) m/s2 in the base frame) with a passive (no torque), computed-torque or "
+            "PD + gravity controller and motor torque saturation; M, h, g and tool pose from CasADi-generated C")
 
 
 def build_dynamics_fmu(arm: Arm | str, out: str | Path, settings: DynamicsSettings, *, step_size: float = 0.01,
@@ -197,6 +228,7 @@ def build_dynamics_fmu(arm: Arm | str, out: str | Path, settings: DynamicsSettin
         package_fmu(out, fmi_version=fmi_version, identifier=model_identifier(arm.name, MODEL),
                     description=arm_description(arm), var=variables(arm, params), model_files=files,
                     step_size=step_size, stop_time=stop_time, model_dir=source_dir, units=UNITS,
+                    type_definitions=TYPE_DEFINITIONS,
                     time_vr=TIME_VR, doc_context={"arm": arm, "settings": settings,
                                                   "motors": arm.dynamics.motors})
     return out
