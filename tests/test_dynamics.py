@@ -66,7 +66,8 @@ def test_rnea_matches_pinocchio_from_exported_urdf(name, tmp_path):
     rng = np.random.default_rng(7)
     p = random_design(arm, rng) if arm.design_variables else arm.p0
     model = pin.buildModelFromUrdf(str(write_urdf(arm, tmp_path / f"{name}.urdf", p)))
-    model.gravity.linear = np.array(arm.dynamics.gravity)
+    # pinocchio's default gravity, -9.81 along the URDF's world z: the exported world_to_base
+    # joint turns the base so that this is the arm file's gravity (casadi_models/urdf.py)
     data = model.createData()
     q, qd, qdd = random_states(arm, rng, 5, p)
     ours = dyn.rnea(q, qd, qdd, p)

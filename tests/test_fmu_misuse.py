@@ -164,8 +164,8 @@ def test_a_state_from_before_initialisation_restores_an_uninitialised_instance(b
     for k in range(5):
         s.step(0.01 * k, 0.01)
     (s.fmu.setFMUState if s.v3 else s.fmu.setFMUstate)(state)
-    with pytest.raises(FMICallException):
-        s.step(0.05, 0.01)
+    with pytest.raises(FMICallException):   # at the restored time 0: before, it ran with q1 = 0
+        s.step(0.0, 0.01)
     assert "not initialised" in s.messages
     (s.fmu.setFMUState if s.v3 else s.fmu.setFMUstate)(state)   # the error is left by restoring again
     s.initialise()

@@ -8,12 +8,13 @@ same step (h_max = 1 ms, no contacts, limits or friction), so a step differs onl
 rounding (1e-16) from the different evaluation orders (CasADi RNEA + Cholesky against
 MuJoCo's composite rigid body + LTDL). The passive arms are chaotic multi-link pendulums
 that amplify rounding about 1e4-fold per second (measured on iiwa14: 2.5e-11 rad at 1 s,
-3.6e-9 rad at 1.5 s, 5.3e-7 rad at 2 s). Over 1.5 s the largest measured difference of
-all arms is 3.6e-9 rad and 7.5e-8 rad/s, energies agree to 5.4e-11 J: the tolerances
+3.6e-9 rad at 1.5 s, 5.3e-7 rad at 2 s, 12 rad at 3 s). Over 1.5 s the largest measured difference of
+all arms is 3.6e-9 rad and 7.5e-8 rad/s (iiwa14), energies agree to 5.8e-11 J: the tolerances
 1e-7 rad (m), 1e-5 rad/s (m/s) and 1e-8 J leave a factor 28 or more, while a modelling
 difference (armature left out, gravity along the wrong axis) is far beyond them
 (:func:`test_leaving_out_the_armature_is_seen`). Each energy drifts by RK4's truncation
-error only, at most 2.3e-5 J over 2 s (tolerance 1e-4 J).
+error only, at most 2.4e-5 J over 1.5 s (tolerance 1e-4 J). Start: the joint ranges' middle
+40 % drawn with seed 0, at rest.
 """
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ ARMS = [a for a in available_arms() if load_arm(a).dynamics is not None
         and load_arm(a).dynamics.motors]
 
 
-def _start(arm, seed: int = 25) -> np.ndarray:
+def _start(arm, seed: int = 0) -> np.ndarray:
     lo, hi = arm.joint_limits()
     return lo + (hi - lo) * np.random.default_rng(seed).uniform(0.3, 0.7, arm.n)
 
