@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from pipeline.fmu.dynamics_model import DynamicsSettings, build_dynamics_fmu
+from pipeline.fmu.dynamics.model import DynamicsSettings, build_dynamics_fmu
 
 STEP, N_STEPS = 0.01, 50
 SERVO_START, SERVO_REF, DYN_START = {"q1_start": 0.3}, {"q1_ref": 0.8}, {"q2_start": 0.4}

@@ -22,9 +22,9 @@ from fmpy.validation import validate_fmu
 
 from casadi_models import load_arm
 from pipeline.fmu.build import build_fmu
-from pipeline.fmu.dynamics_model import DynamicsSettings, build_dynamics_fmu
-from pipeline.fmu.model import H_MAX_FLOOR, MAX_SUBSTEPS
-from pipeline.fmu.reference import REFERENCE_CASE
+from pipeline.fmu.dynamics.model import DynamicsSettings, build_dynamics_fmu
+from pipeline.fmu.servo.model import H_MAX_FLOOR, MAX_SUBSTEPS
+from pipeline.fmu.servo.reference import REFERENCE_CASE
 from pipeline.fmu.simulate import _KEEP_ALIVE, _MESSAGES, _log_sink, _log_sink3
 
 SETTINGS = DynamicsSettings("passive", omega=20.0, zeta=1.0, h_max=1e-3)
@@ -287,7 +287,7 @@ def test_model_description_metadata_and_descriptions(built, model, arm, version)
 
 def test_fmutool_checks_the_new_descriptions(built):
     """fmutool -check (FMU Manipulation Toolbox) with TypeDefinitions, constants and min/max."""
-    from pipeline.fmu.verify import fmutool_check
+    from pipeline.fmu.servo.verify import fmutool_check
     for key in (("servo", "prubot7", 2), ("servo", "prubot7", 3), ("dynamics", "prubot7", 2),
                 ("dynamics", "prubot7", 3)):
         res = fmutool_check(built[key])

@@ -25,8 +25,8 @@ from casadi_models import available_arms, load_arm
 
 mujoco = pytest.importorskip("mujoco")
 
-from pipeline.fmu.dynamics_model import DynamicsSettings, build_dynamics_fmu  # noqa: E402
-from pipeline.fmu.mujoco_compare import mujoco_model, passive_motion, simulate_mujoco  # noqa: E402
+from pipeline.fmu.dynamics.model import DynamicsSettings, build_dynamics_fmu  # noqa: E402
+from pipeline.fmu.dynamics.mujoco import mujoco_model, passive_motion, simulate_mujoco  # noqa: E402
 
 H_MAX = 1e-3
 DURATION = 1.5
