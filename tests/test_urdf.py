@@ -137,10 +137,11 @@ def test_ik_engine_solves_the_urdf_arm():
     assert (pos[res.success] <= 1e-6).all()
 
 
-DYNAMIC_ARMS = [a for a in available_arms() if load_arm(a).dynamics is not None and load_arm(a).dynamics.motors]
+INERTIAL_ARMS = [a for a in available_arms() if load_arm(a).dynamics is not None]
+DYNAMIC_ARMS = [a for a in INERTIAL_ARMS if load_arm(a).dynamics.motors]   # with motors
 
 
-@pytest.mark.parametrize("name", DYNAMIC_ARMS)
+@pytest.mark.parametrize("name", INERTIAL_ARMS)
 def test_exported_urdf_carries_the_gravity_direction(name, tmp_path):
     """A URDF user with the usual gravity (-9.81 along the root's z: pinocchio's default) gets the
     arm file's gravity torques; before, prubot7 (gravity -y0) was off by 164 N m."""
