@@ -136,7 +136,7 @@ def versions(packages: Iterable[str] = PACKAGES) -> dict[str, str]:
 def write_summary(path: str | Path, *, study: str, config_name: str, seed: int, runtime_s: float,
                   headline: Iterable[Headline], details: dict[str, Any],
                   assumptions: Iterable[str], method: str, alerts: Iterable[str] = ()) -> dict[str, Any]:
-    """Write a study's summary.json in the shape of CONVENTIONS.md and return it.
+    """Write a study's summary.json in the shape of docs/summary-json.md and return it.
 
     ``method`` is a few plain sentences on what the study computes; it is stored as
     ``details["method"]`` and printed at the head of the study's section in the PDF.

@@ -1,4 +1,4 @@
-"""A study never imports another study (CONVENTIONS.md): shared code lives in pipeline/toolkit."""
+"""A study never imports another study (docs/usage.md, layout): shared code lives in pipeline/toolkit."""
 from __future__ import annotations
 
 import ast

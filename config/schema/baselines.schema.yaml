@@ -18,6 +18,7 @@ $defs:
     items: {type: number, minimum: -2000, maximum: 2000}
 properties:
   tomato_harvest:
+    description: "commercial 7R arms on tomato_harvest's seeded picking poses (posture-free IK in the 60-120 deg band, as the study), in the study's base frame and with a seeded search over base offsets"
     type: object
     additionalProperties: false
     default: {}
@@ -30,6 +31,7 @@ properties:
         default: 175
         description: cutting end-effector mounted on each flange [mm] (Peng et al. 2024, Eq. 14)
       base_search:
+        description: "seeded search for a better base position of each commercial arm: offsets drawn uniformly in a box, ranked by reachability on a subset of the poses"
         type: object
         additionalProperties: false
         default: {}
@@ -47,14 +49,16 @@ properties:
             default: 400
             description: seeded subset of the poses on which the offsets are ranked
           offset_mm:
+            description: "the box the base offsets are drawn from, per axis of the study's base frame [mm]"
             type: object
             additionalProperties: false
             default: {}
             properties:
-              x: {$ref: "#/$defs/range_mm", x-range: {}, default: [-150, 150]}
-              y: {$ref: "#/$defs/range_mm", x-range: {}, default: [-300, 100]}
-              z: {$ref: "#/$defs/range_mm", x-range: {}, default: [-300, 300]}
+              x: {$ref: "#/$defs/range_mm", x-range: {}, default: [-150, 150], description: "base offset range along X [mm]"}
+              y: {$ref: "#/$defs/range_mm", x-range: {}, default: [-300, 100], description: "base offset range along Y [mm]"}
+              z: {$ref: "#/$defs/range_mm", x-range: {}, default: [-300, 300], description: "base offset range along Z (vertical) [mm]"}
   apple_pick:
+    description: "commercial 6R arms on apple_pick's orchard apples (the study's seeded canopy and approach directions), solved by the batched IK engine"
     type: object
     additionalProperties: false
     default: {}
@@ -79,6 +83,7 @@ properties:
         default: 20
         description: seeded random IK restarts per failed target
   vine_prune:
+    description: "commercial 7R arms on vine_prune's cut-points (IK reachability) and the isotropy of their 3-joint arm section (joints 2-4), beside the Prubot"
     type: object
     additionalProperties: false
     default: {}

@@ -20,6 +20,7 @@ properties:
     default: 0.01
     description: fmpy communication (and output) step [s]
   servo:
+    description: "the arm_servo FMU's joint servo (fmus/arm_servo/README.md): a P position loop and a P velocity loop with acceleration feedforward, saturated at fmu_check.limits"
     type: object
     additionalProperties: false
     default: {}
@@ -31,11 +32,13 @@ properties:
       internal_step_s: {type: number, minimum: 1.0e-6, maximum: 0.01, default: 5.0e-4,
                         description: "largest internal RK4 step of the FMU [s]"}
   limits:
+    description: "joint speed and acceleration limits of every arm in the FMU check (the papers publish none); the motions of every study are timed to a share of them (motions.margin)"
     type: object
     additionalProperties: false
     default: {}
     properties:
       revolute:
+        description: "limits of every revolute joint"
         type: object
         additionalProperties: false
         default: {}
@@ -43,6 +46,7 @@ properties:
           velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[rad/s]"}
           acceleration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 8.0, description: "[rad/s^2]"}
       prismatic:
+        description: "limits of every prismatic joint"
         type: object
         additionalProperties: false
         default: {}
@@ -50,6 +54,7 @@ properties:
           velocity: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "[m/s]"}
           acceleration: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[m/s^2]"}
   tolerances:
+    description: "pass/fail thresholds of a co-simulated trajectory against its plan (checks.json, pass_fail.csv)"
     type: object
     additionalProperties: false
     default: {}
@@ -63,6 +68,7 @@ properties:
       pick_position_m: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.002,
                         description: "largest tool position error at a pick event [m]"}
   verify:
+    description: "per-arm verification of the built servo FMU against the pipeline's FK (verify/<arm>.json)"
     type: object
     additionalProperties: false
     default: {}
@@ -99,6 +105,7 @@ properties:
       internal_step_s: {type: number, minimum: 1.0e-6, maximum: 0.01, default: 1.0e-3,
                         description: "largest internal RK4 step of the FMU [s]"}
       verify:
+        description: "per-arm verification of the dynamics FMU (verify_dynamics/<arm>.json): held postures against CasADi's gravity torques, energy conservation in frictionless free fall, FMI 2.0 against FMI 3.0"
         type: object
         additionalProperties: false
         default: {}

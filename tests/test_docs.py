@@ -1,0 +1,107 @@
+"""The documentation stays true: docs/configuration.md is what the schemas generate, every
+schema field has a description, every relative link of README.md and docs/*.md resolves,
+and the README stays a landing page."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from pipeline.core import schema_docs
+from pipeline.core.schema_docs import ROOT, fields, missing_descriptions, render, schema_files
+
+DOCS = sorted((ROOT / "docs").glob("*.md"))
+PAGES = [ROOT / "README.md", *DOCS]
+# [text](target) outside code; images too. Bare URLs and autolinks are not relative links.
+LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
+FENCE = re.compile(r"^(```|~~~).*?^\1", re.S | re.M)
+CODE = re.compile(r"`[^`\n]*`")
+
+
+def test_configuration_md_is_generated_from_the_schemas():
+    committed = (ROOT / "docs" / "configuration.md").read_text()
+    assert committed == render(), "docs/configuration.md is stale: run python -m pipeline.core.schema_docs"
+
+
+@pytest.mark.parametrize("schema", [p for _, p in schema_files()], ids=lambda p: p.name)
+def test_every_schema_field_has_a_description(schema):
+    assert missing_descriptions(schema) == []
+
+
+def test_a_field_without_a_description_is_caught(tmp_path, monkeypatch):
+    schema = tmp_path / "demo.schema.yaml"
+    schema.write_text(
+        "description: demo\n"
+        "type: object\n"
+        "$defs:\n"
+        "  range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}\n"
+        "properties:\n"
+        "  a: {type: integer, description: described}\n"
+        "  b: {type: integer}\n"
+        "  c: {$ref: '#/$defs/range'}\n"
+        "  d:\n"
+        "    type: array\n"
+        "    description: a list\n"
+        "    items:\n"
+        "      type: object\n"
+        "      properties: {e: {type: number}}\n"
+        "      allOf:\n"
+        "        - if: {properties: {kind: {const: box}}}\n"
+        "          then: {properties: {kind: {}, f: {type: string}}}\n")
+    assert [m.split(": ", 1)[1] for m in missing_descriptions(schema)] == ["b", "c", "d[].e", "d[][kind=box].f"]
+    assert [f.path for f in fields(schema_docs._load(schema))] == ["a", "b", "c", "d", "d[].e", "d[][kind=box].f"]
+
+
+def test_the_generator_sees_every_schema():
+    names = {p.name for _, p in schema_files()}
+    assert {p.name for p in (ROOT / "config" / "schema").glob("*.schema.yaml")} <= names
+    assert "task.schema.yaml" in names
+    # a field per schema at least, so that an empty walk cannot pass the description test
+    for _, p in schema_files():
+        assert list(fields(schema_docs._load(p))), p
+
+
+def _links(page: Path) -> list[str]:
+    text = CODE.sub("", FENCE.sub("", page.read_text()))
+    return [m.group(1) for m in LINK.finditer(text)]
+
+
+def _anchors(page: Path) -> set[str]:
+    """GitHub's heading anchors: lower case, punctuation dropped, spaces to hyphens."""
+    out = set()
+    for line in FENCE.sub("", page.read_text()).splitlines():
+        if line.startswith("#"):
+            title = line.lstrip("#").strip().lower()
+            out.add(re.sub(r"[^\w\- ]", "", title).replace(" ", "-"))
+    return out
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_every_relative_link_resolves(page):
+    bad = []
+    for target in _links(page):
+        if re.match(r"^[a-z]+:", target):          # https:, mailto:
+            continue
+        path, _, anchor = target.partition("#")
+        dest = (page.parent / path).resolve() if path else page
+        if not dest.exists():
+            bad.append(f"{target}: no file {dest.relative_to(ROOT) if dest.is_relative_to(ROOT) else dest}")
+        elif anchor and dest.suffix == ".md" and anchor not in _anchors(dest):
+            bad.append(f"{target}: no heading #{anchor} in {dest.name}")
+    assert bad == [], f"{page.name}: {bad}"
+
+
+def test_the_link_check_catches_a_broken_link(tmp_path):
+    page = tmp_path / "x.md"
+    page.write_text("# Top\n[ok](#top) [bad](nowhere.md) `[code](ignored.md)`\n```\n[fenced](ignored.md)\n```\n")
+    assert _links(page) == ["#top", "nowhere.md"]
+    assert "top" in _anchors(page)
+
+
+def test_readme_is_a_landing_page():
+    lines = (ROOT / "README.md").read_text().splitlines()
+    assert len(lines) <= 150, f"README.md has {len(lines)} lines; move detail to docs/"
+    assert DOCS, "docs/*.md missing"
+    linked = {Path(t.partition("#")[0]).name for t in _links(ROOT / "README.md")}
+    assert {p.name for p in DOCS} <= linked, "every docs page is linked from the README"
