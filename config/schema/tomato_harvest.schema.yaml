@@ -18,29 +18,31 @@ $defs:
     additionalProperties: false
     required: [d1, d3, d5, d7]
     properties:
-      d1: {type: number, exclusiveMinimum: 0, maximum: 2000}
-      d3: {type: number, exclusiveMinimum: 0, maximum: 2000}
-      d5: {type: number, exclusiveMinimum: 0, maximum: 2000}
-      d7: {type: number, exclusiveMinimum: 0, maximum: 2000}
+      d1: {type: number, exclusiveMinimum: 0, maximum: 2000, description: "d1: base to shoulder along the joint-1 axis [mm]"}
+      d3: {type: number, exclusiveMinimum: 0, maximum: 2000, description: "d3: upper-arm length [mm]"}
+      d5: {type: number, exclusiveMinimum: 0, maximum: 2000, description: "d5: forearm length [mm]"}
+      d7: {type: number, exclusiveMinimum: 0, maximum: 2000, description: "d7: wrist to tool point, the 175 mm cutting end-effector included (Eq. 14) [mm]"}
 properties:
   arm:
     type: string
     default: tomato7
     description: arm file with design variables d1, d3, d5, d7 (casadi_models/arms/<arm>.yaml)
   task_space:
+    description: "seeded tomato picking models (Peng et al. 2024, Section 2.2): crossing points of stem and peduncle drawn in a box, a main stem and uniform peduncle endpoints per bunch, peduncles selected per region (poses.parquet)"
     type: object
     additionalProperties: false
     default: {}
     properties:
       workspace_mm:
+        description: "the box of the crossing points in the arm's base frame (x along the row, y away from the arm, z up) [mm]"
         type: object
         additionalProperties: false
         default: {x: [-200, 200], y: [500, 700], z: [497, 977]}
         required: [x, y, z]
         properties:
-          x: {$ref: "#/$defs/range", x-range: {strict: true}}
-          y: {$ref: "#/$defs/range", x-range: {strict: true}}
-          z: {$ref: "#/$defs/range", x-range: {strict: true}}
+          x: {$ref: "#/$defs/range", x-range: {strict: true}, description: "crossing-point range along X (along the row) [mm]"}
+          y: {$ref: "#/$defs/range", x-range: {strict: true}, description: "crossing-point range along Y (distance from the arm) [mm]"}
+          z: {$ref: "#/$defs/range", x-range: {strict: true}, description: "crossing-point range along Z (height above the base) [mm]"}
       n_models: {type: integer, minimum: 1, maximum: 100000, default: 100, description: tomato picking models (bunches)}
       n_endpoints: {type: integer, minimum: 16, maximum: 1000000, default: 1000, description: uniform peduncle endpoints per bunch}
       stem_angle_deg: {$ref: "#/$defs/range", x-range: {minimum: 0, maximum: 180}, default: [30, 60], description: main-stem angle to +X}
@@ -58,6 +60,7 @@ properties:
         description: peduncles selected per bunch from regions I (front), II (back), III (left), IV (right)
       max_redraws: {type: integer, minimum: 0, maximum: 100000, default: 1000, description: crossing points redrawn when a region has too few candidates}
   picking:
+    description: "posture-free picking IK: the tool frame may turn about its y axis by a free angle, searched in widening bands (the continuous version of the paper's Algorithm 1); gives sigma (Eq. 11), L (Eq. 12) and the reachability (Eq. 15)"
     type: object
     additionalProperties: false
     default: {}
@@ -70,53 +73,58 @@ properties:
         default: [0, 10, 20, 30, 60, 90]
         description: widening bounds of |eps| = |90 - alpha| tried in turn (last = search limit)
       restarts: {type: integer, minimum: 0, maximum: 1000, default: 3, description: IK random restarts per band}
-      max_iter: {type: integer, minimum: 1, maximum: 10000, default: 40}
-      tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01}
-      tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001}
+      max_iter: {type: integer, minimum: 1, maximum: 10000, default: 40, description: "Levenberg-Marquardt iterations per start of the IK engine"}
+      tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01, description: "position tolerance of a solved pose [mm]"}
+      tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001, description: "orientation tolerance of a solved pose [deg]"}
       discrete_step_deg: {type: number, exclusiveMinimum: 0, maximum: 30, default: 2, description: step of Algorithm 1's discrete alpha search}
   nsga2:
+    description: "seeded NSGA-II (pymoo) over d1, d3, d5, d7 within the arm file's design-variable bounds, objectives sigma and L"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      pop_size: {type: integer, minimum: 4, maximum: 100000, default: 300}
-      n_gen: {type: integer, minimum: 1, maximum: 10000, default: 10}
+      pop_size: {type: integer, minimum: 4, maximum: 100000, default: 300, description: "population size per generation"}
+      n_gen: {type: integer, minimum: 1, maximum: 10000, default: 10, description: "generations run"}
       pc: {type: number, minimum: 0, maximum: 1, default: 0.9, description: SBX crossover probability}
       pm: {type: number, minimum: 0, maximum: 1, default: 0.1, description: polynomial mutation probability per variable}
-      eta_c: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 15}
-      eta_m: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20}
+      eta_c: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 15, description: "SBX crossover distribution index (larger: children closer to their parents)"}
+      eta_m: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20, description: "polynomial-mutation distribution index"}
   choice:
+    description: "how the chosen design (optimum.json) is picked from the final front"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      rule: {enum: [weighted_sum, min_sigma], default: weighted_sum}
+      rule: {enum: [weighted_sum, min_sigma], default: weighted_sum, description: "weighted_sum: smallest weight_L x normalised L + (1 - weight_L) x normalised sigma (the paper's lambda = 0.3); min_sigma: smallest sigma (ties: smaller L)"}
       weight_L: {type: number, minimum: 0, maximum: 1, default: 0.3, description: weight of normalised L (1 - weight on normalised sigma)}
   designs_mm:
+    description: "designs evaluated beside ours in compare.json (Peng et al. 2024, Table 2) [mm]"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      initial: {$ref: "#/$defs/design", default: {d1: 341.5, d3: 394.0, d5: 366.0, d7: 400.3}}
-      paper_optimum: {$ref: "#/$defs/design", default: {d1: 122.3, d3: 363.3, d5: 600.0, d7: 287.0}}
+      initial: {$ref: "#/$defs/design", default: {d1: 341.5, d3: 394.0, d5: 366.0, d7: 400.3}, description: "the paper's initial design (before optimisation) [mm]"}
+      paper_optimum: {$ref: "#/$defs/design", default: {d1: 122.3, d3: 363.3, d5: 600.0, d7: 287.0}, description: "the paper's optimised design [mm]"}
   validation:
+    description: "the paper's Section 3 validation: Fig. 7 one-length sweeps, Fig. 8 sphere points, Fig. 9 / Table 4 workspace traversal (validation.json and its CSVs)"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      sweep_points: {type: integer, minimum: 2, maximum: 1000, default: 21}
+      sweep_points: {type: integer, minimum: 2, maximum: 1000, default: 21, description: "evenly spaced values per one-length sweep (Fig. 7)"}
       sweep_mm:
+        description: "range of each length in its sweep, the other lengths at our optimum [mm]"
         type: object
         additionalProperties: false
         default: {d1: [100, 600], d3: [100, 500], d5: [100, 700], d7: [275, 300]}
         required: [d1, d3, d5, d7]
         properties:
-          d1: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}}
-          d3: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}}
-          d5: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}}
-          d7: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}}
+          d1: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}, description: "sweep range of d1 [mm]"}
+          d3: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}, description: "sweep range of d3 [mm]"}
+          d5: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}, description: "sweep range of d5 [mm]"}
+          d7: {$ref: "#/$defs/range", x-range: {strict: true, minimum: 1.0e-3, maximum: 2000}, description: "sweep range of d7 [mm]"}
       sphere_vectors: {type: integer, minimum: 16, maximum: 1000000, default: 3000, description: uniform peduncle vectors per Fig. 8 point}
-      sphere_stem_angle_deg: {type: number, minimum: 0, maximum: 90, default: 45}
+      sphere_stem_angle_deg: {type: number, minimum: 0, maximum: 90, default: 45, description: "main-stem angle to +X at the Fig. 8 points (stem in the row plane) [deg]"}
       traversal_step_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 40, description: grid step of the Fig. 9 workspace traversal}
   motions:
     type: object
@@ -141,7 +149,7 @@ properties:
           torque-aware timing: each segment is lengthened until every joint torque (inverse dynamics
           of the arm file's inertial data, payload included) stays within margin x the motors' limit
         properties:
-          use: {type: boolean, default: false}
+          use: {type: boolean, default: false, description: "lengthen each segment for the torque limits too (off: kinematic limits only)"}
           margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: "fraction of the torque limit a segment may use"}
           which: {enum: [peak, rated], default: peak, description: "the motors' peak or rated joint torque (arm file dynamics.motors) [N m, N prismatic]"}
           samples: {type: integer, minimum: 3, maximum: 100000, default: 101, description: "torque samples per segment, uniform in normalised time"}
@@ -152,6 +160,7 @@ properties:
         description: joint and tool limits every timed segment keeps (margin x limit)
         properties:
           revolute:
+            description: "limits of every revolute joint"
             type: object
             additionalProperties: false
             default: {}
@@ -159,6 +168,7 @@ properties:
               velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[rad/s]"}
               acceleration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 8.0, description: "[rad/s^2]"}
           prismatic:
+            description: "limits of every prismatic joint"
             type: object
             additionalProperties: false
             default: {}

@@ -12,6 +12,7 @@ properties:
     default: prrpr
     description: arm file (casadi_models/arms/<arm>.yaml); must have the PRRPR structure of Table 1
   task_space:
+    description: "the seeded pruning task space (Ma et al. 2024, Section 2): cut points along the stem line of a tomato row, each with the same set of branch growth directions (opening x azimuth); points x directions = the forms of task_space.npz"
     type: object
     additionalProperties: false
     default: {}
@@ -44,8 +45,8 @@ properties:
         x-range: {strict: true}
         default: [30, 90]
         description: branch opening angle from the upright main stem (Section 2.2)
-      n_opening: {type: integer, minimum: 1, maximum: 181, default: 7}
-      n_azimuth: {type: integer, minimum: 1, maximum: 720, default: 30}
+      n_opening: {type: integer, minimum: 1, maximum: 181, default: 7, description: "opening angles, evenly spaced over opening_deg (the paper's 210 directions: 7 x 30)"}
+      n_azimuth: {type: integer, minimum: 1, maximum: 720, default: 30, description: "azimuths, evenly spaced over azimuth_deg with the upper end excluded"}
       azimuth_deg:
         type: array
         items: {type: number, minimum: -360, maximum: 720}
@@ -55,6 +56,7 @@ properties:
         default: [0, 360]
         description: azimuth range of the branch directions (0 = away from the arm), upper end excluded
   posture:
+    description: "the posture-optimal IK of every form by the closed-form PRRPR reduction: a slide grid and a golden-section search of the tool angle (posture.json, posture.npz)"
     type: object
     additionalProperties: false
     default: {}
@@ -69,14 +71,16 @@ properties:
         description: admissible angle between tool z axis and branch (Eq. 16)
       d1_step_mm: {type: number, minimum: 0.1, maximum: 50, default: 1.0, description: slide grid step of the posture search}
       d4_step_mm: {type: number, minimum: 0.1, maximum: 50, default: 1.0, description: telescope axis step of the reachability map}
-      golden_iterations: {type: integer, minimum: 0, maximum: 100, default: 30}
+      golden_iterations: {type: integer, minimum: 0, maximum: 100, default: 30, description: "golden-section iterations of the posture search per slide grid value"}
   optimisation:
+    description: "the designed lengths (optimise.json) from the exact reachability map v(d1max, d4max)"
     type: object
     additionalProperties: false
     default: {}
     properties:
       reachability_loss_pct: {type: number, minimum: 0, maximum: 50, default: 0.5, description: "allowed loss of v against the search bounds [percentage points]"}
   baseline:
+    description: "the paper's own solver (penalty + golden section + Powell) on a seeded subset of the forms, for comparison (benchmarks/tomato_prune.py too)"
     type: object
     additionalProperties: false
     default: {}
@@ -95,7 +99,7 @@ properties:
       method: {enum: [sqp, ipopt], default: sqp, description: "posture NLP solver of every form: the batched SQP in generated C (casadi_models/posture_sqp.py) or one IPOPT call per form"}
       ipopt_points: {type: integer, minimum: 0, maximum: 1000, default: 5, description: "first cut points (x all directions) also solved by IPOPT and by the SQP, both timed in the same process (speed ratio, agreement); 0: none"}
       threads: {type: integer, minimum: 1, maximum: 64, default: 1, description: "OpenMP threads of the SQP driver (Function.map threads for IPOPT)"}
-      ipopt_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-10}
+      ipopt_tol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-10, description: "IPOPT's convergence tolerance (tol) of the posture NLP"}
       tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.001, description: position error counted as reaching the cut point}
       minimax_forms: {type: integer, minimum: 1, maximum: 250000, default: 1000, description: seeded forms of the minimax problems}
       minimax_starts: {type: integer, minimum: 1, maximum: 50, default: 8, description: "seeded cold starts of the posture oracle of the minimax front"}
@@ -115,10 +119,10 @@ properties:
     default: {}
     description: readings of the task space behind the gap to the paper (issue 13 item 5)
     properties:
-      n_points: {type: integer, minimum: 1, maximum: 100000, default: 300}
-      d1_step_mm: {type: number, minimum: 0.1, maximum: 50, default: 2.0}
-      d4_step_mm: {type: number, minimum: 0.1, maximum: 50, default: 2.0}
-      paper_solver_forms: {type: integer, minimum: 1, maximum: 100000, default: 100}
+      n_points: {type: integer, minimum: 1, maximum: 100000, default: 300, description: "seeded cut points per reading (fewer than the study's, for speed)"}
+      d1_step_mm: {type: number, minimum: 0.1, maximum: 50, default: 2.0, description: "slide grid step of each reading's reachability map [mm]"}
+      d4_step_mm: {type: number, minimum: 0.1, maximum: 50, default: 2.0, description: "telescope axis step of each reading's reachability map [mm]"}
+      paper_solver_forms: {type: integer, minimum: 1, maximum: 100000, default: 100, description: "seeded forms per reading also solved by the paper's penalty + golden + Powell solver"}
       variants:
         type: object
         default: {default: {}}
@@ -128,30 +132,31 @@ properties:
           type: object
           additionalProperties: false
           properties:
-            row_distance_mm: {type: number}
-            stem_band_mm: {type: number}
-            row_span_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, x-range: {strict: true}}
+            row_distance_mm: {type: number, description: "overrides task_space.row_distance_mm [mm]"}
+            stem_band_mm: {type: number, description: "overrides task_space.stem_band_mm [mm]"}
+            row_span_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2, x-range: {strict: true}, description: "overrides task_space.row_span_mm [mm]"}
             height_above_ground_mm: {type: array, items: {type: number}, minItems: 2, maxItems: 2,
-                                     x-range: {strict: true, minimum: 0}}
-            base_height_mm: {type: number}
+                                     x-range: {strict: true, minimum: 0}, description: "overrides task_space.height_above_ground_mm [mm]"}
+            base_height_mm: {type: number, description: "overrides task_space.base_height_mm [mm]"}
             opening_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2,
-                          x-range: {strict: true, minimum: 0, maximum: 180}}
-            n_opening: {type: integer, minimum: 1, maximum: 181}
-            n_azimuth: {type: integer, minimum: 1, maximum: 720}
-            azimuth_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, x-range: {strict: true}}
+                          x-range: {strict: true, minimum: 0, maximum: 180}, description: "overrides task_space.opening_deg [deg]"}
+            n_opening: {type: integer, minimum: 1, maximum: 181, description: "overrides task_space.n_opening"}
+            n_azimuth: {type: integer, minimum: 1, maximum: 720, description: "overrides task_space.n_azimuth"}
+            azimuth_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, x-range: {strict: true}, description: "overrides task_space.azimuth_deg [deg]"}
         description: "name -> task_space fields it overrides (ranges checked like task_space)"
   paper:
+    description: "the paper's published numbers, shown beside ours in the summary and the figures (Ma et al. 2024)"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      d1max_mm: {type: number, default: 953.149}
-      d4max_mm: {type: number, default: 632.320}
-      v_pct: {type: number, minimum: 0, maximum: 100, default: 89.98}
-      v_fig8_pct: {type: number, minimum: 0, maximum: 100, default: 89.94}
-      fig7_plateau_pct: {type: number, minimum: 0, maximum: 100, default: 88.15}
-      fig7_plateau_from_mm: {type: number, minimum: 0, default: 895}
-      fig7_plateau_to_mm: {type: number, minimum: 0, default: 970}
+      d1max_mm: {type: number, default: 953.149, description: "the paper's designed slide length d1max (Section 4) [mm]"}
+      d4max_mm: {type: number, default: 632.320, description: "the paper's designed telescope length d4max [mm]"}
+      v_pct: {type: number, minimum: 0, maximum: 100, default: 89.98, description: "the paper's reachability v at its design [%]"}
+      v_fig8_pct: {type: number, minimum: 0, maximum: 100, default: 89.94, description: "the reachability printed with Fig. 8 [%]"}
+      fig7_plateau_pct: {type: number, minimum: 0, maximum: 100, default: 88.15, description: "the plateau of v in the paper's Fig. 7 sweep [%]"}
+      fig7_plateau_from_mm: {type: number, minimum: 0, default: 895, description: "start of that plateau along the swept length [mm]"}
+      fig7_plateau_to_mm: {type: number, minimum: 0, default: 970, description: "end of that plateau [mm]"}
   motions:
     type: object
     additionalProperties: false
@@ -160,8 +165,8 @@ properties:
       Motions of the PRRPR arm at the paper's design pruning a seeded sample of reachable branches
       with their posture-optimal IK solutions (home, then per branch pre-approach, cut, pre-approach).
     properties:
-      n_trajectories: {type: integer, minimum: 1, maximum: 1000, default: 3}
-      branches_per_trajectory: {type: integer, minimum: 1, maximum: 1000, default: 5}
+      n_trajectories: {type: integer, minimum: 1, maximum: 1000, default: 3, description: "trajectories planned (one FMU co-simulation each)"}
+      branches_per_trajectory: {type: integer, minimum: 1, maximum: 1000, default: 5, description: "seeded reachable branches cut per trajectory"}
       pre_approach_m: {type: number, minimum: 0, maximum: 1, default: 0.05,
                        description: "pre-approach point this far back along the approach axis (tool z) [m]"}
       min_segment_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 0.5,
@@ -175,7 +180,7 @@ properties:
           torque-aware timing: each segment is lengthened until every joint torque (inverse dynamics
           of the arm file's inertial data, payload included) stays within margin x the motors' limit
         properties:
-          use: {type: boolean, default: false}
+          use: {type: boolean, default: false, description: "lengthen each segment for the torque limits too (off: kinematic limits only)"}
           margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: "fraction of the torque limit a segment may use"}
           which: {enum: [peak, rated], default: peak, description: "the motors' peak or rated joint torque (arm file dynamics.motors) [N m, N prismatic]"}
           samples: {type: integer, minimum: 3, maximum: 100000, default: 101, description: "torque samples per segment, uniform in normalised time"}
@@ -186,6 +191,7 @@ properties:
         description: joint and tool limits every timed segment keeps (margin x limit)
         properties:
           revolute:
+            description: "limits of every revolute joint"
             type: object
             additionalProperties: false
             default: {}
@@ -193,6 +199,7 @@ properties:
               velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[rad/s]"}
               acceleration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 8.0, description: "[rad/s^2]"}
           prismatic:
+            description: "limits of every prismatic joint"
             type: object
             additionalProperties: false
             default: {}

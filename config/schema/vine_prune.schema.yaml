@@ -24,7 +24,7 @@ $defs:
     type: object
     additionalProperties: false
     patternProperties:
-      "^[1-4]$": {type: array, items: {type: number, minimum: -360, maximum: 360}}
+      "^[1-4]$": {type: array, items: {type: number, minimum: -360, maximum: 360}, description: "angles of this joint where an integrand has a kink; the quadrature splits its interval there [deg]"}
     description: joint (1-4) -> angles where the integrands have kinks (singular postures)
 properties:
   arm_section:
@@ -36,6 +36,7 @@ properties:
     default: prubot7
     description: the 7R Prubot of Table 1 (design variables l2, l3)
   task_space:
+    description: "the vine task space of Eq. 2-4 (Section 3): the bounds on l2 + l3 from the trellis dimensions [m]"
     type: object
     additionalProperties: false
     default: {}
@@ -46,6 +47,7 @@ properties:
       rounding_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: the lower bound is the reach rounded up to this step}
       margin_m: {type: number, minimum: 0, maximum: 2, default: 0.1, description: upper bound = lower bound + margin}
   indices:
+    description: "global translational manipulability and isotropy of the 4R arm section (Eq. 5-16): composite Gauss-Legendre quadrature over joints 2-4 with a seeded Monte Carlo cross-check, Eq. 15's a, b fitted (indices.json, ratio_table.csv)"
     type: object
     additionalProperties: false
     default: {}
@@ -56,15 +58,15 @@ properties:
         additionalProperties: false
         default: {"2": [0], "4": [-90, 90]}
         patternProperties:
-          "^[1-4]$": {type: array, items: {type: number, minimum: -360, maximum: 360}}
+          "^[1-4]$": {type: array, items: {type: number, minimum: -360, maximum: 360}, description: "angles of this joint where an integrand has a kink; the quadrature splits its interval there [deg]"}
         description: joint (1-4) -> angles where the integrands have kinks (singular postures)
-      n_monte_carlo: {type: integer, minimum: 100, maximum: 100000000, default: 200000}
+      n_monte_carlo: {type: integer, minimum: 100, maximum: 100000000, default: 200000, description: "seeded joint samples of the Monte Carlo cross-check of the quadrature"}
       fit_grid: {type: integer, minimum: 3, maximum: 50, default: 7, description: points per axis of the (l2, l3) grid for the Eq. 15 fit}
       n_ratios: {type: integer, minimum: 5, maximum: 5000, default: 161, description: log-spaced l3/l2 values of the index tables}
       isotropy_weighting: {$ref: "#/$defs/isotropy_weighting", default: volume}
       manipulability_form: {$ref: "#/$defs/manipulability_form", default: paper}
-      paper_a: {type: number, default: 0.216436574907681}
-      paper_b: {type: number, default: 0.365860471299765}
+      paper_a: {type: number, default: 0.216436574907681, description: "the paper's Eq. 15 coefficient a (printed), compared with our fit"}
+      paper_b: {type: number, default: 0.365860471299765, description: "the paper's Eq. 15 coefficient b (printed)"}
   readings:
     type: array
     default: []
@@ -74,58 +76,61 @@ properties:
       additionalProperties: false
       required: [name]
       properties:
-        name: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
-        note: {type: string}
+        name: {type: string, pattern: "^[a-z][a-z0-9_]*$", description: "name of the reading (a key in the summary's headline rows)"}
+        note: {type: string, description: "what the reading assumes, printed beside its rows"}
         manipulability_form: {$ref: "#/$defs/manipulability_form"}
         isotropy_weighting: {$ref: "#/$defs/isotropy_weighting"}
         breakpoints_deg: {$ref: "#/$defs/breakpoints"}
         joint2_twist_deg: {enum: [-90, 90], description: twist of joint 2 of the 7R arm and its section}
         q4_zero_shift_deg: {type: number, minimum: -180, maximum: 180, description: "zero of the section's q4 against the 7R arm's (90: Table 2's bent elbow; 0: prubot7's straight elbow)"}
   optimisation:
+    description: "the NSGA-II design optimisation of (l2, l3) (Eq. 17-20) and a dense seeded sample of feasible designs for the exact front (optimisation.json, pareto_front.csv)"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      n_feasible: {type: integer, minimum: 100, maximum: 100000000, default: 1000000}
-      pop_size: {type: integer, minimum: 4, maximum: 100000, default: 250}
-      n_gen: {type: integer, minimum: 1, maximum: 100000, default: 150}
-      crossover_prob: {type: number, minimum: 0, maximum: 1, default: 0.8}
-      mutation_prob: {type: number, minimum: 0, maximum: 1, default: 0.5}
+      n_feasible: {type: integer, minimum: 100, maximum: 100000000, default: 1000000, description: "seeded feasible designs evaluated (the dense cloud behind Figs. 5-7)"}
+      pop_size: {type: integer, minimum: 4, maximum: 100000, default: 250, description: "NSGA-II population size"}
+      n_gen: {type: integer, minimum: 1, maximum: 100000, default: 150, description: "NSGA-II generations"}
+      crossover_prob: {type: number, minimum: 0, maximum: 1, default: 0.8, description: "SBX crossover probability"}
+      mutation_prob: {type: number, minimum: 0, maximum: 1, default: 0.5, description: "polynomial-mutation probability per variable"}
       design_bounds_m: {$ref: "#/$defs/range", x-range: {strict: true, exclusiveMinimum: 0}, default: [0.1, 1.3], description: Eq. 20 bounds on l2 and l3}
       near_design_m: {$ref: "#/$defs/range", x-range: false, default: [0.7, 0.7], description: the chosen design (l2, l3)}
       near_tolerance_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "'approximately' l2 = l3 = 0.7: both within this distance"}
-      paper_point1_m: {$ref: "#/$defs/range", x-range: false, default: [0.5553, 0.8442]}
-      paper_point2_m: {$ref: "#/$defs/range", x-range: false, default: [0.8289, 0.5547]}
-      paper_near_count: {type: integer, minimum: 0, default: 40}
-      plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 200000}
+      paper_point1_m: {$ref: "#/$defs/range", x-range: false, default: [0.5553, 0.8442], description: "the paper's Pareto point 1 (l2, l3) [m]"}
+      paper_point2_m: {$ref: "#/$defs/range", x-range: false, default: [0.8289, 0.5547], description: "the paper's Pareto point 2 (l2, l3) [m]"}
+      paper_near_count: {type: integer, minimum: 0, default: 40, description: "the paper's count of front designs near l2 = l3 = 0.7 m, compared with ours"}
+      plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 200000, description: "feasible designs drawn in the figures"}
   evaluation:
+    description: "the 7R Prubot at the chosen design: Monte Carlo workspace (Fig. 10) and IK reachability of seeded vine cut-points (Section 10; evaluation.json, cut_points.csv)"
     type: object
     additionalProperties: false
     default: {}
     properties:
       R_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.96, description: shoulder to trunk with the end-effector (Section 10)}
       shoulder_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: h1 of Eq. 2}
-      link_radius_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
-      n_workspace: {type: integer, minimum: 1000, maximum: 50000000, default: 300000}
-      plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 30000}
-      n_vines: {type: integer, minimum: 1, maximum: 100000, default: 100}
-      trunk_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05}
+      link_radius_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "capsule radius of every link of the collision model [m]"}
+      n_workspace: {type: integer, minimum: 1000, maximum: 50000000, default: 300000, description: "seeded postures of the Monte Carlo workspace"}
+      plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 30000, description: "workspace points drawn in the figure"}
+      n_vines: {type: integer, minimum: 1, maximum: 100000, default: 100, description: "seeded vines whose cut-points are solved"}
+      trunk_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05, description: "trunk radius of the vine model [m]"}
       head_size_m: {type: number, minimum: 0, maximum: 1, default: 0.15, description: half-size of the vine-head box of head cut-points}
       cane_lean_deg: {type: number, minimum: 0, maximum: 89, default: 30, description: largest left/right lean of a kept cane}
       cut_points_per_vine:
+        description: "seeded cut-points per vine and kind"
         type: object
         additionalProperties: false
         default: {trunk: 2, head: 3, cane: 2}
         properties:
-          trunk: {type: integer, minimum: 0, maximum: 100}
-          head: {type: integer, minimum: 0, maximum: 100}
-          cane: {type: integer, minimum: 0, maximum: 100}
+          trunk: {type: integer, minimum: 0, maximum: 100, description: "cut-points on the trunk (suckers)"}
+          head: {type: integer, minimum: 0, maximum: 100, description: "cut-points in the vine-head box"}
+          cane: {type: integer, minimum: 0, maximum: 100, description: "cut-points on canes"}
       approach_cone_deg: {type: number, minimum: 0, maximum: 180, default: 60, description: tool axis within this angle of the horizontal direction towards the vine}
       pre_cut_distance_m: {type: number, minimum: 0, maximum: 1, default: 0.1, description: pre-pruning point behind the cut point along the tool axis}
       path_steps: {type: integer, minimum: 1, maximum: 100, default: 5, description: IK poses on the straight pre-cut -> cut segment}
-      ik_restarts: {type: integer, minimum: 0, maximum: 10000, default: 50}
+      ik_restarts: {type: integer, minimum: 0, maximum: 10000, default: 50, description: "seeded random IK restarts per cut pose"}
       attempts: {type: integer, minimum: 1, maximum: 1000, default: 8, description: cut-pose solutions tried per cut-point (first from mid-range, then seeded random postures)}
-      paper_success_pct: {type: number, minimum: 0, maximum: 100, default: 100}
+      paper_success_pct: {type: number, minimum: 0, maximum: 100, default: 100, description: "the paper's cut-point success rate, compared with ours [%]"}
   planning:
     type: object
     additionalProperties: false
@@ -133,6 +138,7 @@ properties:
     description: Section 10-11 planner comparison (Tests 1-2, Figs. 14-16) with OMPL; lengths m, angles rad unless named _deg
     properties:
       planners:
+        description: "OMPL planners compared (all eight of the paper), run by the native C++ driver against the system OMPL"
         type: array
         items: {enum: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL]}
         minItems: 1
@@ -144,12 +150,13 @@ properties:
         default: {left: {trunk: 2, head: 3, cane: 2}, right: {trunk: 1, head: 2, cane: 1}}
         patternProperties:
           "^(left|right)$":
+            description: "cut-points planned on the left or the right side of the row, per kind"
             type: object
             additionalProperties: false
             required: [trunk, head, cane]
             properties:
-              trunk: {type: integer, minimum: 0, maximum: 50}
-              head: {type: integer, minimum: 0, maximum: 50}
+              trunk: {type: integer, minimum: 0, maximum: 50, description: "trunk cut-points planned on this side"}
+              head: {type: integer, minimum: 0, maximum: 50, description: "head cut-points planned on this side"}
               cane: {type: integer, minimum: 0, maximum: 2, description: kept canes' ends (two canes)}
         description: cut-points per side planned in Tests 1-2 (paper 7 left, 4 right)
       n_candidates: {type: integer, minimum: 1, maximum: 10000, default: 20, description: seeded trunk/head candidates per kind}
@@ -163,33 +170,37 @@ properties:
       time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 30, description: "safety cap per query, s"}
       resolution_rad: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "joint-space step of motion checks, rad"}
       tool_radius_m: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: capsule radius of the 0.44 m end-effector}
-      self_collision: {type: boolean, default: true}
+      self_collision: {type: boolean, default: true, description: "count collisions of the arm's capsules with each other too (false: with the scene only)"}
       scene:
+        description: "the capsule model of the vine row the planners avoid [m]"
         type: object
         additionalProperties: false
         default: {}
         properties:
-          head_radius_m: {type: number, minimum: 0, maximum: 1, default: 0.1}
-          wire_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.005}
-          post_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05}
+          head_radius_m: {type: number, minimum: 0, maximum: 1, default: 0.1, description: "radius of the vine head [m]"}
+          wire_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.005, description: "radius of the trellis wires [m]"}
+          post_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05, description: "radius of the trellis posts [m]"}
           post_spacing_m: {type: number, exclusiveMinimum: 0, maximum: 20, default: 2.0, description: posts at x = +-spacing/2}
-          post_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 2.2}
-          cane_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.01}
+          post_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 2.2, description: "height of the trellis posts [m]"}
+          cane_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.01, description: "radius of the kept canes [m]"}
       paper:
+        description: "the paper's planner results (Tests 1-2, Figs. 14-16), shown beside our ranking"
         type: object
         additionalProperties: false
         default: {}
         properties:
           test1_success_pct:
+            description: "planner -> the paper's Test 1 success rate [%]"
             type: object
             default: {RRT: 100, LazyRRT: 100, RRTConnect: 100, KPIECE: 25, BKPIECE: 100, LBKPIECE: 100, EST: 75, SBL: 100}
             additionalProperties: {type: number, minimum: 0, maximum: 100}
           test2_success_pct:
+            description: "planner -> the paper's Test 2 success rate (only those printed) [%]"
             type: object
             default: {LazyRRT: 100, KPIECE: 72}
             additionalProperties: {type: number, minimum: 0, maximum: 100}
-          best: {type: string, default: LazyRRT}
-          worst: {type: string, default: KPIECE}
+          best: {type: string, default: LazyRRT, description: "the planner the paper ranks best"}
+          worst: {type: string, default: KPIECE, description: "the planner the paper ranks worst"}
   motions:
     type: object
     additionalProperties: false
@@ -212,7 +223,7 @@ properties:
           torque-aware timing: each segment is lengthened until every joint torque (inverse dynamics
           of the arm file's inertial data, payload included) stays within margin x the motors' limit
         properties:
-          use: {type: boolean, default: false}
+          use: {type: boolean, default: false, description: "lengthen each segment for the torque limits too (off: kinematic limits only)"}
           margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: "fraction of the torque limit a segment may use"}
           which: {enum: [peak, rated], default: peak, description: "the motors' peak or rated joint torque (arm file dynamics.motors) [N m, N prismatic]"}
           samples: {type: integer, minimum: 3, maximum: 100000, default: 101, description: "torque samples per segment, uniform in normalised time"}
@@ -223,6 +234,7 @@ properties:
         description: joint and tool limits every timed segment keeps (margin x limit)
         properties:
           revolute:
+            description: "limits of every revolute joint"
             type: object
             additionalProperties: false
             default: {}
@@ -230,6 +242,7 @@ properties:
               velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[rad/s]"}
               acceleration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 8.0, description: "[rad/s^2]"}
           prismatic:
+            description: "limits of every prismatic joint"
             type: object
             additionalProperties: false
             default: {}

@@ -83,6 +83,14 @@ def _resolve(sub: Any, root: dict) -> Any:
     return merged
 
 
+def _expand(sub: Any, root: dict) -> Any:
+    """``sub`` with its own ``$ref`` and its ``items``' resolved (for the type column)."""
+    sub = _resolve(sub, root)
+    if isinstance(sub, dict) and isinstance(sub.get("items"), dict) and "$ref" in sub["items"]:
+        sub = {**sub, "items": _resolve(sub["items"], root)}
+    return sub
+
+
 def _branch(cond: dict) -> str:
     """``kind=box`` for ``if: {properties: {kind: {const: box}}}`` (or an enum of values)."""
     parts = []
@@ -100,7 +108,7 @@ def fields(schema: dict, root: dict | None = None, path: str = "") -> Iterator[F
         return
     required = set(schema.get("required") or [])
     for name, sub in (schema.get("properties") or {}).items():
-        sub = _resolve(sub, root)
+        sub = _expand(sub, root)
         if sub in ({}, True):        # a key allowed by a branch, described where it is declared
             continue
         p = f"{path}.{name}" if path else name
@@ -108,7 +116,7 @@ def fields(schema: dict, root: dict | None = None, path: str = "") -> Iterator[F
         yield from fields(sub, root, p)
     for pattern, sub in (schema.get("patternProperties") or {}).items():
         p = f"{path}.<{pattern}>"
-        yield Field(p, _resolve(sub, root), False)
+        yield Field(p, _expand(sub, root), False)
         yield from fields(sub, root, p)
     extra = _resolve(schema.get("additionalProperties"), root)
     if isinstance(extra, dict):
