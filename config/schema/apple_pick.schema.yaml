@@ -29,7 +29,7 @@ properties:
     default: 1.5
     description: height of the arm base frame above the ground [m] (not stated in the paper)
   workspace:
-    description: "Monte Carlo workspace of the arm (rule apple_pick_workspace): tool points of joint vectors drawn uniformly within the joint limits, their X/Y/Z spans in the base frame beside the paper's Fig. 5, and the extent hypotheses."
+    description: "Monte Carlo workspace of the arm (rule apple_workspace): tool points of joint vectors drawn uniformly within the joint limits, their X/Y/Z spans in the base frame beside the paper's Fig. 5, and the extent hypotheses."
     type: object
     additionalProperties: false
     default: {}

@@ -239,15 +239,15 @@ properties:
             additionalProperties: false
             default: {}
             properties:
-              velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[rad/s]"}
-              acceleration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 8.0, description: "[rad/s^2]"}
+              velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "largest speed of a revolute joint [rad/s]"}
+              acceleration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 8.0, description: "largest acceleration of a revolute joint [rad/s^2]"}
           prismatic:
             description: "limits of every prismatic joint"
             type: object
             additionalProperties: false
             default: {}
             properties:
-              velocity: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "[m/s]"}
-              acceleration: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "[m/s^2]"}
+              velocity: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "largest speed of a prismatic joint [m/s]"}
+              acceleration: {type: number, exclusiveMinimum: 0, maximum: 100, default: 2.0, description: "largest acceleration of a prismatic joint [m/s^2]"}
           tool_speed_m_s: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "tool speed limit [m/s]"}
           margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.9, description: "fraction of every limit a segment may use"}
