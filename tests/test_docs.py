@@ -14,7 +14,7 @@ from pipeline.core.schema_docs import ROOT, fields, missing_descriptions, render
 DOCS = sorted((ROOT / "docs").glob("*.md"))
 PAGES = [ROOT / "README.md", *DOCS]
 # [text](target) outside code; images too. Bare URLs and autolinks are not relative links.
-LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
+LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)|<(?:img|a)\s[^>]*(?:src|href)=\"([^\"]+)\"")
 FENCE = re.compile(r"^(```|~~~).*?^\1", re.S | re.M)
 CODE = re.compile(r"`[^`\n]*`")
 
@@ -64,7 +64,7 @@ def test_the_generator_sees_every_schema():
 
 def _links(page: Path) -> list[str]:
     text = CODE.sub("", FENCE.sub("", page.read_text()))
-    return [m.group(1) for m in LINK.finditer(text)]
+    return [m.group(1) or m.group(2) for m in LINK.finditer(text)]
 
 
 def _anchors(page: Path) -> set[str]:
@@ -77,8 +77,8 @@ def _anchors(page: Path) -> set[str]:
     return out
 
 
-@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
-def test_every_relative_link_resolves(page):
+def broken_links(page: Path) -> list[str]:
+    """Relative links of ``page`` to a missing file or to a missing heading of a .md file."""
     bad = []
     for target in _links(page):
         if re.match(r"^[a-z]+:", target):          # https:, mailto:
@@ -86,17 +86,25 @@ def test_every_relative_link_resolves(page):
         path, _, anchor = target.partition("#")
         dest = (page.parent / path).resolve() if path else page
         if not dest.exists():
-            bad.append(f"{target}: no file {dest.relative_to(ROOT) if dest.is_relative_to(ROOT) else dest}")
+            bad.append(f"{target}: no such file")
         elif anchor and dest.suffix == ".md" and anchor not in _anchors(dest):
             bad.append(f"{target}: no heading #{anchor} in {dest.name}")
-    assert bad == [], f"{page.name}: {bad}"
+    return bad
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_every_relative_link_resolves(page):
+    assert broken_links(page) == [], page.name
 
 
 def test_the_link_check_catches_a_broken_link(tmp_path):
     page = tmp_path / "x.md"
-    page.write_text("# Top\n[ok](#top) [bad](nowhere.md) `[code](ignored.md)`\n```\n[fenced](ignored.md)\n```\n")
-    assert _links(page) == ["#top", "nowhere.md"]
-    assert "top" in _anchors(page)
+    (tmp_path / "img").mkdir()
+    (tmp_path / "img" / "x.png").write_bytes(b"")
+    page.write_text("# Top level\n[ok](#top-level) [bad](nowhere.md) [gone](#nowhere) `[code](ignored.md)` "
+                    "<img src=\"img/x.png\" width=3>\n```\n[fenced](ignored.md)\n```\n")
+    assert _links(page) == ["#top-level", "nowhere.md", "#nowhere", "img/x.png"]
+    assert broken_links(page) == ["nowhere.md: no such file", "#nowhere: no heading #nowhere in x.md"]
 
 
 def test_readme_is_a_landing_page():
