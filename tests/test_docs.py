@@ -113,3 +113,36 @@ def test_readme_is_a_landing_page():
     assert DOCS, "docs/*.md missing"
     linked = {Path(t.partition("#")[0]).name for t in _links(ROOT / "README.md")}
     assert {p.name for p in DOCS} <= linked, "every docs page is linked from the README"
+
+
+def _constant(name: str, *modules: str):
+    """A constant of the arm-file readers, wherever the package layout keeps it."""
+    import importlib
+
+    for m in modules:
+        try:
+            mod = importlib.import_module(m)
+        except ImportError:
+            continue
+        if hasattr(mod, name):
+            return getattr(mod, name)
+    raise AssertionError(f"{name} not found in {modules}")
+
+
+def test_arm_files_md_names_every_field_the_loader_accepts():
+    text = (ROOT / "docs" / "arm-files.md").read_text()
+    readers = ("casadi_models.arm_files", "casadi_models.arm")
+    fields = set(_constant("TOP_LEVEL", *readers)) | set(_constant("COLUMNS", *readers))
+    fields |= {f"dynamics.{k}" for k in _constant("FIELDS", "casadi_models.inertia")}
+    fields |= set(_constant("MOTOR_COLUMNS", "casadi_models.inertia"))
+    fields |= set(_constant("VIEW_FIELDS", "casadi_models.views", *readers))
+    missing = sorted(f for f in fields if f"`{f}`" not in text and f"`{f.split('.')[-1]}`" not in text)
+    assert missing == [], f"docs/arm-files.md does not describe {missing}"
+
+
+def test_task_files_md_names_every_generator_and_target_kind():
+    text = (ROOT / "docs" / "task-files.md").read_text()
+    schema = schema_docs._load(schema_docs.TASK_SCHEMA)
+    defs = schema["$defs"]
+    kinds = defs["generator"]["properties"]["kind"]["enum"] + defs["target"]["properties"]["kind"]["enum"]
+    assert [k for k in kinds if f"| `{k}` |" not in text] == []
