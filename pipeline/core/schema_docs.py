@@ -232,8 +232,13 @@ def _cell(text: str) -> str:
     return " ".join(text.split()).replace("|", "\\|")
 
 
+def _prose(text: str) -> str:
+    """A description as table-cell Markdown: ``<arm>`` shown, not taken for an HTML tag."""
+    return _cell(text).replace("<", "&lt;").replace(">", "&gt;")
+
+
 def _anchor(title: str) -> str:
-    return title.replace(" ", "-").replace("_", "_").lower()
+    return title.replace(" ", "-").lower()
 
 
 def render() -> str:
@@ -245,7 +250,7 @@ def render() -> str:
         schema = _load(path)
         rel = path.relative_to(ROOT).as_posix()
         out.append(f"\n## {title}\n")
-        out.append(_cell(_text(schema.get("description"))) + "\n")
+        out.append(_prose(_text(schema.get("description"))) + "\n")
         prefix = "" if title in ("top level", "task files") else f"{title}."
         out.append(f"Schema: [{rel}](../{rel}).\n")
         out.append("| field | type | default | allowed | description |")
@@ -253,7 +258,7 @@ def render() -> str:
         for f in fields(schema):
             name = f"`{prefix}{f.path}`" + (" (required)" if f.required else "")
             out.append(f"| {_cell(name)} | {_cell(_type(f.schema))} | {_cell(_default(f.schema))} | "
-                       f"{_cell(_allowed(f.schema))} | {_cell(_text(f.schema.get('description')))} |")
+                       f"{_cell(_allowed(f.schema))} | {_prose(_text(f.schema.get('description')))} |")
     return "\n".join(out) + "\n"
 
 
