@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
-import yaml
+from casadi_models.yamlio import load_yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG_SCHEMA = ROOT / "config" / "schema" / "config.schema.yaml"
@@ -65,7 +65,8 @@ class Field:
 
 
 def _load(path: Path) -> dict:
-    return yaml.safe_load(path.read_text())
+    # the strict loader of every YAML file the pipeline reads: a repeated key is an error
+    return load_yaml(path)
 
 
 def _resolve(sub: Any, root: dict) -> Any:
