@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Study apple_pick (Guo et al., INMATEH 71, 2023; seed 002): analytic IK, Monte Carlo
+  Study apple_pick (Guo et al., INMATEH 71, 2023): analytic IK, Monte Carlo
   and dexterous workspace, orchard task model, quintic picking trajectories and checks.
   Lengths in m, angles in deg unless the field name says rad, times in s.
 type: object
@@ -150,7 +150,7 @@ properties:
       max_joint_accel_rad_s2: {$ref: "#/$defs/six", default: [8.0, 8.0, 8.0, 8.0, 8.0, 8.0], description: "largest joint acceleration, per joint 1-6 [rad/s^2]"}
       max_tool_speed_m_s: {type: number, exclusiveMinimum: 0, maximum: 10, default: 1.5, description: "largest speed of the tool point (the paper's arm speed setting: 1.5 m/s) [m/s]"}
   ik_check:
-    description: "the closed-form IK (all 8 branches, pipeline/apple/analytic_ik.py) checked by FK round trips and against the numeric IK engine (ik_check.json)"
+    description: "the closed-form IK (all 8 branches, pipeline/apple_pick/analytic_ik.py) checked by FK round trips and against the numeric IK engine (ik_check.json)"
     type: object
     additionalProperties: false
     default: {}

@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Study tomato_harvest (Peng et al., Plants 2024, 13, 3211; seed 000): task-space
+  Study tomato_harvest (Peng et al., Plants 2024, 13, 3211): task-space
   sampling of tomato picking models, posture-free picking reachability, NSGA-II over
   the arm lengths d1, d3, d5, d7 and the validation of Section 3. Lengths in mm and
   angles in deg (as in the paper) unless the field name says otherwise.

@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Study tomato_prune (Ma et al., Agriculture 2024, 14, 359; seed 001): posture-optimal IK
+  Study tomato_prune (Ma et al., Agriculture 2024, 14, 359): posture-optimal IK
   of the PRRPR pruning arm over the branch growth forms, reachability v(d1max, d4max) and
   the design of the two prismatic lengths. Lengths in mm, angles in deg (as in the paper).
 type: object

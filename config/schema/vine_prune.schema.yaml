@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Study vine_prune (Molaei & Ghatrehsamani, AgriEngineering 2022; seed 003): task-space
+  Study vine_prune (Molaei & Ghatrehsamani, AgriEngineering 2022): task-space
   bounds on l2 + l3 (Eq. 2-4), global translational manipulability and isotropy of the
   4R arm section (Eq. 5-16), NSGA-II design optimisation (Eq. 17-20), workspace and
   cut-point reachability of the 7R Prubot (Section 10). Lengths in m, angles in deg.
