@@ -12,7 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 from pipeline.core.contract import check_summary, find_summaries, main
-from pipeline.summary import Headline, write_summary
+from pipeline.core.summary import Headline, write_summary
 
 
 def _write_good(folder):

@@ -1,7 +1,7 @@
 """The ``summary.json`` contract: one shape for every study (docs/summary-json.md).
 
 Every study writes ``results/<run>/<study>/summary.json`` (a codesign case
-``results/<run>/codesign/<case>/summary.json``) through :func:`pipeline.summary.write_summary`;
+``results/<run>/codesign/<case>/summary.json``) through :func:`pipeline.core.summary.write_summary`;
 the reports build their paper-versus-ours tables from these files the same way for every
 study. :func:`check_summary` lists what is wrong with one file, so that a study that writes
 its summary by other means, or a change to ``write_summary``, cannot break the reports
@@ -31,7 +31,7 @@ TOP: dict[str, type | tuple[type, ...]] = {
 ROW_REQUIRED = ("quantity", "unit", "paper", "ours", "note")
 ROW_OPTIONAL = ("tolerance", "tolerance_reason", "verdict")
 VERDICTS = ("agrees", "differs", "beyond")
-#: Relative slack of the ``agrees`` test, as in :class:`pipeline.summary.Headline`.
+#: Relative slack of the ``agrees`` test, as in :class:`pipeline.core.summary.Headline`.
 SLACK = 1e-12
 
 
