@@ -146,3 +146,21 @@ def test_task_files_md_names_every_generator_and_target_kind():
     defs = schema["$defs"]
     kinds = defs["generator"]["properties"]["kind"]["enum"] + defs["target"]["properties"]["kind"]["enum"]
     assert [k for k in kinds if f"| `{k}` |" not in text] == []
+
+
+def _null_keys(node, path=""):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if v is None and k not in ("default", "const"):
+                yield f"{path}.{k}"
+            yield from _null_keys(v, f"{path}.{k}")
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _null_keys(v, f"{path}[{i}]")
+
+
+@pytest.mark.parametrize("schema", [p for _, p in schema_files()], ids=lambda p: p.name)
+def test_no_description_is_cut_at_a_comma(schema):
+    # In a YAML flow mapping {..., description: a, b} the comma ends the description and
+    # makes " b" a key without a value: quote such descriptions.
+    assert list(_null_keys(schema_docs._load(schema))) == []

@@ -20,7 +20,7 @@ properties:
         name: {type: string, pattern: "^[A-Za-z0-9_]+$", description: folder results/<run>/codesign/<name>/}
         description: {type: string, default: "", description: "one line on the case, printed in its summary and the report"}
         arm: {type: string, description: "arm file name (casadi_models/arms/<arm>.yaml) with design_variables"}
-        task: {type: string, pattern: "\\.ya?ml$", description: task file, relative to the workflow root}
+        task: {type: string, pattern: "\\.ya?ml$", description: "task file, relative to the workflow root"}
         task_sizes:
           type: object
           default: {}

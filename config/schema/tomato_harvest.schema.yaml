@@ -46,7 +46,7 @@ properties:
       n_models: {type: integer, minimum: 1, maximum: 100000, default: 100, description: tomato picking models (bunches)}
       n_endpoints: {type: integer, minimum: 16, maximum: 1000000, default: 1000, description: uniform peduncle endpoints per bunch}
       stem_angle_deg: {$ref: "#/$defs/range", x-range: {minimum: 0, maximum: 180}, default: [30, 60], description: main-stem angle to +X}
-      stem_azimuth_deg: {$ref: "#/$defs/range", x-range: {minimum: -180, maximum: 180}, default: [90, 90], description: azimuth of the stem about +X from +Y (90 = in the row plane x-z, pointing up)}
+      stem_azimuth_deg: {$ref: "#/$defs/range", x-range: {minimum: -180, maximum: 180}, default: [90, 90], description: "azimuth of the stem about +X from +Y (90 = in the row plane x-z, pointing up)"}
       stem_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 30, description: "|AB|"}
       picking_offset_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 10, description: "|AO|, picking point from the crossing point"}
       peduncle_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20, description: "|OC|"}

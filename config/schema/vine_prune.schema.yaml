@@ -61,7 +61,7 @@ properties:
           "^[1-4]$": {type: array, items: {type: number, minimum: -360, maximum: 360}, description: "angles of this joint where an integrand has a kink; the quadrature splits its interval there [deg]"}
         description: joint (1-4) -> angles where the integrands have kinks (singular postures)
       n_monte_carlo: {type: integer, minimum: 100, maximum: 100000000, default: 200000, description: "seeded joint samples of the Monte Carlo cross-check of the quadrature"}
-      fit_grid: {type: integer, minimum: 3, maximum: 50, default: 7, description: points per axis of the (l2, l3) grid for the Eq. 15 fit}
+      fit_grid: {type: integer, minimum: 3, maximum: 50, default: 7, description: "points per axis of the (l2, l3) grid for the Eq. 15 fit"}
       n_ratios: {type: integer, minimum: 5, maximum: 5000, default: 161, description: log-spaced l3/l2 values of the index tables}
       isotropy_weighting: {$ref: "#/$defs/isotropy_weighting", default: volume}
       manipulability_form: {$ref: "#/$defs/manipulability_form", default: paper}
@@ -95,7 +95,7 @@ properties:
       crossover_prob: {type: number, minimum: 0, maximum: 1, default: 0.8, description: "SBX crossover probability"}
       mutation_prob: {type: number, minimum: 0, maximum: 1, default: 0.5, description: "polynomial-mutation probability per variable"}
       design_bounds_m: {$ref: "#/$defs/range", x-range: {strict: true, exclusiveMinimum: 0}, default: [0.1, 1.3], description: Eq. 20 bounds on l2 and l3}
-      near_design_m: {$ref: "#/$defs/range", x-range: false, default: [0.7, 0.7], description: the chosen design (l2, l3)}
+      near_design_m: {$ref: "#/$defs/range", x-range: false, default: [0.7, 0.7], description: "the chosen design (l2, l3)"}
       near_tolerance_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "'approximately' l2 = l3 = 0.7: both within this distance"}
       paper_point1_m: {$ref: "#/$defs/range", x-range: false, default: [0.5553, 0.8442], description: "the paper's Pareto point 1 (l2, l3) [m]"}
       paper_point2_m: {$ref: "#/$defs/range", x-range: false, default: [0.8289, 0.5547], description: "the paper's Pareto point 2 (l2, l3) [m]"}
@@ -129,7 +129,7 @@ properties:
       pre_cut_distance_m: {type: number, minimum: 0, maximum: 1, default: 0.1, description: pre-pruning point behind the cut point along the tool axis}
       path_steps: {type: integer, minimum: 1, maximum: 100, default: 5, description: IK poses on the straight pre-cut -> cut segment}
       ik_restarts: {type: integer, minimum: 0, maximum: 10000, default: 50, description: "seeded random IK restarts per cut pose"}
-      attempts: {type: integer, minimum: 1, maximum: 1000, default: 8, description: cut-pose solutions tried per cut-point (first from mid-range, then seeded random postures)}
+      attempts: {type: integer, minimum: 1, maximum: 1000, default: 8, description: "cut-pose solutions tried per cut-point (first from mid-range, then seeded random postures)"}
       paper_success_pct: {type: number, minimum: 0, maximum: 100, default: 100, description: "the paper's cut-point success rate, compared with ours [%]"}
   planning:
     type: object
