@@ -34,7 +34,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      n_samples: {type: integer, minimum: 1000, maximum: 20000000, default: 300000, description: Monte Carlo FK samples}
+      n_samples: {type: integer, minimum: 1000, maximum: 20000000, default: 300000, description: "joint vectors drawn uniformly within the joint limits whose tool points make the Monte Carlo workspace"}
       n_samples_hypothesis: {type: integer, minimum: 1000, maximum: 20000000, default: 300000, description: samples per extent hypothesis}
       plot_points: {type: integer, minimum: 100, maximum: 200000, default: 20000, description: points drawn in the figures}
       paper_span_m:

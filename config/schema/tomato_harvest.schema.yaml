@@ -45,11 +45,11 @@ properties:
           z: {$ref: "#/$defs/range", x-range: {strict: true}, description: "crossing-point range along Z (height above the base) [mm]"}
       n_models: {type: integer, minimum: 1, maximum: 100000, default: 100, description: tomato picking models (bunches)}
       n_endpoints: {type: integer, minimum: 16, maximum: 1000000, default: 1000, description: uniform peduncle endpoints per bunch}
-      stem_angle_deg: {$ref: "#/$defs/range", x-range: {minimum: 0, maximum: 180}, default: [30, 60], description: main-stem angle to +X}
+      stem_angle_deg: {$ref: "#/$defs/range", x-range: {minimum: 0, maximum: 180}, default: [30, 60], description: "range of the main-stem angle to +X, drawn uniformly per bunch (Peng et al. 2024, Section 2.1.3) [deg]"}
       stem_azimuth_deg: {$ref: "#/$defs/range", x-range: {minimum: -180, maximum: 180}, default: [90, 90], description: "azimuth of the stem about +X from +Y (90 = in the row plane x-z, pointing up)"}
-      stem_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 30, description: "|AB|"}
+      stem_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 30, description: "length |AB| of the main-stem vector from the crossing point A (Section 2.1.3) [mm]"}
       picking_offset_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 10, description: "|AO|, picking point from the crossing point"}
-      peduncle_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20, description: "|OC|"}
+      peduncle_vector_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20, description: "length |OC| of the peduncle vector from the picking point O (Section 2.1.3) [mm]"}
       min_angle_to_stem_deg: {type: number, minimum: 0, maximum: 89, default: 20, description: peduncles closer than this to the stem axis are unreasonable}
       region_counts:
         type: array
@@ -72,7 +72,7 @@ properties:
         minItems: 1
         default: [0, 10, 20, 30, 60, 90]
         description: widening bounds of |eps| = |90 - alpha| tried in turn (last = search limit)
-      restarts: {type: integer, minimum: 0, maximum: 1000, default: 3, description: IK random restarts per band}
+      restarts: {type: integer, minimum: 0, maximum: 1000, default: 3, description: "seeded random IK restarts per target and search band"}
       max_iter: {type: integer, minimum: 1, maximum: 10000, default: 40, description: "Levenberg-Marquardt iterations per start of the IK engine"}
       tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01, description: "position tolerance of a solved pose [mm]"}
       tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001, description: "orientation tolerance of a solved pose [deg]"}

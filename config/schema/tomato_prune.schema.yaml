@@ -86,7 +86,7 @@ properties:
     default: {}
     properties:
       n_forms: {type: integer, minimum: 1, maximum: 100000, default: 200, description: forms solved by the paper's method}
-      penalty: {type: number, exclusiveMinimum: 0, maximum: 1000000000, default: 1000.0, description: penalty weight mu}
+      penalty: {type: number, exclusiveMinimum: 0, maximum: 1000000000, default: 1000.0, description: "penalty weight mu of the paper's penalty + golden + Powell solver (its value is not published)"}
   casadi:
     type: object
     additionalProperties: false

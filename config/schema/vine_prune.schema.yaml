@@ -41,9 +41,9 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      A_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: ground to wire 1}
+      A_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: "height of trellis wire 1 above the ground, A of Eq. 2 [m]"}
       B_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: wire 1 to the cane cut-points O2}
-      R_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.8, description: shoulder to trunk (design)}
+      R_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.8, description: "horizontal distance from the shoulder to the trunk used for the design bounds, R of Eq. 3 [m]"}
       rounding_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: the lower bound is the reach rounded up to this step}
       margin_m: {type: number, minimum: 0, maximum: 2, default: 0.1, description: upper bound = lower bound + margin}
   indices:
@@ -108,7 +108,7 @@ properties:
     default: {}
     properties:
       R_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.96, description: shoulder to trunk with the end-effector (Section 10)}
-      shoulder_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: h1 of Eq. 2}
+      shoulder_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 1.0, description: "shoulder height h1 above the ground (Eq. 2) [m]"}
       link_radius_m: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1, description: "capsule radius of every link of the collision model [m]"}
       n_workspace: {type: integer, minimum: 1000, maximum: 50000000, default: 300000, description: "seeded postures of the Monte Carlo workspace"}
       plot_points: {type: integer, minimum: 100, maximum: 2000000, default: 30000, description: "workspace points drawn in the figure"}
@@ -167,7 +167,7 @@ properties:
       test2_repeats: {type: integer, minimum: 1, maximum: 100, default: 1, description: Test 2 queries per cut-point (paper 1)}
       max_checks: {type: integer, minimum: 100, maximum: 100000000, default: 50000, description: validity checks per query (reproducible termination)}
       max_samples: {type: integer, minimum: 100, maximum: 100000000, default: 20000, description: states a planner may sample per query (reproducible termination; lazy planners sample without checking)}
-      time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 30, description: "safety cap per query, s"}
+      time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 30, description: "wall-time safety cap per query, counted when it fires; queries end by max_checks or max_samples [s]"}
       resolution_rad: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, description: "joint-space step of motion checks, rad"}
       tool_radius_m: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: capsule radius of the 0.44 m end-effector}
       self_collision: {type: boolean, default: true, description: "count collisions of the arm's capsules with each other too (false: with the scene only)"}
@@ -180,7 +180,7 @@ properties:
           head_radius_m: {type: number, minimum: 0, maximum: 1, default: 0.1, description: "radius of the vine head [m]"}
           wire_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.005, description: "radius of the trellis wires [m]"}
           post_radius_m: {type: number, minimum: 0, maximum: 0.5, default: 0.05, description: "radius of the trellis posts [m]"}
-          post_spacing_m: {type: number, exclusiveMinimum: 0, maximum: 20, default: 2.0, description: posts at x = +-spacing/2}
+          post_spacing_m: {type: number, exclusiveMinimum: 0, maximum: 20, default: 2.0, description: "distance between the two trellis posts, at x = +-spacing/2 [m]"}
           post_height_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 2.2, description: "height of the trellis posts [m]"}
           cane_radius_m: {type: number, minimum: 0, maximum: 0.2, default: 0.01, description: "radius of the kept canes [m]"}
       paper:
