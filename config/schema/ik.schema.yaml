@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: Batched IK engine benchmark against seed 000's PSO, per-pose IPOPT and roboticstoolbox.
+description: Batched IK engine benchmark against Peng et al. 2024's PSO, per-pose IPOPT and roboticstoolbox.
 type: object
 additionalProperties: false
 default: {}
@@ -80,7 +80,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: "Table 3 read as PSO along a path (seed 000, Section 2.4), the paper's swarm parameters unchanged"
+    description: "Table 3 read as PSO along a path (Peng et al. 2024, Section 2.4), the paper's swarm parameters unchanged"
     properties:
       iterations:
         type: array
