@@ -6,7 +6,7 @@
  *
  * One source serves any arm file: the DH table, joint types, DH convention, servo gains
  * and limits are FMU parameters; the tool pose comes from arm_servo_fk(), C code that
- * CasADi generates from the pipeline's kinematics (pipeline/fmu/codegen.py).
+ * CasADi generates from the pipeline's kinematics (pipeline/fmu/servo/codegen.py).
  */
 #ifndef ARM_SERVO_MODEL_H
 #define ARM_SERVO_MODEL_H
