@@ -53,8 +53,8 @@ ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # fixed timestamps make the archive reproducib
 C_TYPE = {"Real": "VAR_REAL", "Integer": "VAR_INT", "Boolean": "VAR_BOOL", "Enumeration": "VAR_ENUM"}
 # Who made the FMUs, stated in every modelDescription.xml.
 AUTHOR = "agri-arm-design project (open pipeline for designing agricultural robot arms)"
-# The project states no licence yet (no LICENSE file, no pyproject licence): say so rather than invent one.
-LICENSE = "no licence stated by the agri-arm-design project yet; ask its maintainers before redistributing"
+# The project's licence (LICENSE, pyproject.toml): the FMU's sources are the project's own.
+LICENSE = "BSD-3-Clause (see LICENSE of the agri-arm-design project)"
 GENERATION_TOOL = "agri-arm-design pipeline/fmu/build.py"
 
 
