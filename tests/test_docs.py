@@ -17,6 +17,9 @@ PAGES = [ROOT / "README.md", *DOCS]
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)|<(?:img|a)\s[^>]*(?:src|href)=\"([^\"]+)\"")
 FENCE = re.compile(r"^(```|~~~).*?^\1", re.S | re.M)
 CODE = re.compile(r"`[^`\n]*`")
+# README's CI badge and its link: GitHub resolves ../../actions/ from README.md to the
+# repository's Actions pages (so the badge needs no owner/name); there is no such file.
+GITHUB_ACTIONS = "../../actions/workflows/"
 
 
 def test_configuration_md_is_generated_from_the_schemas():
@@ -82,6 +85,8 @@ def broken_links(page: Path) -> list[str]:
     bad = []
     for target in _links(page):
         if re.match(r"^[a-z]+:", target):          # https:, mailto:
+            continue
+        if target.startswith(GITHUB_ACTIONS):       # the CI badge: a page of GitHub, not a file
             continue
         path, _, anchor = target.partition("#")
         dest = (page.parent / path).resolve() if path else page
