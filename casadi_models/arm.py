@@ -183,14 +183,38 @@ def load_arm(name_or_path: str | Path) -> Arm:
         from .urdf import load_urdf_arm
         return load_urdf_arm(path)
     try:
+        key = (str(path.resolve()), path.read_bytes())
+    except OSError:
+        key = None
+    if key in _LOADED:  # Arm is immutable: the pre-check loads each arm file many times
+        return _LOADED[key]
+    try:
         data = load_yaml(path)
     except YamlFileError as exc:
         where = f"line {exc.line}: " if exc.line else ""
         raise ArmFileError(path, "<file>", where + exc.problem) from None
     if "view_of" in data:  # a view of another arm file (casadi_models/views.py)
         from .views import parse_view
-        return parse_view(data, path, load_arm)
-    return parse_arm(data, path)
+        arm = parse_view(data, path, load_arm)
+    else:
+        arm = parse_arm(data, path)
+    check_name(arm, path)
+    if key is not None and "view_of" not in data:  # a view also depends on its parent file
+        if len(_LOADED) >= 64:
+            _LOADED.pop(next(iter(_LOADED)))
+        _LOADED[key] = arm
+    return arm
+
+
+_LOADED: dict[tuple[str, bytes], Arm] = {}  # (path, file contents) -> its validated Arm
+
+
+def check_name(arm: Arm, path: Path) -> None:
+    """An arm file's ``name:`` is its file name: outputs are labelled with the name, the config
+    names the file; two different words for one arm would label one arm's results with another's."""
+    if arm.name != path.stem:
+        raise ArmFileError(path, "name", f"got {arm.name!r}; allowed: the file name {path.stem!r} "
+                           f"(rename the file or set name: {path.stem})")
 
 
 def parse_arm(data: Any, path: Path | str = "<arm>") -> Arm:
@@ -231,6 +255,7 @@ def parse_arm(data: Any, path: Path | str = "<arm>") -> Arm:
         dyn = inertia.parse_dynamics(data["dynamics"], arm.joint_types, length_scale, angle_scale, path)
         arm = replace(arm, dynamics=dyn)
         inertia.check_bodies(arm, path)
+        inertia.check_link_extents(arm, path, data["units"]["length"])
     return arm
 
 

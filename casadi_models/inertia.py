@@ -438,3 +438,99 @@ def check_bodies(arm, path) -> None:
             if problem:
                 raise _error(path, "dynamics.construction" if arm.dynamics.construction else f"dynamics.links[{i}]",
                              f"body {i + 1} at design {dict(zip(arm.design_names, np.round(p, 6)))}: {problem}")
+
+
+# ------------------------------------------------------- plausibility of published bodies
+# Body i's bounding capsule: the DH link joining its frame to the neighbouring joint frame
+# (:func:`link_segments`) with a radius of MIN_LINK_M (a wrist body between intersecting axes has
+# a DH length of 0 but a housing of some centimetres). Its length: the translations of the DH
+# rows on both sides of the body (and the tool offset for the last one).
+MIN_LINK_M = 0.1
+# Identified inertias are not those of a solid inside the capsule (Gaz et al.'s Panda link 1:
+# 13 x the solid bound); a unit slip (kg cm^2 or g mm^2 read as kg m^2) is 1e4 x or more.
+INERTIA_SLACK = 100.0
+
+
+def link_segments(arm, i: int, p=None) -> list[np.ndarray]:
+    """End points [m], in the frame moved by joint i (0-based), of the DH link of body i:
+    towards the previous joint frame (standard DH) or the next one (modified DH), and the tool
+    offset for the last body. A prismatic joint's link spans its stroke."""
+    p = arm.p0 if p is None else p
+    r = lambda e: arm.resolve(e, p)  # noqa: E731
+    out = []
+    if arm.convention == "standard":
+        j = arm.joints[i]
+        sa, ca_ = math.sin(r(j.alpha)), math.cos(r(j.alpha))
+        ds = [r(j.d)] if j.type == "R" else [r(j.d) + r(j.lower), r(j.d) + r(j.upper)]
+        out += [-np.array([r(j.a), d * sa, d * ca_]) for d in ds]
+    elif i + 1 < arm.n:
+        j = arm.joints[i + 1]
+        sa, ca_ = math.sin(r(j.alpha)), math.cos(r(j.alpha))
+        ds = [r(j.d)] if j.type == "R" else [r(j.d) + r(j.lower), r(j.d) + r(j.upper)]
+        out += [np.array([r(j.a), -sa * d, ca_ * d]) for d in ds]
+    if i + 1 == arm.n:
+        out.append(np.array([0.0, 0.0, arm.tool_d]))
+    return out or [np.zeros(3)]
+
+
+def link_length(arm, i: int, p=None) -> float:
+    """Length [m] of body i: the DH translations of rows i and i + 1 (both sides of the body),
+    at their longest (prismatic strokes), plus the tool offset for the last body."""
+    p = arm.p0 if p is None else p
+    r = lambda e: arm.resolve(e, p)  # noqa: E731
+    total = 0.0
+    for k in (i, i + 1):
+        if k < arm.n:
+            j = arm.joints[k]
+            ds = [r(j.d)] if j.type == "R" else [r(j.d) + r(j.lower), r(j.d) + r(j.upper)]
+            total += max(math.hypot(r(j.a), d) for d in ds)
+    return total + (abs(arm.tool_d) if i + 1 == arm.n else 0.0)
+
+
+def _to_segments(x: np.ndarray, ends: list[np.ndarray]) -> float:
+    """Distance from x to the nearest of the segments origin -> e."""
+    best = math.inf
+    for e in ends:
+        L2 = float(e @ e)
+        t = 0.0 if L2 == 0 else min(1.0, max(0.0, float(x @ e) / L2))
+        best = min(best, float(np.linalg.norm(x - t * e)))
+    return best
+
+
+def check_link_extents(arm, path, unit: str = "m") -> None:
+    """Published centres of mass and inertias against each body's own link (length and mass).
+
+    Body i's centre of mass may lie outside its bounding capsule (the DH link, radius
+    MIN_LINK_M) by at most the link's length: a centre 212 m from its joint is a unit slip, not
+    a link. Its largest principal moment may be at most INERTIA_SLACK x m (r + rho)^2, where
+    r is the centre's largest distance from the link's end points and rho = MIN_LINK_M + the
+    link's length: no mass of a solid body in the capsule lies farther from its centre.
+    """
+    dyn = arm.dynamics
+    if dyn is None or dyn.links is None or arm.convention not in ("standard", "modified"):
+        return
+    lo, hi = arm.design_bounds
+    corners = [arm.p0] + ([lo, hi] if arm.design_variables else [])
+    scale = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}.get(unit, 1.0)
+    for i, L in enumerate(dyn.links):
+        com = np.array(L.com, float)
+        fits = []
+        for p in corners:
+            ends = link_segments(arm, i, p)
+            length = link_length(arm, i, p)
+            far = max(float(np.linalg.norm(com - e)) for e in ends + [np.zeros(3)])
+            fits.append((_to_segments(com, ends) - MIN_LINK_M - length, length, far))
+        excess, length, far = min(fits, key=lambda f: f[0])
+        if excess > 0:
+            raise _error(path, f"dynamics.links[{i}].com",
+                         f"{[round(c / scale, 6) for c in L.com]} {unit} lies {excess + MIN_LINK_M + length:.4g} m "
+                         f"from body {i + 1}'s DH link (length {length:.4g} m); allowed: at most the link's length "
+                         f"outside its capsule of radius {MIN_LINK_M} m, i.e. within {MIN_LINK_M + length:.4g} m "
+                         "(check units.length of the centres of mass)")
+        I_max = float(np.linalg.eigvalsh(L.I).max())
+        bound = INERTIA_SLACK * L.mass * (far + MIN_LINK_M + length) ** 2
+        if I_max > bound:
+            raise _error(path, f"dynamics.links[{i}].inertia",
+                         f"largest principal moment {I_max:.4g} kg m^2 for a {L.mass:g} kg body within "
+                         f"{far + MIN_LINK_M + length:.3g} m of its centre of mass; allowed: <= {INERTIA_SLACK:g} x "
+                         f"m r^2 = {bound:.4g} kg m^2 (check dynamics.units.inertia and the mass unit)")

@@ -14,6 +14,8 @@ imports it from there, never the other way round.
 """
 from __future__ import annotations
 
+import copy
+
 from pathlib import Path
 from typing import Any
 
@@ -64,6 +66,9 @@ def parse_yaml(text: str, source: str | Path = "<string>", mapping: bool = True)
     With ``mapping`` (the default) the top level must be a non-empty mapping.
     Raises :class:`YamlFileError` naming ``source`` and the line.
     """
+    key = (text, mapping)
+    if key in _PARSED:  # the pre-check reads the same arm, task and schema files many times
+        return copy.deepcopy(_PARSED[key])
     try:
         data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.MarkedYAMLError as exc:
@@ -84,7 +89,16 @@ def parse_yaml(text: str, source: str | Path = "<string>", mapping: bool = True)
     if mapping and not isinstance(data, dict):
         kind = "a list" if isinstance(data, list) else f"a {type(data).__name__} ({data!r:.40})"
         raise YamlFileError(source, 1, f"the top level is {kind}; expected a mapping of fields (key: value)")
+    if len(_PARSED) >= _PARSED_MAX:
+        _PARSED.pop(next(iter(_PARSED)))
+    _PARSED[key] = copy.deepcopy(data)
     return data
+
+
+# Parsed documents by their text (content-keyed: an edited file is parsed again); callers get
+# copies, so a caller mutating its data cannot change another's.
+_PARSED: dict[tuple[str, bool], Any] = {}
+_PARSED_MAX = 256
 
 
 def load_yaml(path: str | Path, mapping: bool = True) -> Any:

@@ -6,8 +6,9 @@ The Snakefile calls :func:`check_config` before any job is scheduled. The schema
 file, nothing else. Unknown top-level sections are errors. Defaults are filled, and
 what a plain JSON schema cannot check is checked too: an integer field refuses 8.0; a
 range-valued field (``x-range`` in its schema) must be ordered and within its bounds;
-NaN and infinity are refused; every arm file named in the config loads. Config files are
-read with the strict loader (:mod:`pipeline.yamlio`): a repeated key is an error.
+NaN and infinity are refused; every arm file and task file named in the config loads; the
+cross-field rules of :mod:`pipeline.checks` pass. Config files are read with the strict
+loader (:mod:`pipeline.yamlio`): a repeated key is an error.
 """
 from __future__ import annotations
 
@@ -127,6 +128,9 @@ def _allowed(error: jsonschema.ValidationError) -> str:
         parts.append(f"one of {s['enum']}")
     if "type" in s:
         parts.append(f"type {s['type']}")
+    if error.validator == "pattern":
+        parts.append(f"matching {s['pattern']}" + (f": {' '.join(str(s['description']).split())}"
+                                                   if "description" in s else ""))
     if error.validator == "type" and s.get("type") == "integer" and isinstance(error.instance, float):
         parts.append(f"write {error.instance:.0f}, not {error.instance!r}" if error.instance.is_integer()
                      else "a whole number")
@@ -194,6 +198,7 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
     range. Also loads every arm named in ``config['arms']``.
     """
     where = " + ".join(str(s) for s in sources)
+    given = set(config) if isinstance(config, dict) else set()  # sections the files give (before defaults)
     schema = full_schema(schema_path)
     cls = _with_defaults(Draft202012Validator)
     validator = cls(schema, registry=_registry(schema_path))
@@ -216,6 +221,13 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
             load_task(resolve_task_path(name))
         except TaskFileError as exc:
             raise ConfigError(f"config ({where}): field '{fieldname}': task file {name!r} is invalid: {exc}") from None
+    # Cross-field rules (run_name, study settings, arm families, codesign cases): pipeline/checks.
+    from pipeline.checks import FieldError, precheck
+
+    try:
+        precheck(config, given)
+    except FieldError as exc:
+        raise ConfigError(f"config ({where}): field '{exc.field}': {exc.problem}") from None
     return config
 
 

@@ -17,7 +17,10 @@ def arm_yaml():
 
 @pytest.fixture
 def write_yaml(tmp_path: Path):
-    def write(data, name: str = "arm.yaml") -> Path:
+    def write(data, name: str | None = None) -> Path:
+        # an arm file's name: is its file name (casadi_models.arm.check_name)
+        if name is None:
+            name = f"{data['name']}.yaml" if isinstance(data, dict) and isinstance(data.get("name"), str) else "arm.yaml"
         p = tmp_path / name
         p.write_text(yaml.safe_dump(data, sort_keys=False))
         return p

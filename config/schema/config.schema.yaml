@@ -8,8 +8,12 @@ required: [run_name, seed, arms]
 properties:
   run_name:
     type: string
-    pattern: "^[A-Za-z0-9_.-]+$"
-    description: name of this run (recorded in every summary.json)
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"
+    maxLength: 64
+    description: >-
+      name of this run: its outputs go to results/<run_name>/ (recorded in every summary.json);
+      one folder name of letters, digits, - and _, not a folder the pipeline writes at the top of
+      results/ (_build, logs, benchmarks)
   seed:
     type: integer
     minimum: 0

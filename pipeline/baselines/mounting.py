@@ -17,7 +17,8 @@ from pipeline.yamlio import load_yaml
 
 
 def mount_tool(name: str, tool_m: float, out_path: str | Path) -> Path:
-    """Write arm ``name`` with ``tool_m`` [m] added along its last z axis to ``out_path``.
+    """Write arm ``name`` with ``tool_m`` [m] added along its last z axis to ``out_path``
+    (the written arm is named after that file, e.g. ``iiwa14_tool175mm.yaml``).
 
     Raises ValueError for a negative or non-finite tool length.
     """
@@ -28,7 +29,7 @@ def mount_tool(name: str, tool_m: float, out_path: str | Path) -> Path:
     tool = dict(data.get("tool") or {})
     tool["d"] = float(tool.get("d", 0.0)) + tool_m / scale
     data["tool"] = tool
-    data["name"] = f"{data['name']}_tool{round(tool_m * 1e3)}mm"
+    data["name"] = Path(out_path).stem  # an arm file's name is its file name (casadi_models.arm.check_name)
     data["notes"] = list(data.get("notes") or []) + [
         f"Derived from {arm_path(name).name}: {tool_m * 1e3:g} mm end-effector added to tool.d (study baselines)."]
     out = Path(out_path)

@@ -24,8 +24,8 @@ log = logging.getLogger("pipeline.baselines")
 
 
 def mounted_arms(arms: list[str], tool_m: float, out_dir: str | Path) -> dict[str, str]:
-    """Arm files with the task's end-effector, ``out_dir/<arm>.yaml``; name -> path."""
-    return {a: str(mount_tool(a, tool_m, Path(out_dir) / f"{a}.yaml")) for a in arms}
+    """Arm files with the task's end-effector, ``out_dir/<arm>_tool<mm>mm.yaml``; name -> path."""
+    return {a: str(mount_tool(a, tool_m, Path(out_dir) / f"{a}_tool{round(tool_m * 1e3)}mm.yaml")) for a in arms}
 
 
 def design_m(mm: Mapping[str, float], names) -> np.ndarray:

@@ -37,6 +37,10 @@ from .stems import StemSectors, poses, sample_task_space
 
 SCHEMA = Path(__file__).with_name("task.schema.yaml")
 LENGTH = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
+# The counts of each generator kind (what a codesign case's task_sizes may override).
+COUNT_FIELDS = {"box": ("n",), "cylinder": ("n",), "canopy_face": ("n",), "stem_sectors": ("n_models",),
+                "plant_row": ("n_plants", "per_plant"), "explicit": (), "table": ()}
+TABLE_COLUMNS, APPROACH_COLUMNS = ("x", "y", "z"), ("ax", "ay", "az")
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -70,6 +74,7 @@ class Task:
     sets: tuple[TargetSet, ...]
     keep_out: tuple[dict, ...]  # SI, task frame
     notes: tuple[str, ...] = ()
+    length_unit: str = "m"   # units.length of the file (for messages)
 
 
 @dataclass
@@ -161,12 +166,101 @@ def _ordered(node: Any, where: str, path) -> None:
             if k in ("x", "y", "z", "radius", "angle", "bounds", "stem_angle", "stem_azimuth", "sector", "depth") \
                     and isinstance(v, list) and len(v) == 2 and all(isinstance(a, (int, float)) for a in v):
                 if not (math.isfinite(v[0]) and math.isfinite(v[1]) and v[0] <= v[1]):
-                    raise TaskFileError(path, w, f"got {v}; allowed: finite [lower, upper] with lower <= upper")
+                    raise TaskFileError(path, w, f"got {v}: upper - lower = {v[1] - v[0]:g} < 0; allowed: finite "
+                                        "[lower, upper] with lower <= upper")
+                if k == "radius" and v[0] < 0:
+                    raise TaskFileError(path, w, f"got {v}; allowed: radii 0 <= lower <= upper")
             else:
                 _ordered(v, w, path)
     elif isinstance(node, list):
         for i, v in enumerate(node):
             _ordered(v, f"{where}[{i}]", path)
+
+
+def read_table(f: str | Path) -> pd.DataFrame:
+    """A target table (CSV or Parquet) as a DataFrame."""
+    f = str(f)
+    df = pd.read_parquet(f) if f.endswith(".parquet") else pd.read_csv(f)
+    df.columns = [str(c).strip() for c in df.columns]
+    return df
+
+
+def check_table(f: Path, path, where: str) -> None:
+    """The contents of a ``table`` generator's file, before any job: columns x, y, z (and ax,
+    ay, az together or not at all), at least one row, finite numbers, non-zero approaches."""
+    def fail(problem: str):
+        raise TaskFileError(path, where, f"table {f}: {problem}")
+
+    try:
+        df = read_table(f)
+    except Exception as exc:  # noqa: BLE001 - pandas/pyarrow parse errors have many types
+        fail(f"cannot be read ({type(exc).__name__}: {' '.join(str(exc).split())[:200]})")
+    cols = list(df.columns)
+    missing = [c for c in TABLE_COLUMNS if c not in cols]
+    if missing:
+        fail(f"no column(s) {missing} (columns {cols}); allowed: columns x, y, z [, ax, ay, az] in "
+             "the file's units.length")
+    some = [c for c in APPROACH_COLUMNS if c in cols]
+    if some and len(some) != 3:
+        fail(f"approach columns {some} without {[c for c in APPROACH_COLUMNS if c not in some]}; allowed: "
+             "all of ax, ay, az or none")
+    if len(df) == 0:
+        fail("no rows (a header only); allowed: at least one target row")
+    first = 2 if not str(f).endswith(".parquet") else 1  # CSV line of row 0 (after the header)
+    for c in list(TABLE_COLUMNS) + some:
+        v = pd.to_numeric(df[c], errors="coerce").to_numpy(float)
+        bad = np.flatnonzero(~np.isfinite(v))
+        if bad.size:
+            r = int(bad[0])
+            what = "line" if first == 2 else "row"
+            fail(f"column {c!r} {what} {r + first}: {df[c].iloc[r]!r} is not a finite number "
+                 f"({bad.size} such value(s)); allowed: finite numbers")
+    if some:
+        A = df[list(APPROACH_COLUMNS)].to_numpy(float)
+        zero = np.flatnonzero(np.linalg.norm(A, axis=1) < 1e-12)
+        if zero.size:
+            fail(f"row {int(zero[0]) + first}: approach (ax, ay, az) is the zero vector; allowed: non-zero vectors")
+
+
+def target_extent(task: Task) -> list[tuple[str, float]]:
+    """(set name, largest distance [m] of its target region from the arm base) per set,
+    from the generator's bounds (no sampling): the corners of its bounding box."""
+    Minv = np.linalg.inv(task.mount)
+    out = []
+    for s in task.sets:
+        P = _region_corners(s.generator, s.approach)
+        if task.frame == "world":
+            P = P @ Minv[:3, :3].T + Minv[:3, 3]
+        out.append((s.name, float(np.linalg.norm(P, axis=1).max())))
+    return out
+
+
+def _region_corners(g: dict, approach: np.ndarray) -> np.ndarray:
+    """(k, 3) points whose bounding box holds every target of generator ``g`` (SI, task frame)."""
+    k = g["kind"]
+    if k == "explicit":
+        return np.atleast_2d(g["points"])
+    if k == "table":
+        df = read_table(g["file"])
+        return df[list(TABLE_COLUMNS)].to_numpy(float) * g["scale"]
+    if k in ("box", "stem_sectors"):
+        lo = np.array([g["x"][0], g["y"][0], g["z"][0]])
+        hi = np.array([g["x"][1], g["y"][1], g["z"][1]])
+    elif k == "cylinder":
+        c, r = np.atleast_2d(g["centre"])[0], float(np.max(g["radius"]))
+        lo, hi = np.array([c[0] - r, c[1] - r, g["z"][0]]), np.array([c[0] + r, c[1] + r, g["z"][1]])
+    elif k == "plant_row":
+        r = float(np.max(g["radius"]))
+        x0, x1 = g["start"][0], g["start"][0] + (int(g["n_plants"]) - 1) * float(g["spacing"])
+        lo, hi = np.array([x0 - r, g["start"][1] - r, g["z"][0]]), np.array([x1 + r, g["start"][1] + r, g["z"][1]])
+    elif k == "canopy_face":
+        depth = g.get("depth", np.zeros(2))
+        a = approach / np.linalg.norm(approach)
+        base = np.array([[x, float(g["y"]), z] for x in g["x"] for z in g["z"]])
+        return np.concatenate([base + a * depth[0], base + a * depth[1]])
+    else:
+        raise ValueError(f"{g['where']}: unknown generator {k!r}")
+    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
 
 
 def _rpy(r: float, p: float, y: float) -> np.ndarray:
@@ -208,7 +302,8 @@ def load_task(path: str | Path) -> Task:
     keep = tuple(_keep_out(k, L) for k in d["keep_out"])
     hag = m.get("height_above_ground")
     return Task(d["name"], str(path), d["source"], d.get("description", ""), d["frame"], M,
-                None if hag is None else float(hag) * L, tuple(sets), keep, tuple(d.get("notes", [])))
+                None if hag is None else float(hag) * L, tuple(sets), keep, tuple(d.get("notes", [])),
+                d["units"]["length"])
 
 
 def _target_spec(t: dict, ang, path, where: str) -> dict:
@@ -250,6 +345,7 @@ def _generator(g: dict, L: float, ang, path, where: str) -> dict:
             f = f if f.is_absolute() else (Path(path).parent / f)
             if not f.exists():
                 raise TaskFileError(path, f"{where}.file", f"no such table {f}")
+            check_table(f, path, f"{where}.file")
             out[k] = str(f)
             out["scale"] = L
         else:
@@ -291,7 +387,7 @@ def _generate(g: dict, approach: np.ndarray, rng: np.random.Generator) -> tuple[
         A = np.array(g["approaches"], float) if "approaches" in g else np.tile(approach, (len(P), 1))
         return _frames(P, np.broadcast_to(A, P.shape)), pd.DataFrame()
     if k == "table":
-        df = pd.read_parquet(g["file"]) if g["file"].endswith(".parquet") else pd.read_csv(g["file"])
+        df = read_table(g["file"])
         missing = {"x", "y", "z"} - set(df.columns)
         if missing:
             raise ValueError(f"{g['where']}.file: {g['file']} lacks column(s) {sorted(missing)}")

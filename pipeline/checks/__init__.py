@@ -1,0 +1,55 @@
+"""The pre-check: every cross-field rule of the config, run before any job.
+
+:func:`pipeline.config.check_config` (called by the Snakefile and by ``bin/run`` through
+``python -m pipeline.config``) validates the schema, then calls :func:`precheck` here. What a
+JSON schema cannot say is checked in this package:
+
+- ``run_name`` stays inside ``results/`` (:mod:`.run_name`);
+- each study section passes its own settings checks (``pipeline/<study>/settings.py``) and
+  names an arm of the family the study needs (:mod:`.families`);
+- each codesign case: its ``task_sizes`` name sets and counts the task file has, and its
+  task file's targets lie at a plausible distance for its arm (:mod:`.cases`).
+
+Every refusal is a :class:`FieldError` (the field and the problem); ``check_config`` adds the
+config files, so the user reads one line: file, field, what is allowed.
+"""
+from __future__ import annotations
+
+import re
+from typing import Any, Mapping
+
+
+class FieldError(ValueError):
+    """A config field's problem; :func:`pipeline.config.check_config` adds the config files."""
+
+    def __init__(self, fieldname: str, problem: str):
+        self.field, self.problem = fieldname, problem
+        super().__init__(f"config {fieldname}: {problem}")
+
+
+# The settings modules raise ValueError("config <section>.<field>: <problem>").
+_SETTINGS_MESSAGE = re.compile(r"^config ([A-Za-z_][\w.\[\]\-]*?):\s+(.*)$", re.S)
+
+
+def as_field_error(exc: ValueError, section: str) -> FieldError:
+    """A settings module's ValueError as a :class:`FieldError` (the field it names, else ``section``)."""
+    if isinstance(exc, FieldError):
+        return exc
+    msg = " ".join(str(exc).split())
+    m = _SETTINGS_MESSAGE.match(msg)
+    if m and (m.group(1) == section or m.group(1).startswith(section + ".") or m.group(1).startswith(section + "[")):
+        return FieldError(m.group(1), m.group(2))
+    return FieldError(section, msg)
+
+
+def precheck(config: Mapping[str, Any], given: set[str] | None = None) -> None:
+    """Run every cross-field check on a schema-valid config (defaults filled); raise
+    :class:`FieldError` for the first problem. ``given``: the sections the config files give
+    (a study section only filled with schema defaults is not checked; default None: all)."""
+    from . import cases, families, run_name, studies
+
+    sections = {k: v for k, v in config.items() if given is None or k in given}
+    run_name.check(config["run_name"])
+    families.check(sections)
+    studies.check(sections)
+    cases.check(sections)

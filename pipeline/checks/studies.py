@@ -1,0 +1,65 @@
+"""Each study section through its own settings checks (``pipeline/<study>/settings.py``).
+
+The rule files build the same settings when they are included; running them here first puts
+their refusals in the pre-check that ``bin/run`` and the Snakefile share (one line: file, field,
+allowed values) instead of a Snakemake traceback from the rule file.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping
+
+from . import FieldError, as_field_error
+
+
+def _apple(c: Mapping[str, Any]) -> None:
+    from pipeline.apple import settings as s
+
+    s.trajectory_settings(c["trajectory"])
+    s.limits(c["limits"])
+    s.hypotheses(c["workspace"])
+    s.dexterous_settings(c["dexterous"])
+
+
+def _tomato_harvest(c: Mapping[str, Any]) -> None:
+    from pipeline.tomato_harvest.settings import settings
+
+    settings(c)
+
+
+def _tomato_prune(c: Mapping[str, Any]) -> None:
+    from casadi_models.arm import load_arm
+    from pipeline.tomato_prune.settings import settings
+
+    settings(c, load_arm(c["arm"]).design_bounds)
+
+
+def _vine_prune(c: Mapping[str, Any]) -> None:
+    from pipeline.vine_prune.settings import check
+
+    check(c)
+
+
+def _codesign(c: Mapping[str, Any]) -> None:
+    from pipeline.codesign.settings import settings
+
+    settings(c)
+
+
+CHECKS: dict[str, Callable[[Mapping[str, Any]], None]] = {
+    "apple_pick": _apple, "tomato_harvest": _tomato_harvest, "tomato_prune": _tomato_prune,
+    "vine_prune": _vine_prune, "codesign": _codesign,
+}
+
+
+def check(config: Mapping[str, Any]) -> None:
+    for section, fn in CHECKS.items():
+        if section not in config:
+            continue
+        try:
+            fn(config[section])
+        except FieldError:
+            raise
+        except (ValueError, KeyError, TypeError, IndexError) as exc:
+            if isinstance(exc, ValueError):
+                raise as_field_error(exc, section) from None
+            raise FieldError(section, f"{type(exc).__name__}: {exc}") from None
