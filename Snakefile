@@ -1,11 +1,12 @@
 # Agricultural robot arm design workflow. Set-up only: config, validation, includes.
 #   snakemake --cores 2                                  # full, paper scale
 #   snakemake --cores 2 --configfile config/smoke.yaml   # small, for CI
+import sys
 from pathlib import Path
 
 from snakemake.utils import min_version, validate
 
-from pipeline.config import check_config, check_config_files, section_schemas
+from pipeline.config import ConfigError, check_config, check_config_files, section_schemas
 from pipeline.provenance import source_digest
 
 min_version("9.0")
@@ -14,7 +15,10 @@ min_version("9.0")
 # equal keys; ours refuses them, and names file and line of any YAML error.
 CONFIG_FILES = ["config/config.yaml"] + [str(f) for f in workflow.overwrite_configfiles]
 CONFIG_SOURCES = " + ".join(CONFIG_FILES)  # for error messages of the rule files
-check_config_files(CONFIG_FILES)
+try:
+    check_config_files(CONFIG_FILES)
+except ConfigError as _e:  # one line (file, field, allowed values), no Python frames
+    sys.exit(f"config error: {_e}")
 
 
 configfile: "config/config.yaml"
@@ -22,7 +26,10 @@ configfile: "config/config.yaml"
 
 # Friendly errors (file, field, allowed range) before any job runs; then Snakemake's
 # own validation, which also fills the schema defaults.
-check_config(config, CONFIG_FILES)
+try:
+    check_config(config, CONFIG_FILES)
+except ConfigError as _e:
+    sys.exit(f"config error: {_e}")
 validate(config, "config/schema/config.schema.yaml")
 for _section, _schema in section_schemas().items():
     validate(config.setdefault(_section, {}), str(_schema))
@@ -53,8 +60,11 @@ for _rules in sorted(Path(workflow.basedir, "pipeline/rules").glob("*.smk")):
 include: "pipeline/rules/tables.smk"
 
 
-for _check in CHECKS_AFTER_INCLUDES:
-    _check()
+try:
+    for _check in CHECKS_AFTER_INCLUDES:
+        _check()
+except ConfigError as _e:
+    sys.exit(f"config error: {_e}")
 
 
 # Code provenance: a script rule reruns when any project module its script imports

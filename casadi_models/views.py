@@ -91,7 +91,9 @@ def parse_view(data: Mapping[str, Any], path: Path | str, load) -> Arm:
     try:
         arm = section_view(parent, n, point, shifts, str(data["name"]))
     except ValueError as exc:
-        raise ArmFileError(path, "point", str(exc)) from None
+        msg = str(exc)
+        fieldname = "joints" if "joints =" in msg else "zero_shift_deg" if "zero shift" in msg else "point"
+        raise ArmFileError(path, fieldname, msg) from None
     return replace(arm, path=str(path), description=str(data.get("description", "")),
                    source=str(data.get("source", parent.source)),
                    notes=tuple(str(s) for s in data.get("notes", []) or []))

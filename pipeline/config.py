@@ -107,7 +107,10 @@ def _registry(schema_path: Path) -> Registry:
 
 
 def _field(error: jsonschema.ValidationError) -> str:
-    path = ".".join(str(p) for p in error.absolute_path)
+    # list items as [i], as the cross-field checks write them: codesign.cases[0].optimiser.pc
+    path = ""
+    for p in error.absolute_path:
+        path += f"[{p}]" if isinstance(p, int) else (f".{p}" if path else str(p))
     if error.validator == "required":
         missing = error.message.split("'")[1] if "'" in error.message else "?"
         path = f"{path}.{missing}" if path else missing
@@ -202,6 +205,13 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
     schema = full_schema(schema_path)
     cls = _with_defaults(Draft202012Validator)
     validator = cls(schema, registry=_registry(schema_path))
+    if isinstance(config, dict) and isinstance(config.get("run_name"), str):
+        from pipeline.checks import FieldError, run_name as _run_name
+
+        try:  # before the schema: its words say more than the schema's pattern
+            _run_name.check(config["run_name"])
+        except FieldError as exc:
+            raise ConfigError(f"config ({where}): field '{exc.field}': {exc.problem}") from None
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
         e = errors[0]

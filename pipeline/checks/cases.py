@@ -10,6 +10,7 @@
 """
 from __future__ import annotations
 
+import math
 from typing import Any, Mapping
 
 from casadi_models.arm import implied_reach, load_arm
@@ -43,9 +44,10 @@ def check(config: Mapping[str, Any]) -> None:
                 continue
             word = (f"more than {FAR:g} x" if d > FAR * reach else f"less than {NEAR:.0%} of")
             in_file = d / LENGTH[unit]
-            hint = [u for u in LENGTH if 0.05 * reach <= in_file * LENGTH[u] <= 2.0 * reach]
+            # the unit that would put the farthest target nearest half the reach
+            hint = sorted(LENGTH, key=lambda u: abs(math.log(in_file * LENGTH[u] / (0.5 * reach))))[:1]
             raise FieldError(f"{where}.task", f"{c['task']}: field 'units.length': the targets of set {set_name!r} lie "
-                             f"up to {in_file:.4g} {unit} = {d:.4g} m from the arm base, {word} the largest reach "
+                             f"up to {in_file:.4g} {unit}{'' if unit == 'm' else f' = {d:.4g} m'} from the arm base, {word} the largest reach "
                              f"{reach:.3g} m of arm {arm.name}; allowed: {NEAR:.0%} to {FAR:g} x the reach"
                              + (f" (are the lengths in {hint[0]}?)" if hint and hint[0] != unit else ""))
 

@@ -213,7 +213,9 @@ def check_table(f: Path, path, where: str) -> None:
         if bad.size:
             r = int(bad[0])
             what = "line" if first == 2 else "row"
-            fail(f"column {c!r} {what} {r + first}: {df[c].iloc[r]!r} is not a finite number "
+            cell = df[c].iloc[r]
+            shown = repr(cell) if isinstance(cell, str) else "empty or NaN" if pd.isna(cell) else f"{float(cell):g}"
+            fail(f"column {c!r} {what} {r + first}: {shown} is not a finite number "
                  f"({bad.size} such value(s)); allowed: finite numbers")
     if some:
         A = df[list(APPROACH_COLUMNS)].to_numpy(float)
