@@ -459,6 +459,13 @@ REFUSED += [
          "field 'codesign.cases[1].objectives'", "dynamics.motors"),
 ]
 
+REFUSED += [
+    case("fmu-dynamics-arm-without-motors", both(
+        arm(lambda d: (d["dynamics"].pop("motors"), d["dynamics"].pop("motor_columns"))),
+        sub("fmu_check.dynamics.arms", ["apple6", "iiwa14", "edited_arm"])),
+        "field 'fmu_check.dynamics.arms[2]'", "no motors", AFILE),
+]
+
 ACCEPTED = [
     ok("run_name-dash-underscore", top(run_name="pepper-trial_2"), "one folder name of letters, digits, - and _"),
     ok("run_name-64", top(run_name="r" * 64), "64 characters is the stated limit"),
@@ -582,12 +589,13 @@ LOAD_MODULES = ["pipeline/config.py", "pipeline/checks/__init__.py", "pipeline/c
                 "casadi_models/arm.py", "casadi_models/inertia.py", "casadi_models/views.py",
                 "pipeline/apple/settings.py", "pipeline/tomato_harvest/settings.py",
                 "pipeline/tomato_prune/settings.py", "pipeline/vine_prune/settings.py",
-                "pipeline/codesign/settings.py"]
+                "pipeline/codesign/settings.py", "pipeline/toolkit/tasks.py"]
 TYPED = {"ArmFileError", "TaskFileError", "ConfigError", "FieldError", "_error", "_fail", "fail", "as_field_error"}
 # Raises in these modules that are not reached while loading (the arm's methods at run time).
 # section_view's ValueErrors are re-raised by parse_view as ArmFileError (file, field).
+# tasks.py: sampling (_generate) and _region_corners run on loaded, valid tasks only.
 RUNTIME_FUNCTIONS = {"design_vector", "bodies", "_construction_parts", "section_with_defaults", "with_twist",
-                     "section_view"}
+                     "section_view", "_generate", "_region_corners"}
 
 
 def _raises(path: Path):

@@ -8,7 +8,8 @@ JSON schema cannot say is checked in this package:
 - each study section passes its own settings checks (``pipeline/<study>/settings.py``) and
   names an arm of the family the study needs (:mod:`.families`);
 - each codesign case: its ``task_sizes`` name sets and counts the task file has, and its
-  task file's targets lie at a plausible distance for its arm (:mod:`.cases`).
+  task file's targets lie at a plausible distance for its arm (:mod:`.cases`);
+- every arm the dynamics FMU checks has motors (:func:`.studies.dynamics_arms`).
 
 Every refusal is a :class:`FieldError` (the field and the problem); ``check_config`` adds the
 config files, so the user reads one line: file, field, what is allowed.
@@ -53,3 +54,4 @@ def precheck(config: Mapping[str, Any], given: set[str] | None = None) -> None:
     families.check(sections)
     studies.check(sections)
     cases.check(sections)
+    studies.dynamics_arms(config)  # the rule file uses the defaults too

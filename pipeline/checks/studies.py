@@ -51,6 +51,22 @@ CHECKS: dict[str, Callable[[Mapping[str, Any]], None]] = {
 }
 
 
+def dynamics_arms(config: Mapping[str, Any]) -> None:
+    """Every arm whose motions the dynamics FMU checks (``fmu_check.dynamics.arms`` and each
+    codesign case's arm) has inertial data and motors (pipeline/rules/fmu_dynamics.smk)."""
+    from casadi_models.arm import load_arm
+
+    dyn = (config.get("fmu_check") or {}).get("dynamics") or {}
+    named = [(f"fmu_check.dynamics.arms[{i}]", a) for i, a in enumerate(dyn.get("arms") or [])]
+    named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate((config.get("codesign") or {}).get("cases") or [])]
+    for fieldname, name in named:
+        arm = load_arm(name)
+        if arm.dynamics is None or not arm.dynamics.motors:
+            raise FieldError(fieldname, f"arm {name!r}: {arm.path}: field 'dynamics.motors': no motors; allowed: an "
+                             "arm file with dynamics (links or construction) and dynamics.motors, as the dynamics FMU "
+                             "checks its motions")
+
+
 def check(config: Mapping[str, Any]) -> None:
     for section, fn in CHECKS.items():
         if section not in config:

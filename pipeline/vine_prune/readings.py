@@ -66,7 +66,8 @@ def write_arm_variant(arm_name: str, reading: Mapping[str, Any], out_path: str |
     data = load_yaml(arm_path(arm_name))
     scale = {"deg": 1.0, "rad": math.pi / 180}[data["units"]["angle"]]
     data["joints"][1][2] = float(reading["joint2_twist_deg"]) * scale
-    data["name"] = f"{data['name']}_{reading['name']}"
+    # named after its file (casadi_models.arm.check_name); the study writes <arm>_<reading>.yaml
+    data["name"] = Path(out_path).stem
     data["notes"] = list(data.get("notes") or []) + [
         f"Reading {reading['name']} of vine_prune: twist of joint 2 = {reading['joint2_twist_deg']} deg."]
     out = Path(out_path)
