@@ -584,24 +584,29 @@ def test_bin_run_dry_run_refuses_before_snakemake(tmp_path):
 # typed errors carry the file and field (ArmFileError, TaskFileError, ConfigError, FieldError);
 # the settings modules' plain ValueErrors start with "config <section>.<field>:", which
 # pipeline.checks.as_field_error reads.
-LOAD_MODULES = ["pipeline/config.py", "pipeline/checks/__init__.py", "pipeline/checks/run_name.py",
-                "pipeline/checks/families.py", "pipeline/checks/studies.py", "pipeline/checks/cases.py",
-                "casadi_models/arm.py", "casadi_models/inertia.py", "casadi_models/views.py",
-                "pipeline/apple/settings.py", "pipeline/tomato_harvest/settings.py",
-                "pipeline/tomato_prune/settings.py", "pipeline/vine_prune/settings.py",
-                "pipeline/codesign/settings.py", "pipeline/toolkit/tasks.py"]
-TYPED = {"ArmFileError", "TaskFileError", "ConfigError", "FieldError", "_error", "_fail", "fail", "as_field_error"}
-# Raises in these modules that are not reached while loading (the arm's methods at run time).
-# section_view's ValueErrors are re-raised by parse_view as ArmFileError (file, field).
-# tasks.py: sampling (_generate) and _region_corners run on loaded, valid tasks only.
+LOAD_MODULES = {  # module -> the functions of it that run while loading (None: all but RUNTIME_FUNCTIONS)
+    "pipeline/config.py": None, "pipeline/checks/__init__.py": None, "pipeline/checks/run_name.py": None,
+    "pipeline/checks/families.py": None, "pipeline/checks/studies.py": None, "pipeline/checks/cases.py": None,
+    "casadi_models/arm.py": None, "casadi_models/inertia.py": None, "casadi_models/views.py": None,
+    "casadi_models/urdf.py": None, "casadi_models/yamlio.py": None, "pipeline/toolkit/tasks.py": None,
+    "pipeline/apple/settings.py": None, "pipeline/tomato_harvest/settings.py": None,
+    "pipeline/tomato_prune/settings.py": None, "pipeline/vine_prune/settings.py": None,
+    "pipeline/codesign/settings.py": None, "pipeline/toolkit/motion.py": {"torque_settings", "motion_settings", "num"},
+}
+TYPED = {"ArmFileError", "TaskFileError", "ConfigError", "FieldError", "YamlFileError", "_DuplicateKey", "_error",
+         "_fail", "fail", "as_field_error"}
+# Raises in these modules that are not reached while loading: the arm's methods at run time;
+# section_view's ValueErrors are re-raised by parse_view as ArmFileError (file, field);
+# tasks.py's sampling (_generate) and _region_corners run on loaded, valid tasks only.
 RUNTIME_FUNCTIONS = {"design_vector", "bodies", "_construction_parts", "section_with_defaults", "with_twist",
                      "section_view", "_generate", "_region_corners"}
 
 
-def _raises(path: Path):
+def _raises(path: Path, only: set[str] | None):
     tree = ast.parse(path.read_text())
     for fn in ast.walk(tree):
-        if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)) and fn.name not in RUNTIME_FUNCTIONS:
+        if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)) and fn.name not in RUNTIME_FUNCTIONS \
+                and (only is None or fn.name in only):
             for node in ast.walk(fn):
                 if isinstance(node, ast.Raise) and node.exc is not None:
                     yield fn.name, node
@@ -620,8 +625,8 @@ def _message_start(call: ast.Call) -> str:
 
 def test_every_load_time_error_names_file_and_field():
     problems = []
-    for rel in LOAD_MODULES:
-        for fn, node in _raises(ROOT / rel):
+    for rel, only in LOAD_MODULES.items():
+        for fn, node in _raises(ROOT / rel, only):
             exc = node.exc
             if isinstance(exc, ast.Name):  # re-raise of a caught error
                 continue
