@@ -256,6 +256,7 @@ def parse_arm(data: Any, path: Path | str = "<arm>") -> Arm:
         arm = replace(arm, dynamics=dyn)
         inertia.check_bodies(arm, path)
         inertia.check_link_extents(arm, path, data["units"]["length"])
+        inertia.check_payload(arm, path, data["units"]["length"])
     return arm
 
 

@@ -534,3 +534,20 @@ def check_link_extents(arm, path, unit: str = "m") -> None:
                          f"largest principal moment {I_max:.4g} kg m^2 for a {L.mass:g} kg body within "
                          f"{far + MIN_LINK_M + length:.3g} m of its centre of mass; allowed: <= {INERTIA_SLACK:g} x "
                          f"m r^2 = {bound:.4g} kg m^2 (check dynamics.units.inertia and the mass unit)")
+
+
+def check_payload(arm, path, unit: str = "m") -> None:
+    """The payload's centre (from the tool frame) and radius within the arm's own reach: a
+    payload larger than the arm that carries it is a unit slip."""
+    from .arm import implied_reach
+
+    pl = arm.dynamics.payload if arm.dynamics is not None else None
+    if pl is None:
+        return
+    reach = implied_reach(arm)
+    scale = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}.get(unit, 1.0)
+    for key, value in (("com", float(np.linalg.norm(pl.com))), ("radius", pl.radius)):
+        if value > reach:
+            raise _error(path, f"dynamics.payload.{key}", f"{value / scale:.4g} {unit} = {value:.4g} m from the tool "
+                         f"frame, beyond the arm's largest reach {reach:.3g} m; allowed: <= the reach (check "
+                         "units.length)")

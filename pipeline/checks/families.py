@@ -25,8 +25,9 @@ def _apple(arm: Arm) -> str | None:
     try:
         geometry_of(arm)
     except ValueError as exc:
+        detail = f": {str(exc).split(': ', 1)[-1]}" if arm.joint_types == "RRRRRR" else ""
         return ("a standard-DH 6R arm of the UR type of Guo et al. 2023 Table 2 for the analytic IK "
-                f"(alpha 90, 0, 0, 90, -90, 0 deg; e.g. apple6): {str(exc).split(': ', 1)[-1]}")
+                f"(alpha 90, 0, 0, 90, -90, 0 deg; e.g. apple6){detail}")
     return None
 
 
@@ -46,9 +47,10 @@ def _tomato_prune(arm: Arm) -> str | None:
 
 def _names(types: str, names: tuple[str, ...], example: str, what: str) -> Callable[[Arm], str | None]:
     def check(arm: Arm) -> str | None:
-        if arm.joint_types != types or set(arm.design_names) != set(names):
+        # in this order: the study reads designs as vectors in the arm file's order
+        if arm.joint_types != types or tuple(arm.design_names) != names:
             return (f"{what}: joints {types} ({len(types)} joints) and exactly the design variables "
-                    f"{list(names)} (e.g. {example})")
+                    f"{list(names)} in this order (e.g. {example})")
         return None
     return check
 
