@@ -325,6 +325,7 @@ REFUSED = [
          TP, TFILE, "'units.length'", "more than 10 x", "are the lengths in mm?"),
     case("table-m-numbers-declared-mm", task(base="table", csv="x,y,z\n0,0.6,0.5\n0.1,0.65,0.7\n"),
          TP, TFILE, "'units.length'", "less than 1% of", "are the lengths in m?"),
+    case("table-all-at-the-base", task(base="table", csv="x,y,z\n0,0,0\n"), TP, TFILE, "'units.length'", "less than 1% of"),
     # ---- task files: ranges, units and plausibility (issue 22: negative range, m/mm slips)
     case("issue22-radius-range-negative", task(gen(radius=[120, 40])), TP, TFILE,
          "'target_sets[0].generator.radius'", "upper - lower = -80 < 0"),

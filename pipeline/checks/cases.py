@@ -45,9 +45,11 @@ def check(config: Mapping[str, Any]) -> None:
             word = (f"more than {FAR:g} x" if d > FAR * reach else f"less than {NEAR:.0%} of")
             in_file = d / LENGTH[unit]
             # the unit that would put the farthest target nearest half the reach
-            hint = sorted(LENGTH, key=lambda u: abs(math.log(in_file * LENGTH[u] / (0.5 * reach))))[:1]
+            hint = (sorted(LENGTH, key=lambda u: abs(math.log(in_file * LENGTH[u] / (0.5 * reach))))[:1]
+                    if in_file > 0 else [])
+            in_m = "" if unit == "m" else f" = {d:.4g} m"
             raise FieldError(f"{where}.task", f"{c['task']}: field 'units.length': the targets of set {set_name!r} lie "
-                             f"up to {in_file:.4g} {unit}{'' if unit == 'm' else f' = {d:.4g} m'} from the arm base, {word} the largest reach "
+                             f"up to {in_file:.4g} {unit}{in_m} from the arm base, {word} the largest reach "
                              f"{reach:.3g} m of arm {arm.name}; allowed: {NEAR:.0%} to {FAR:g} x the reach"
                              + (f" (are the lengths in {hint[0]}?)" if hint and hint[0] != unit else ""))
 
