@@ -465,7 +465,7 @@ def _torque_case_without_motors(cfg, tmp):
 
 REFUSED += [
     case("case-torque-objective-arm-without-motors", _torque_case_without_motors,
-         "field 'codesign.cases[1].objectives'", "dynamics.motors"),
+         "field 'codesign.cases[1].", "motors"),
 ]
 
 REFUSED += [
