@@ -45,6 +45,21 @@ def _codesign(c: Mapping[str, Any]) -> None:
     settings(c)
 
 
+def _motions(section: str) -> Callable[[Mapping[str, Any]], None]:
+    """A study's ``motions`` block (pipeline/toolkit/motion.py; the motions job reads it)."""
+    def check(c: Mapping[str, Any]) -> None:
+        from pipeline.toolkit.motion import motion_settings
+
+        if "motions" in c:
+            motion_settings(c["motions"], f"{section}.motions")
+        if section == "vine_prune" and "motions" in c and "planning" in c:
+            planner, run = c["motions"].get("planner"), list(c["planning"].get("planners") or [])
+            if planner is not None and planner not in run:
+                raise FieldError(f"{section}.motions.planner", f"got {planner!r}, a planner the planning step does not "
+                                 f"run; allowed: one of vine_prune.planning.planners {run}")
+    return check
+
+
 CHECKS: dict[str, Callable[[Mapping[str, Any]], None]] = {
     "apple_pick": _apple, "tomato_harvest": _tomato_harvest, "tomato_prune": _tomato_prune,
     "vine_prune": _vine_prune, "codesign": _codesign,
@@ -67,8 +82,11 @@ def dynamics_arms(config: Mapping[str, Any]) -> None:
                              "checks its motions")
 
 
+MOTION_CHECKS = {s: _motions(s) for s in ("tomato_harvest", "tomato_prune", "vine_prune")}
+
+
 def check(config: Mapping[str, Any]) -> None:
-    for section, fn in CHECKS.items():
+    for section, fn in [*CHECKS.items(), *MOTION_CHECKS.items()]:
         if section not in config:
             continue
         try:
