@@ -316,6 +316,13 @@ REFUSED = [
          "field 'tomato_harvest.motions.dt_s'", "dt_s <= min_segment_s"),
     case("vine-motions-dt-longer", both(sub("vine_prune.motions.dt_s", 0.1), sub("vine_prune.motions.min_segment_s", 0.05)),
          "field 'vine_prune.motions.dt_s'", "dt_s <= min_segment_s"),
+    case("vine-section-not-a-view", both(
+        arm(lambda d: (d.update(joints=d["joints"][:3] + [["R", 0, 90, "l3", 0, -120, 120]]), d.pop("dynamics")),
+            base="prubot7", name="prubot4_plain"),
+        section("vine_prune", arm_section="prubot4_plain")),
+        "field 'vine_prune.arm_section'", "not a view of the 7R arm", "readings[2] (twist2_plus90)"),
+    case("apple-orchard-range-reversed", sub("apple_pick.orchard.fruit_height_m", [2.6, 0.6]),
+         "apple_pick.orchard.fruit_height_m", "lo"),
     # ---- task files: tables read and checked before any job (issue 22: NaN, text, missing column, header only)
     case("issue22-table-nan", task(base="table", csv="x,y,z\n0,600,500\n0,nan,700\n"),
          TP, TFILE, "'target_sets[0].generator.file'", "column 'y' line 3: empty or NaN", "finite numbers"),

@@ -18,6 +18,10 @@ def _apple(c: Mapping[str, Any]) -> None:
     s.limits(c["limits"])
     s.hypotheses(c["workspace"])
     s.dexterous_settings(c["dexterous"])
+    if "orchard" in c and "base_height_m" in c:
+        from pipeline.toolkit.orchard import orchard_from_config
+
+        orchard_from_config(c["orchard"], c["base_height_m"])
 
 
 def _tomato_harvest(c: Mapping[str, Any]) -> None:
@@ -34,9 +38,17 @@ def _tomato_prune(c: Mapping[str, Any]) -> None:
 
 
 def _vine_prune(c: Mapping[str, Any]) -> None:
+    from casadi_models.arm import arm_path
+    from pipeline.vine_prune.readings import changes_arm
     from pipeline.vine_prune.settings import check
+    from pipeline.yamlio import load_yaml
 
     check(c)
+    for i, r in enumerate(c.get("readings") or []):
+        if changes_arm(r) and "view_of" not in load_yaml(arm_path(c["arm_section"])):
+            raise FieldError("vine_prune.arm_section", f"{c['arm_section']!r} is not a view of the 7R arm, and reading "
+                             f"vine_prune.readings[{i}] ({r.get('name')}) changes the arm; allowed: a view file "
+                             "(view_of: <7R arm>, casadi_models/views.py), e.g. prubot_arm4")
 
 
 def _codesign(c: Mapping[str, Any]) -> None:
