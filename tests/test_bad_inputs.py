@@ -2,7 +2,7 @@
 
 Each case edits the smoke config (config.yaml + smoke.yaml), a task file, an arm file or a
 table, then calls the pre-check that the Snakefile and ``bin/run`` share
-(:func:`pipeline.config.check_config`) directly. A refusal must be one line naming the config
+(:func:`pipeline.workflow.precheck.check_config`) directly. A refusal must be one line naming the config
 file, the config field, the edited task/arm file and its field where there is one, and what is
 allowed. A few inputs are accepted on purpose; each carries the reason beside it. A handful of
 cases go through ``snakemake -n`` and ``bin/run -n`` to show that the shared path refuses them
@@ -25,7 +25,8 @@ from typing import Callable
 import pytest
 import yaml
 
-from pipeline.config import ROOT, ConfigError, _merge, check_config, read_config_file
+from pipeline.core.config import ROOT, ConfigError, _merge, read_config_file
+from pipeline.workflow.precheck import check_config
 
 BAD = "bad.yaml"  # the name of the user's config file in the messages
 SOURCES = ["config/config.yaml", "config/smoke.yaml", BAD]
@@ -527,7 +528,7 @@ ACCEPTED = [
 def arms_dir(tmp_path, monkeypatch):
     """casadi_models/arms as a temporary folder (links to the shipped files), where an edited
     arm file is written as a user would add one."""
-    import casadi_models.arm as arm_module
+    import casadi_models.arm_files as arm_module
 
     d = tmp_path / "arms"
     d.mkdir()
@@ -614,13 +615,15 @@ def test_bin_run_dry_run_refuses_before_snakemake(tmp_path):
 # raise reaches the user through check_config as "config (<files>): field '<field>': ...":
 # typed errors carry the file and field (ArmFileError, TaskFileError, ConfigError, FieldError);
 # the settings modules' plain ValueErrors start with "config <section>.<field>:", which
-# pipeline.checks.as_field_error reads.
+# pipeline.workflow.checks.as_field_error reads.
 LOAD_MODULES = {  # module -> the functions of it that run while loading (None: all but RUNTIME_FUNCTIONS)
-    "pipeline/config.py": None, "pipeline/checks/__init__.py": None, "pipeline/checks/run_name.py": None,
-    "pipeline/checks/families.py": None, "pipeline/checks/studies.py": None, "pipeline/checks/cases.py": None,
+    "pipeline/core/config.py": None, "pipeline/workflow/precheck.py": None, "casadi_models/arm_files.py": None,
+    "pipeline/workflow/checks/__init__.py": None, "pipeline/workflow/checks/errors.py": None,
+    "pipeline/workflow/checks/run_name.py": None,
+    "pipeline/workflow/checks/families.py": None, "pipeline/workflow/checks/studies.py": None, "pipeline/workflow/checks/cases.py": None,
     "casadi_models/arm.py": None, "casadi_models/inertia.py": None, "casadi_models/views.py": None,
     "casadi_models/urdf.py": None, "casadi_models/yamlio.py": None, "pipeline/toolkit/tasks.py": None,
-    "pipeline/apple/settings.py": None, "pipeline/tomato_harvest/settings.py": None,
+    "pipeline/apple_pick/settings.py": None, "pipeline/tomato_harvest/settings.py": None,
     "pipeline/tomato_prune/settings.py": None, "pipeline/vine_prune/settings.py": None,
     "pipeline/codesign/settings.py": None, "pipeline/toolkit/motion.py": {"torque_settings", "motion_settings", "num"},
 }
