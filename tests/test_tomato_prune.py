@@ -3,6 +3,8 @@ map against per-form solutions, determinism and config errors."""
 import copy
 
 import numpy as np
+import re
+
 import pytest
 import yaml
 
@@ -121,7 +123,7 @@ def test_bad_settings_name_the_field(section, patch, field):
     ({"posture": {"d1_step_mm": 0.0}}, "tomato_prune.posture.d1_step_mm"),
     ({"arm": "apple7"}, "tomato_prune.arm"),
     ({"casadi": {"n_cold_starts": 0}}, "tomato_prune.casadi.n_cold_starts"),
-    ({"casadi": {"minimax_weights": [1.0, -1.0]}}, "tomato_prune.casadi.minimax_weights.1"),
+    ({"casadi": {"minimax_weights": [1.0, -1.0]}}, "tomato_prune.casadi.minimax_weights[1]"),  # list items as [i]
     ({"casadi": {"method": "newton"}}, "tomato_prune.casadi.method"),
     ({"casadi": {"ipopt_points": -1}}, "tomato_prune.casadi.ipopt_points"),
     ({"sensitivity": {"variants": {"x": {"row_gap_mm": 3}}}}, "tomato_prune.sensitivity.variants.x.row_gap_mm"),
@@ -133,7 +135,7 @@ def test_bad_config_is_refused_by_the_schema(patch, field):
             cfg["tomato_prune"][key].update(sub)
         else:
             cfg["tomato_prune"][key] = sub
-    with pytest.raises(ConfigError, match=rf"my.yaml.*field '{field}'"):
+    with pytest.raises(ConfigError, match=rf"my.yaml.*field '{re.escape(field)}'"):
         check_config(cfg, ["my.yaml"])
 
 
