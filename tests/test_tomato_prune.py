@@ -1,10 +1,9 @@
 """tomato_prune: posture-optimal IK round trips, the alpha band, hard limits, the reachability
 map against per-form solutions, determinism and config errors."""
 import copy
-
-import numpy as np
 import re
 
+import numpy as np
 import pytest
 import yaml
 
