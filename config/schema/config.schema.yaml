@@ -10,10 +10,7 @@ properties:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"
     maxLength: 64
-    description: >-
-      name of this run: its outputs go to results/<run_name>/ (recorded in every summary.json);
-      one folder name of letters, digits, - and _, not a folder the pipeline writes at the top of
-      results/ (_build, logs, benchmarks)
+    description: "folder results/<run_name>/ of this run's outputs (recorded in every summary.json); not _build, logs or benchmarks"
   seed:
     type: integer
     minimum: 0
