@@ -7,7 +7,7 @@
  *
  * The hand-written C knows no arm. M(q, p), h(q, qd, p) = C(q, qd) qd + g(q, p) and g(q, p)
  * (arm_dynamics_terms) and the tool pose (arm_dynamics_pose) are C code that CasADi generates
- * per arm from the pipeline's own RNEA and kinematics (pipeline/fmu/dynamics_codegen.py);
+ * per arm from the pipeline's own RNEA and kinematics (pipeline/fmu/dynamics/codegen.py);
  * arm_dynamics_arm.h, generated with them, gives N_JOINTS and N_DESIGN. The design vector p,
  * the motors (gear, rotor inertia, friction, peak torque, speed), the controller and its
  * gains are FMU parameters.
