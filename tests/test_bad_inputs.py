@@ -631,9 +631,10 @@ TYPED = {"ArmFileError", "TaskFileError", "ConfigError", "FieldError", "YamlFile
          "_fail", "fail", "as_field_error"}
 # Raises in these modules that are not reached while loading: the arm's methods at run time;
 # section_view's ValueErrors are re-raised by parse_view as ArmFileError (file, field);
-# tasks.py's sampling (_generate) and _region_corners run on loaded, valid tasks only.
+# tasks.py's sampling (_generate) and _region_corners run on loaded, valid tasks only; urdf.py's
+# writer (arm_to_urdf, gravity_rotation) runs in the URDF jobs on loaded arms.
 RUNTIME_FUNCTIONS = {"design_vector", "bodies", "_construction_parts", "section_with_defaults", "with_twist",
-                     "section_view", "_generate", "_region_corners"}
+                     "section_view", "_generate", "_region_corners", "arm_to_urdf", "gravity_rotation"}
 
 
 def _raises(path: Path, only: set[str] | None):
