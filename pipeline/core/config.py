@@ -106,7 +106,10 @@ def _registry(schema_path: Path) -> Registry:
 
 
 def _field(error: jsonschema.ValidationError) -> str:
-    path = ".".join(str(p) for p in error.absolute_path)
+    # list items as [i], as the cross-field checks write them: codesign.cases[0].optimiser.pc
+    path = ""
+    for p in error.absolute_path:
+        path += f"[{p}]" if isinstance(p, int) else (f".{p}" if path else str(p))
     if error.validator == "required":
         missing = error.message.split("'")[1] if "'" in error.message else "?"
         path = f"{path}.{missing}" if path else missing
@@ -127,6 +130,9 @@ def _allowed(error: jsonschema.ValidationError) -> str:
         parts.append(f"one of {s['enum']}")
     if "type" in s:
         parts.append(f"type {s['type']}")
+    if error.validator == "pattern":
+        parts.append(f"matching {s['pattern']}" + (f": {' '.join(str(s['description']).split())}"
+                                                   if "description" in s else ""))
     if error.validator == "type" and s.get("type") == "integer" and isinstance(error.instance, float):
         parts.append(f"write {error.instance:.0f}, not {error.instance!r}" if error.instance.is_integer()
                      else "a whole number")
