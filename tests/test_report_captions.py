@@ -9,7 +9,11 @@ from pipeline.core.config import ROOT
 from pipeline.workflow.precheck import load_config
 from pipeline.reporting.pdf import render_rst
 
-CAPTIONS = sorted(p for p in (ROOT / "pipeline" / "report").glob("*.rst") if p.name != "workflow.rst")
+CAPTIONS = sorted((ROOT / "pipeline" / "reporting" / "captions").glob("*.rst"))
+
+
+def test_the_captions_are_found():
+    assert len(CAPTIONS) > 40  # an empty glob would skip every caption test silently
 RAW_PYTHON = re.compile(r"\[\s*['\"\d-]|\{\s*'|'\s*\]|\]\s*\]")
 CONFIGS = {"full": ["config/config.yaml"], "smoke": ["config/config.yaml", "config/smoke.yaml"]}
 
