@@ -55,8 +55,11 @@ def _run(wf: Path, **env) -> subprocess.CompletedProcess:
 
 def _start_and_interrupt(wf: Path, sig: int) -> int:
     """Start the workflow, wait until the slow job b runs, send ``sig`` to the whole run."""
+    # A process started with SIGINT ignored (as a pytest-xdist worker may be) passes the
+    # ignore on to its children, and Snakemake would never see the Ctrl-C: restore it.
     p = subprocess.Popen(_cmd(), cwd=wf, env=dict(os.environ, SLEEP_B="30"), stdout=subprocess.DEVNULL,
-                         stderr=subprocess.DEVNULL, start_new_session=True)
+                         stderr=subprocess.DEVNULL, start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 60
     while not (wf / "started_b").exists():
         assert time.time() < deadline and p.poll() is None, "job b never started"
