@@ -5,7 +5,9 @@ band, the sampled wrist pre-filter) and the same cold evaluation after the move 
 verdicts, faster pre-filter and packing) against the co-design loop's warm evaluation
 (:class:`pipeline.toolkit.objectives.Evaluator` with ``warm_start``: each design starts from
 the nearest evaluated design's postures and gives up early in the bands that design needed
-no solution in), on the same sequence of designs in one process. The sequence is the one a
+no solution in), on the same sequence of designs in one process; and that warm evaluation with
+and without the reach escalation of the targets the first pass misses (codesign reach.escalation,
+on by default; off is today's loop). The sequence is the one a
 seeded NSGA-II run (cold) visits. Prints both rates, their ratio and the agreement of the
 per-target verdicts (reached or not) and of sigma and reachability.
 
@@ -109,6 +111,13 @@ def main() -> None:
     case = case_settings(section_with_defaults({"cases": [c]})["cases"][0], 0)
     sampled, _ = task_study(case, seed)
     assert np.array_equal(sampled.T, T)
+    # today's loop settings: no escalation of the targets the first pass misses
+    flat = case_settings(section_with_defaults({"cases": [dict(c, reach=dict(c["reach"], escalation={"max_starts": 0}))]})[
+        "cases"][0], 0)
+    ev_flat = evaluator(flat, kin, sampled, seed, args.threads)
+    t0 = time.perf_counter()
+    old = [ev_flat(d) for d, _ in cold]
+    t_old = time.perf_counter() - t0
     warm = evaluator(case, kin, sampled, seed, args.threads)
     t0 = time.perf_counter()
     new = [warm(d) for d, _ in cold]
@@ -126,7 +135,15 @@ def main() -> None:
     print(f"cold, today's evaluate_design:  {n / t_cold:8.1f} designs/s  ({t_cold:.2f} s)")
     print(f"cold, after the move:           {n / t_moved:8.1f} designs/s  ({t_moved:.2f} s); "
           f"same free angles as today: {identical}")
-    print(f"warm + early exit (codesign):   {n / t_new:8.1f} designs/s  ({t_new:.2f} s)")
+    print(f"warm + early exit, no escalation (today's loop): {n / t_old:8.1f} designs/s  ({t_old:.2f} s)")
+    print(f"warm + early exit + escalation (codesign default, max_starts "
+          f"{case.reach.escalation.max_starts}): {n / t_new:8.1f} designs/s  ({t_new:.2f} s); "
+          f"ratio to today's loop {t_old / t_new:.2f}x")
+    esc_starts = np.mean([r.starts.sum() for r in new])
+    gained = np.mean([b.reachability - a.reachability for a, b in zip(old, new)])
+    print(f"escalation: {esc_starts:.0f} extra IK starts per design on average; reachability "
+          f"{100 * gained:+.3f} %-points on average; unsettled targets per design at the budget: "
+          f"mean {np.mean([r.unsettled for r in new]):.1f}, max {max(r.unsettled for r in new)}")
     print(f"speed-up against today: {t_cold / t_new:.2f}x (cold after the move: {t_cold / t_moved:.2f}x)")
     print(f"verdict agreement (reached or not, per target): {100 * agree:.3f} %; designs with identical "
           f"verdicts: {100 * same:.1f} %; largest |reachability difference| {100 * d_reach:.3f} %-points; "

@@ -47,6 +47,23 @@ properties:
             tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01}
             tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001}
             warm_start: {type: boolean, default: false, description: "start each design from the nearest evaluated design's postures"}
+            escalation:
+              type: object
+              additionalProperties: false
+              default: {}
+              description: >
+                extra IK starts for the targets a design's first pass (restarts above) did not reach, and
+                only for those: the postures of the nearest solved targets, the previous design's postures,
+                then seeded random postures in doubling rounds, every start turned about the arm's base axis
+                towards the target (pipeline/toolkit/reach.py). A target is given up when it has used
+                max_starts extra starts; targets beyond the design's largest reach or rejected by the
+                pre-filter are settled without a start. The summary reports the starts used and the targets
+                still unsettled at the budget (then the reached share is a lower bound). max_starts 0: off.
+              properties:
+                max_starts: {type: integer, minimum: 0, maximum: 100000, default: 32, description: "budget of extra IK starts per target not reached by the first pass"}
+                neighbours: {type: integer, minimum: 0, maximum: 100, default: 4, description: "nearest solved targets whose postures are tried first (one start each)"}
+                first_round: {type: integer, minimum: 1, maximum: 10000, default: 8, description: "random starts of the first random round (doubled each round)"}
+                align_base: {type: boolean, default: true, description: "turn every start about the arm's base axis (first revolute joint, only prismatic joints along it before) so the tool points at the target's azimuth"}
             prefilter:
               type: object
               additionalProperties: false

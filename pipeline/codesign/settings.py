@@ -12,6 +12,7 @@ from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
 from pipeline.toolkit.objectives import TORQUE_NAMES
 from pipeline.toolkit.optimise import NSGA2Settings
+from pipeline.toolkit.reach import Escalation
 
 SECTION = "codesign"
 
@@ -28,6 +29,7 @@ class Reach:
     tol_rot_deg: float
     warm_start: bool
     prefilter: dict | None
+    escalation: Escalation = Escalation()
 
 
 @dataclass(frozen=True)
@@ -103,7 +105,7 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         task_sizes=dict(c.get("task_sizes", {})),
         namespace=tuple(c.get("seed_namespace", [SECTION, c["name"]])),
         reach=Reach(int(r["restarts"]), int(r["max_iter"]), r["tol_pos_mm"] * 1e-3, float(r["tol_rot_deg"]),
-                    bool(r["warm_start"]), dict(pre) if pre else None),
+                    bool(r["warm_start"]), dict(pre) if pre else None, Escalation(**r.get("escalation", {}))),
         objectives=objs, constraints=cons,
         optimiser=NSGA2Settings(int(o["pop_size"]), int(o["n_gen"]), float(o["pc"]), float(o["pm"]),
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),

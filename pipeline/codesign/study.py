@@ -132,9 +132,18 @@ def evaluator(case: Case, kin: Kinematics, st: SampledTask, seed: int, threads: 
     torque objectives' motion set (:func:`motion_set`)."""
     warm = case.reach.warm_start if warm_start is None else warm_start
     s_ik, opts, pre = seed_from(seed, *case.namespace, "ik"), ik_options(case, threads), prefilter_for(case, kin, warm)
-    reach = lambda p, q0, hint: evaluate_task(kin, st, p, s_ik, opts, pre(p) if pre else None, q0, hint)  # noqa: E731
+    esc = case.reach.escalation if case.reach.escalation.max_starts > 0 else None
+
+    def reach(p, q0, hint, near: Reach | None = None):
+        q_prev = gave_up = None
+        if near is not None and not warm:
+            q_prev = near.q  # the cold first pass stays the design's own; escalation starts from the neighbour's
+        if near is not None and warm and near.starts is not None:
+            gave_up = ~near.reachable & ~near.excluded & (near.starts > 0)  # escalated there in vain
+        return evaluate_task(kin, st, p, s_ik, opts, pre(p) if pre else None, q0, hint, esc, q_prev, gave_up)
+
     ms = None if limits is None else motion_set(case, kin, len(st.T), seed, limits)
-    return Evaluator(kin, reach, warm, motion_set=ms)
+    return Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None)
 
 
 def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:

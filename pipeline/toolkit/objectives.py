@@ -116,16 +116,20 @@ class Evaluator:
     ``warm_start``, each new design starts every target from the postures of the nearest
     design evaluated so far (distance in the box-normalised design space) where that design
     solved it (the cold mid-range start elsewhere), and gives up early in the bands that
-    design needed no solution in.
+    design needed no solution in. With ``previous_postures`` (reach escalation on) the nearest
+    evaluated design's :class:`Reach` (None for the first) is handed to ``reach`` as its fourth
+    argument: its postures seed the escalation (cold), and the targets it escalated in vain get
+    a short budget (warm, the early exit of :func:`pipeline.toolkit.reach.budgets`).
     """
 
     kin: Kinematics
-    reach: Callable[[np.ndarray, np.ndarray | None, np.ndarray | None], Reach]
+    reach: Callable[..., Reach]
     warm_start: bool = False
     cache: dict = field(default_factory=dict)
     archive: list = field(default_factory=list)
     motion_set: MotionSet | None = None
     torque_cache: dict = field(default_factory=dict)
+    previous_postures: bool = False
 
     def torques(self, p: np.ndarray) -> dict:
         """The design's :class:`MotionSet` numbers (cached per design)."""
@@ -142,10 +146,16 @@ class Evaluator:
         p = self.kin.arm.design_vector(p)
         key = tuple(np.round(p, 12))
         if key not in self.cache:
-            near = self._nearest(p) if self.warm_start else None
-            r = self.reach(p, None, None) if near is None else self.reach(p, near.q, near.band)
+            near = self._nearest(p) if self.warm_start or self.previous_postures else None
+            if self.previous_postures:  # the reach escalation gets the nearest design's Reach
+                r = self.reach(p, None if near is None or not self.warm_start else near.q,
+                               None if near is None or not self.warm_start else near.band, near)
+            elif near is None:
+                r = self.reach(p, None, None)
+            else:
+                r = self.reach(p, near.q, near.band)
             self.cache[key] = r
-            if self.warm_start:
+            if self.warm_start or self.previous_postures:
                 self.archive.append((p, r))
         return self.cache[key]
 

@@ -12,6 +12,17 @@ deviation budget ``unsolved_deviation`` (Eq. 11: alpha = 0, i.e. 90 deg).
 A band's batch holds only the targets no narrower band solved that pass the optional
 ``prefilter`` (a necessary condition for a solution, e.g. :func:`spherical_wrist_filter`).
 ``q0`` warm-starts the first start of every target (e.g. a nearby design's postures).
+
+Escalation (:class:`Escalation`, :func:`escalate`): after that first pass, only the targets
+still not reached get more starts, until a stated budget of IK starts per target: first the
+postures of their nearest solved neighbours, then the previous design's postures (where the
+caller has them), then seeded random postures in doubling rounds. Every start is turned
+about the arm's base axis (where the arm has one: the first revolute joint, with only
+prismatic joints along that axis before it) so that the tool points at the target's azimuth:
+the analytic sub-solution of the waist angle. A target beyond the design's largest reach
+(:func:`largest_reach`) or rejected by the pre-filter in every band it could still improve in
+is *settled* (no solution exists); a target not reached when the budget is spent is
+*unsettled*, and then the reached share is a lower bound (:attr:`Reach.unsettled`).
 """
 from __future__ import annotations
 
@@ -55,6 +66,16 @@ class Reach:
     acceptable: float | np.ndarray
     unsolved_deviation: float = math.pi / 2
     band: np.ndarray | None = None  # index of the search band each target was solved in (-1: unsolved)
+    starts: np.ndarray | None = None     # escalation: extra IK starts spent per target (None: no escalation)
+    excluded: np.ndarray | None = None   # targets proven unreachable (reach bound, pre-filter)
+
+    @property
+    def unsettled(self) -> int:
+        """Targets not reached although no necessary condition excludes them: while > 0 the
+        reached share is a lower bound (0 without escalation data: unknown)."""
+        if self.excluded is None:
+            return 0
+        return int(np.sum(~self.reachable & ~self.excluded))
 
     @property
     def solved(self) -> np.ndarray:
@@ -87,6 +108,168 @@ class Reach:
         return float(np.mean(self.reachable))
 
 
+@dataclass(frozen=True)
+class Escalation:
+    """Extra IK starts for the targets a first pass did not reach (module docstring).
+
+    ``max_starts``: budget of extra starts per target (0: no escalation); ``neighbours``: the
+    postures of that many nearest solved targets are tried first (one start each);
+    ``first_round``: random starts of the first random round, doubled each round;
+    ``align_base``: turn every start about the arm's base axis towards the target."""
+
+    max_starts: int = 32
+    neighbours: int = 4
+    first_round: int = 8
+    align_base: bool = True
+
+    def __post_init__(self):
+        for k, lo in (("max_starts", 0), ("neighbours", 0), ("first_round", 1)):
+            v = getattr(self, k)
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise ValueError(f"reach escalation: {k} = {v!r}; allowed: an integer >= {lo}")
+
+
+def largest_reach(arm, p: np.ndarray) -> float:
+    """Upper bound of the base-to-tool distance [m] of design ``p`` over the joint ranges: the sum
+    over the DH rows of sqrt(a^2 + d^2) (d with a prismatic joint's variable at the end of its
+    range farther from 0) plus |tool d|; inf for a general (URDF) chain."""
+    if arm.convention not in ("standard", "modified"):
+        return math.inf
+    lo, hi = arm.joint_limits(p)
+    s = 0.0
+    for i, j in enumerate(arm.joints):
+        a, d = arm.resolve(j.a, p), arm.resolve(j.d, p)
+        if j.type == "P":
+            d = max(abs(d + lo[i]), abs(d + hi[i]))
+        s += math.hypot(a, d)
+    return s + abs(arm.tool_d)
+
+
+def beyond_reach(kin: Kinematics, T: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(N,) True where the target's position lies beyond :func:`largest_reach` (no solution)."""
+    return np.linalg.norm(T[:, :3, 3], axis=1) > largest_reach(kin.arm, p) * (1 + 1e-9) + 1e-12
+
+
+_AXES: dict[tuple, tuple[int, np.ndarray] | None] = {}
+
+
+def base_axis(kin: Kinematics, p: np.ndarray) -> tuple[int, np.ndarray] | None:
+    """(joint index, unit axis) of the arm's base axis at design ``p``, or None: the first revolute
+    joint, if every joint before it is prismatic along its axis and the axis line is fixed in
+    the base frame (checked at seeded random postures). Turning that joint turns the whole
+    chain after it rigidly about the line, so the tool's azimuth about it is the joint angle
+    plus a constant: the waist's analytic sub-solution."""
+    key = (id(kin), tuple(np.round(p, 12)))
+    if key in _AXES:
+        return _AXES[key]
+    arm, out = kin.arm, None
+    j = next((i for i, jt in enumerate(arm.joints) if jt.type == "R"), None)
+    if j is not None and arm.convention in ("standard", "modified"):
+        lo, hi = arm.joint_limits(p)
+        Q = np.random.default_rng(0).uniform(lo, hi, (4, kin.n))
+        F = kin.frames(Q, p)[:, j if arm.convention == "standard" else j + 1]
+        z, o = F[:, :3, 2], F[:, :3, 3]
+        off = o - o[:1]
+        line = off - np.einsum("ni,i->n", off, z[0])[:, None] * z[0]
+        prism_ok = all(abs(abs(float(np.dot(kin.frames(Q[:1], p)[0, i if arm.convention == "standard" else i + 1, :3, 2],
+                                            z[0]))) - 1) < 1e-9 for i in range(j))
+        if np.allclose(z, z[0], atol=1e-9) and np.allclose(line, 0, atol=1e-9) and prism_ok:
+            out = (j, z[0] / np.linalg.norm(z[0]), o[0])
+    if len(_AXES) > 256:
+        _AXES.clear()
+    _AXES[key] = out
+    return out
+
+
+def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """Starts ``q0`` (N, n) with the base-axis joint turned so that the tool's azimuth about that
+    axis equals the targets' ``X`` (N, 3) [m] (:func:`base_axis`); wrapped by 2 pi into the
+    joint's range where that helps, else clipped. Unchanged for an arm without a base axis."""
+    ax = base_axis(kin, p)
+    if ax is None or len(q0) == 0:
+        return q0
+    j, u, o = ax
+    x = _positions(kin, q0, p)
+    vx, vt = x - o, X - o
+    vx -= np.einsum("ni,i->n", vx, u)[:, None] * u
+    vt -= np.einsum("ni,i->n", vt, u)[:, None] * u
+    delta = np.arctan2(np.einsum("ni,ni->n", np.cross(vx, vt), np.broadcast_to(u, vx.shape)),
+                       np.einsum("ni,ni->n", vx, vt))
+    lo, hi = kin.arm.joint_limits(p)
+    qj = q0[:, j] + delta
+    qj = np.where(qj > hi[j], qj - 2 * np.pi, qj)
+    qj = np.where(qj < lo[j], qj + 2 * np.pi, qj)
+    out = q0.copy()
+    out[:, j] = np.clip(qj, lo[j], hi[j])
+    return out
+
+
+def _positions(kin: Kinematics, q: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Tool positions of ``q`` (N, n), the batch padded to a power of two (few mapped Functions)."""
+    N = len(q)
+    M = 1 << max(N - 1, 0).bit_length()
+    pad = np.concatenate([q, np.repeat(q[:1], M - N, axis=0)]) if M > N else q
+    return kin.positions(pad, p)[:N]
+
+
+# (indices into the open candidates, starts (k, n), restarts, seed) -> (ok (k,), starts used (k,))
+Attempt = Callable[[np.ndarray, np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]
+
+
+def escalate(kin: Kinematics, p: np.ndarray, X: np.ndarray, attempt: Attempt, esc: Escalation, seed: int,
+             solved_X: np.ndarray, solved_q: np.ndarray, q_prev: np.ndarray | None = None,
+             budget: np.ndarray | None = None) -> np.ndarray:
+    """Extra starts for ``len(X)`` open targets at positions ``X`` [m] until each is solved or has
+    used ``esc.max_starts`` starts; returns the starts used per target. ``attempt`` solves a
+    subset from given starts (and records what it solves); ``solved_X``/``solved_q``: positions
+    and postures of the targets already solved (the neighbours); ``q_prev`` (len(X), n): the
+    previous design's postures of these targets (NaN where it has none); ``budget`` (len(X),)
+    per-target budgets (default ``esc.max_starts`` each)."""
+    n_open = len(X)
+    used = np.zeros(n_open, int)
+    open_ = np.ones(n_open, bool)
+    lo, hi = kin.arm.joint_limits(p)
+    align = (lambda q, idx: align_to_targets(kin, p, q, X[idx])) if esc.align_base else (lambda q, idx: q)  # noqa: E731
+    rounds = 0
+
+    def run(idx: np.ndarray, q0: np.ndarray, restarts: int) -> None:
+        nonlocal rounds
+        rounds += 1
+        if idx.size == 0:
+            return
+        s = int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
+        ok, starts = attempt(idx, np.clip(align(q0, idx), lo, hi), restarts, s)
+        used[idx] += starts
+        open_[idx[ok]] = False
+
+    budget = np.full(n_open, esc.max_starts) if budget is None else np.asarray(budget, int)
+    if esc.max_starts <= 0 or n_open == 0:
+        return used
+    if esc.neighbours and len(solved_X):
+        d = np.linalg.norm(X[:, None, :] - solved_X[None, :, :], axis=2)
+        near = np.argsort(d, axis=1)[:, :esc.neighbours]
+        for k in range(near.shape[1]):
+            idx = np.flatnonzero(open_ & (used < budget))
+            run(idx, solved_q[near[idx, k]], 0)
+    if q_prev is not None:
+        idx = np.flatnonzero(open_ & (used < budget) & np.isfinite(q_prev).all(axis=1))
+        run(idx, q_prev[idx], 0)
+    rng = np.random.default_rng([seed, 0xE5CA1A7E])
+    r = esc.first_round
+    while True:
+        idx = np.flatnonzero(open_ & (used < budget))
+        if idx.size == 0:
+            break
+        # one engine call per round size: an aligned random start per target, then k - 1 seeded
+        # random restarts (k: the round's size or what is left of the target's budget)
+        k = np.minimum(r, budget[idx] - used[idx])
+        q0 = rng.uniform(lo, hi, (idx.size, kin.n))
+        for kk in np.unique(k):
+            run(idx[k == kk], q0[k == kk], int(kk) - 1)
+        r *= 2
+    return used
+
+
 def banded_spec(c: Mapping[str, Any], threads: int = 0) -> PostureFree:
     """The search of a config block in tomato_harvest's units: ``acceptable_deg`` [lo, hi] about
     90 deg, ``bands_deg``, ``restarts``, ``max_iter``, ``tol_pos_mm``, ``tol_rot_deg``; free axis y."""
@@ -99,7 +282,8 @@ def banded_spec(c: Mapping[str, Any], threads: int = 0) -> PostureFree:
 
 def posture_free(kin: Kinematics, T: np.ndarray, p: Sequence[float] | None, spec: PostureFree, seed: int,
                  prefilter: Prefilter | None = None, q0: np.ndarray | None = None,
-                 hint: np.ndarray | None = None) -> Reach:
+                 hint: np.ndarray | None = None, escalation: Escalation | None = None,
+                 q_prev: np.ndarray | None = None, gave_up: np.ndarray | None = None) -> Reach:
     """Banded posture-free IK of targets ``T`` (N, 4, 4) [m] for design vector ``p`` (SI).
 
     One batched engine call per band on the targets still unsolved (and passing the
@@ -109,6 +293,12 @@ def posture_free(kin: Kinematics, T: np.ndarray, p: Sequence[float] | None, spec
     solved each target (-1: never). In bands before its hint (all bands for -1) a target gets
     one start only (``q0``), no random restarts: it gives up early where the nearby design
     needed a wider band or failed. Without ``hint`` every band uses ``spec.options.restarts``.
+
+    ``escalation``: then the targets not reached get more starts (:func:`escalate`) in the
+    widest band within the acceptable bound (then the narrower ones from the solution found);
+    ``q_prev`` (N, n) the previous design's postures for it; ``gave_up`` (N,) the targets a nearby
+    design spent its whole budget on in vain (the warm start's early exit): these get the
+    neighbour and previous-design starts only. The first pass is the same with or without it.
     """
     pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
     phi, Q = np.full(len(T), np.nan), np.full((len(T), kin.n), np.nan)
@@ -134,7 +324,62 @@ def posture_free(kin: Kinematics, T: np.ndarray, p: Sequence[float] | None, spec
             ok = res.success
             phi[idx[ok]], Q[idx[ok]], band_of[idx[ok]] = res.free[ok, 0], res.q[ok], j
             todo = np.setdiff1d(todo, idx[ok])
-    return Reach(phi, Q, spec.acceptable, spec.unsolved_deviation, band_of)
+    r = Reach(phi, Q, spec.acceptable, spec.unsolved_deviation, band_of)
+    if escalation is None:
+        return r
+    return _escalate_banded(kin, T, pv, spec, seed, prefilter, r, escalation, q_prev, gave_up)
+
+
+def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
+    """Per-target start budgets: ``esc.max_starts``, or the neighbour and previous-design starts
+    only (``neighbours + 1``) where ``gave_up``."""
+    b = np.full(n, esc.max_starts)
+    if gave_up is not None:
+        b[np.asarray(gave_up, bool)] = min(esc.max_starts, esc.neighbours + 1)
+    return b
+
+
+def _escalate_banded(kin: Kinematics, T: np.ndarray, pv: np.ndarray, spec: PostureFree, seed: int,
+                     prefilter: Prefilter | None, r: Reach, esc: Escalation, q_prev: np.ndarray | None,
+                     gave_up: np.ndarray | None = None) -> Reach:
+    phi, Q, band_of = r.phi.copy(), r.q.copy(), r.band.copy()
+    within = [j for j, b in enumerate(spec.bands) if b <= spec.acceptable + 1e-9] or [0]
+    excluded = beyond_reach(kin, T, pv)
+    if prefilter is not None:
+        excluded |= ~np.any([prefilter(T, spec.bands[j]) for j in within], axis=0)
+    starts = np.zeros(len(T), int)
+    cand = np.flatnonzero(~r.reachable & ~excluded)
+    if cand.size:
+        opts = spec.options
+
+        opts, top = spec.options, within[-1]
+        b = spec.bands[top]
+        gained = np.zeros(len(T), bool)
+
+        def attempt(loc: np.ndarray, q0: np.ndarray, restarts: int, s: int) -> tuple[np.ndarray, np.ndarray]:
+            # the widest band within the acceptable bound decides reached or not
+            ids = cand[loc]
+            res = solve_ik(kin, AxisFreeTarget(T[ids], spec.axis, -b, b), p=pv, q0=q0, seed=s,
+                           options=replace(opts, restarts=restarts))
+            g = ids[res.success]
+            phi[g], Q[g], band_of[g], gained[g] = res.free[res.success, 0], res.q[res.success], top, True
+            return res.success, res.starts
+
+        ok = r.reachable
+        starts[cand] = escalate(kin, pv, T[cand, :3, 3], attempt, esc, seed, T[ok, :3, 3], Q[ok],
+                                None if q_prev is None else q_prev[cand], budgets(esc, gave_up, len(T))[cand])
+        # the narrower bands, from each new solution's posture (no restarts): its first band, as above
+        for j in within[:-1]:
+            g = np.flatnonzero(gained & (band_of > j))
+            if g.size == 0:
+                continue
+            bj = spec.bands[j]
+            res = solve_ik(kin, AxisFreeTarget(T[g], spec.axis, -bj, bj), p=pv, q0=Q[g], seed=seed,
+                           options=replace(opts, restarts=0))
+            h = g[res.success]
+            phi[h], Q[h], band_of[h] = res.free[res.success, 0], res.q[res.success], j
+            starts[g] += res.starts
+    return Reach(phi, Q, spec.acceptable, spec.unsolved_deviation, band_of, starts, excluded)
 
 
 _PACKS: dict[int, tuple[weakref.ref, tuple, list[PackedTarget]]] = {}

@@ -18,6 +18,7 @@ searched in widening ``search_bands``, :func:`pipeline.toolkit.reach.posture_fre
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,7 +33,7 @@ from casadi_models.kinematics import Kinematics
 from pipeline.yamlio import YamlFileError, load_yaml
 
 from .geometry import frame_from_approach
-from .reach import PostureFree, Prefilter, Reach, posture_free
+from .reach import Escalation, PostureFree, Prefilter, Reach, beyond_reach, budgets, escalate, posture_free
 from .stems import StemSectors, poses, sample_task_space
 
 SCHEMA = Path(__file__).with_name("task.schema.yaml")
@@ -372,37 +373,73 @@ def in_keep_out(task: Task, X_base: np.ndarray) -> np.ndarray:
 
 def evaluate_task(kin: Kinematics, st: SampledTask, p, seed: int, options: IKOptions,
                   prefilter: Prefilter | None = None, q0: np.ndarray | None = None,
-                  hint: np.ndarray | None = None) -> Reach:
+                  hint: np.ndarray | None = None, escalation: Escalation | None = None,
+                  q_prev: np.ndarray | None = None, gave_up: np.ndarray | None = None) -> Reach:
     """Reach of every target for design ``p``: posture-free for ``axis_free`` and ``pose`` sets
     (:func:`pipeline.toolkit.reach.posture_free`), one engine call for ``position`` and ``cone``
-    sets (their deviation counts as 0 when solved)."""
+    sets (their deviation counts as 0 when solved). ``escalation``: the targets not reached
+    then get more starts up to its budget (:func:`pipeline.toolkit.reach.escalate`; ``q_prev``
+    (N, n) the previous design's postures, NaN rows where it has none; ``gave_up`` (N,) the
+    targets a nearby design spent its budget on in vain: neighbour and previous-design starts
+    only, :func:`pipeline.toolkit.reach.budgets`); the result then
+    carries the starts used per target and the targets proven unreachable."""
     pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
     N = len(st.T)
     phi, Q, acc = np.full(N, np.nan), np.full((N, kin.n), np.nan), np.zeros(N)
     band = np.full(N, -1)
+    starts, excluded = np.zeros(N, int), np.zeros(N, bool)
     U = math.pi / 2
     for i, s in enumerate(st.task.sets):
         idx, T = st.of_set(i)
         q0i = None if q0 is None else q0[idx]
+        qpi = None if q_prev is None else q_prev[idx]
+        gui = None if gave_up is None else gave_up[idx]
         if s.kind in ("axis_free", "pose"):
             spec = (PostureFree(s.spec["axis"], s.spec["bands"], s.spec["acceptable"], options, s.spec["unsolved_deviation"])
                     if s.kind == "axis_free" else PostureFree((0.0, 0.0, 1.0), (0.0,), 0.0, options))
             U = spec.unsolved_deviation
             r = posture_free(kin, T, pv, spec, seed, prefilter=prefilter, q0=q0i,
-                             hint=None if hint is None else hint[idx])
+                             hint=None if hint is None else hint[idx], escalation=escalation, q_prev=qpi,
+                             gave_up=gui)
             phi[idx], Q[idx], acc[idx], band[idx] = r.phi, r.q, spec.acceptable, r.band
+            if r.starts is not None:
+                starts[idx], excluded[idx] = r.starts, r.excluded
             continue
         if q0i is not None:
             lo, hi = kin.arm.joint_limits(pv)
             q0i = np.clip(np.where(np.isfinite(q0i), q0i, (lo + hi) / 2), lo, hi)
-        target = (PositionTarget(T[:, :3, 3]) if s.kind == "position"
-                  else ConeTarget(T[:, :3, 3], T[:, :3, 2], s.spec["lower"], s.spec["upper"]))
+        target = _point_target(s, T)
         res = solve_ik(kin, target, p=pv, q0=q0i, seed=seed, options=options)
-        phi[idx] = np.where(res.success, 0.0, np.nan)
-        Q[idx] = np.where(res.success[:, None], res.q, np.nan)
+        ok, q = res.success.copy(), np.where(res.success[:, None], res.q, np.nan)
+        if escalation is not None:
+            excluded[idx] = beyond_reach(kin, T, pv)
+            cand = np.flatnonzero(~ok & ~excluded[idx])
+            if cand.size:
+                def attempt(loc, q0a, restarts, sd, cand=cand, s=s, T=T):
+                    ids = cand[loc]
+                    res = solve_ik(kin, _point_target(s, T[ids]), p=pv, q0=q0a, seed=sd,
+                                   options=dataclasses.replace(options, restarts=restarts))
+                    g = ids[res.success]
+                    ok[g], q[g] = True, res.q[res.success]
+                    return res.success, res.starts
+
+                solved = np.flatnonzero(ok)
+                starts[idx[cand]] = escalate(kin, pv, T[cand, :3, 3], attempt, escalation, seed, T[solved, :3, 3],
+                                             q[solved], None if qpi is None else qpi[cand],
+                                             budgets(escalation, gui, len(T))[cand])
+        phi[idx] = np.where(ok, 0.0, np.nan)
+        Q[idx] = q
         acc[idx] = 0.0
-        band[idx] = np.where(res.success, 0, -1)
-    return Reach(phi, Q, acc if len(st.task.sets) > 1 else float(acc[0]) if N else 0.0, U, band)
+        band[idx] = np.where(ok, 0, -1)
+    accept = acc if len(st.task.sets) > 1 else float(acc[0]) if N else 0.0
+    if escalation is None:
+        return Reach(phi, Q, accept, U, band)
+    return Reach(phi, Q, accept, U, band, starts, excluded)
+
+
+def _point_target(s: TargetSet, T: np.ndarray):
+    return (PositionTarget(T[:, :3, 3]) if s.kind == "position"
+            else ConeTarget(T[:, :3, 3], T[:, :3, 2], s.spec["lower"], s.spec["upper"]))
 
 
 def resolve_task_path(name: str) -> Path:
