@@ -153,8 +153,9 @@ def test_tomato_case_equals_the_tomato_harvest_study():
     study, s_opt = tomato_optimise(sec, 7, table)
     c = copy.deepcopy(next(c for c in FULL["codesign"]["cases"] if c["name"] == "tomato_harvest"))
     c["task_sizes"] = {"peduncles": {"n_models": 2}}
-    c["optimiser"].update(pop_size=6, n_gen=2, beta=None)
+    c["optimiser"].update(pop_size=6, n_gen=2, beta=None, seed_designs=False)  # the study's random first population
     c["reach"]["warm_start"] = False  # the study's cold evaluation
+    c["reach"]["escalation"] = {"max_starts": 0}  # and its first pass only
     case = case_settings(section_with_defaults({"cases": [c]})["cases"][0], 0)
     st, _ = task_study(case, 7)
     assert np.array_equal(st.T, poses(table))  # the same targets from the same stream

@@ -105,6 +105,7 @@ properties:
             eta_m: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20}
             beta: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "convergence threshold of the best weighted sum (Peng et al. 2024); null: run n_gen"}
             patience: {type: integer, minimum: 1, maximum: 1000, default: 3}
+            seed_designs: {type: boolean, default: true, description: "the arm file's design and every reference_designs_mm entry enter the first population (clipped into the design bounds), so the front is never dominated by them; false: all random (tomato_harvest's study)"}
         choice:
           type: object
           additionalProperties: false

@@ -101,9 +101,13 @@ def plot_motion(df: pd.DataFrame, motion: Mapping[str, Any], fmu: Mapping[str, A
         ax.plot(df.t, df[f"q{i + 1}"], lw=1, label=f"q{i + 1}")
     ax.set_xlabel("t [s]"), ax.set_ylabel("joint position [rad or m]")
     verdict = ""
-    if fmu:
+    if motion.get("empty"):
+        ax.text(0.5, 0.5, f"no motion: {motion['empty']}", ha="center", va="center", wrap=True,
+                transform=ax.transAxes, fontsize=8)
+    if fmu and fmu["trajectories"]:
         tr = fmu["trajectories"][0]
         verdict = f"; FMU: {'PASS' if tr['passed'] else 'FAIL'} ({tr['reason'][:60]})"
     ax.set_title(f"{motion['case']}: {motion['n_targets']} targets, {motion['duration_s']:.1f} s{verdict}", fontsize=8)
-    ax.legend(ncol=4, fontsize=7)
+    if n and len(df):
+        ax.legend(ncol=4, fontsize=7)
     save(fig, path)

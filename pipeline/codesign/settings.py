@@ -56,6 +56,7 @@ class Case:
     weights: tuple[float, ...]
     reference_designs: dict[str, dict[str, float]]  # name -> {variable: value [m]}
     motion: Motion
+    seed_designs: bool = True  # the arm file's and the reference designs enter NSGA-II's first population
 
 
 def case(c: Mapping[str, Any], i: int) -> Case:
@@ -71,9 +72,12 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         _fail(f"{where}.choice.weights", list(w), f"{len(objs)} non-negative weights (one per objective), not all 0")
     cons = tuple((g["name"], float(g["value"])) for g in c.get("constraints", []))
     torque_used = sorted(set(objs) & set(TORQUE_NAMES) | {n for n, _ in cons if n in TORQUE_NAMES})
+    if not has_motors(arm):
+        for fieldname, what in torque_requests(c):
+            _fail(f"{where}.{fieldname}", what, f"an objective, constraint or timing without torques: {what} needs "
+                  f"inertial data and motors (a dynamics block with motors), and arm {arm.name} "
+                  f"({arm.path}) is kinematics-only")
     if torque_used:
-        if arm.dynamics is None or not arm.dynamics.motors:
-            _fail(f"{where}.objectives", torque_used, f"torque objectives need an arm file with dynamics.motors ({arm.name} has none)")
         if not ({"unreachability", "sigma"} & set(objs) or any(n == "min_reachability" for n, _ in cons)):
             _fail(f"{where}.objectives", list(objs), f"with {torque_used} also unreachability or sigma, or the "
                   "constraint min_reachability (a design reaching nothing has an empty motion set)")
@@ -111,7 +115,35 @@ def case(c: Mapping[str, Any], i: int) -> Case:
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),
         weights=w, reference_designs=refs,
         motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
-                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")))
+                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")),
+        seed_designs=bool(o.get("seed_designs", True)))
+
+
+def has_motors(arm) -> bool:
+    """True if ``arm`` has a ``dynamics`` block with motors (torques can be computed)."""
+    return arm.dynamics is not None and bool(arm.dynamics.motors)
+
+
+def torque_requests(c: Mapping[str, Any]) -> list[tuple[str, Any]]:
+    """(field, value) of every part of case ``c`` (a config mapping) that needs joint torques:
+    torque objectives, the torque_feasible constraint, torque-aware motion timing."""
+    out = [("objectives", n) for n in c.get("objectives", []) if n in TORQUE_NAMES]
+    out += [(f"constraints[{k}].name", g["name"]) for k, g in enumerate(c.get("constraints", []))
+            if g.get("name") in TORQUE_NAMES]
+    if (c.get("motion", {}).get("torque_limits") or {}).get("use"):
+        out.append(("motion.torque_limits.use", True))
+    return out
+
+
+def torque_check_runs(c: Mapping[str, Any]) -> bool:
+    """Whether the FMU torque check (arm_dynamics FMU) of case ``c`` runs: its arm has inertial
+    data and motors. A kinematics-only arm runs every kinematic part of the loop and the servo
+    FMU check; its torque numbers are skipped with that reason in the summary (a case asking
+    for torques with such an arm is refused by :func:`case`)."""
+    return has_motors(load_arm(c["arm"]))
+
+
+TORQUE_SKIPPED = "no torques: arm {arm} has no dynamics block with motors (kinematics-only arm file {path})"
 
 
 def settings(section: Mapping[str, Any]) -> dict[str, Case]:

@@ -18,14 +18,14 @@ from casadi_models.ik import IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics
 from pipeline.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
-from pipeline.toolkit.optimise import OptimisationResult, choose_weighted, run_nsga2
+from pipeline.toolkit.optimise import OptimisationResult, choose_weighted, dominates, run_nsga2, weakly_dominates
 from pipeline.toolkit.reach import Reach, elbow_limit, spherical_wrist_filter
 from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task, in_keep_out, load_task, resolve_task_path, sample_task
 from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,
                                      build_manifest, inside_limits, limits_from_arm, segment_durations, torque_check,
                                      torque_report, torque_timing)
 
-from .settings import Case
+from .settings import TORQUE_SKIPPED, Case, has_motors
 
 log = logging.getLogger("pipeline.codesign")
 STUDY = "codesign"
@@ -181,8 +181,11 @@ def optimise_study(case: Case, seed: int, st: SampledTask, threads: int = 0,
     initial = design_row(case, ev, arm.p0)
     log.info("%s initial design: reachability %.4f", case.name, initial["reachability"])
     lower, upper = arm.design_bounds
+    starts = [arm.p0] + [arm.design_vector(d) for d in case.reference_designs.values()]
+    seeded = np.array(starts) * 1e3 if case.seed_designs else None
     res = run_nsga2(evaluate, arm.design_names, lower * 1e3, upper * 1e3, case.objectives, senses, case.optimiser,
-                    seed_from(seed, *case.namespace, "nsga2"), [n for n, _ in case.constraints], case.weights)
+                    seed_from(seed, *case.namespace, "nsga2"), [n for n, _ in case.constraints], case.weights,
+                    initial_mm=seeded)
     front = res.front.sort_values(list(reversed(case.objectives))).reset_index(drop=True)
     res = dataclasses.replace(res, front=front)
     k = choose_weighted(front, case.objectives, senses, case.weights, case.objectives[0])
@@ -199,11 +202,50 @@ def optimise_study(case: Case, seed: int, st: SampledTask, threads: int = 0,
                                                           for i, n in enumerate(arm.design_names)},
         "reference_designs": refs, "runtime_s": time.perf_counter() - t0,
     }
+    result["start"] = start_comparison(case, ev, evaluate, front, result["chosen"], initial, senses)
+    result["reach"] = reach_report(case, ev, {"initial": arm.p0, "chosen": chosen,
+                                              **{n: arm.design_vector(d) for n, d in case.reference_designs.items()}})
     if ev.motion_set is not None:
         result["motion_set"] = {"n_targets": case.motion.n_targets, "torque_limit": case.motion.torque.which,
                                 "samples_per_segment": case.motion.torque.samples,
                                 "timing": "kinematic limits only (fmu_check.limits x motion.margin)"}
     return res, result
+
+
+def start_comparison(case: Case, ev: Evaluator, evaluate, front: pd.DataFrame, chosen: Mapping[str, Any],
+                     initial: Mapping[str, Any], senses: list[str]) -> dict[str, Any]:
+    """The arm file's design against the front and the chosen design (objectives in their own
+    senses; a design violating a constraint is beaten by every feasible one)."""
+    arm = ev.kin.arm
+    lower, upper = arm.design_bounds
+    names = list(case.objectives)
+    f_start = [initial[n] for n in names]
+    g_start = evaluate(arm.p0)[1]
+    feasible = all(g <= 0 for g in g_start)
+    F = front[names].to_numpy(float)
+    covers = [k for k in range(len(F)) if weakly_dominates(F[k], f_start, senses)]
+    f_chosen = [chosen[n] for n in names]
+    return {"objectives": names, "initial": f_start, "chosen": f_chosen, "initial_feasible": feasible,
+            "initial_in_bounds": bool(np.all((arm.p0 >= lower - 1e-12) & (arm.p0 <= upper + 1e-12))),
+            "seeded": case.seed_designs,
+            "front_rows_at_least_as_good": len(covers),
+            "front_dominates_or_equals": bool(covers) or not feasible,
+            "chosen_dominated_by_initial": feasible and dominates(f_start, f_chosen, senses)}
+
+
+def reach_report(case: Case, ev: Evaluator, designs: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """Per named design: reached share, the extra IK starts the escalation spent, the targets
+    not reached yet not excluded (unsettled: then the share is a lower bound)."""
+    out = {"escalation": dataclasses.asdict(case.reach.escalation), "designs": {}}
+    for name, p in designs.items():
+        r = ev(p)
+        out["designs"][name] = {
+            "reachability": r.reachability, "extra_starts": None if r.starts is None else int(r.starts.sum()),
+            "targets_escalated": None if r.starts is None else int(np.sum(r.starts > 0)),
+            "excluded": None if r.excluded is None else int(r.excluded.sum()),
+            "unsettled": r.unsettled if r.excluded is not None else None,
+            "lower_bound": r.excluded is None or r.unsettled > 0}
+    return out
 
 
 def chosen_vector(case: Case, optimum: Mapping[str, Any]) -> np.ndarray:
@@ -253,7 +295,11 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     r = evaluator(case, kin, st, seed, threads, warm_start=False)(p)
     reached = np.flatnonzero(r.reachable)
     if reached.size == 0:
-        raise ValueError(f"codesign case {case.name}: the chosen design reaches no target; no motion to plan")
+        reason = (f"the chosen design reaches none of the {len(st.T)} targets"
+                  + (f" ({int(r.excluded.sum())} beyond its largest reach or excluded by the pre-filter)"
+                     if r.excluded is not None else "") + "; no motion to plan")
+        log.warning("%s: %s", case.name, reason)
+        return empty_motion(case, kin, p, reason, t0)
     rng = rng_from(seed, *case.namespace, "motion")
     picks = np.sort(rng.choice(reached, size=min(case.motion.n_targets, reached.size), replace=False))
     way, notes = plan_waypoints(kin, st, r, p, picks, seed_from(seed, *case.namespace, "motion_ik"),
@@ -282,9 +328,26 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
               "tool_samples_in_keep_out": int(np.sum(inside >= 0)),
               "keep_out_hit": sorted({st.task.keep_out[k]["name"] for k in inside[inside >= 0]}),
               "kinematic_duration_s": float(kinematic.sum()),
-              "torque": {**torque_report(df, torque_check(kin.arm, m.torque, p)), "timing": m.torque.use,
-                         "margin": m.torque.margin, "infeasible": infeasible},
+              "torque": ({**torque_report(df, torque_check(kin.arm, m.torque, p)), "timing": m.torque.use,
+                          "margin": m.torque.margin, "infeasible": infeasible} if has_motors(kin.arm)
+                         else {"skipped": TORQUE_SKIPPED.format(arm=kin.arm.name, path=kin.arm.path),
+                               "timing": False, "infeasible": None}),
               "notes": notes, "runtime_s": time.perf_counter() - t0}
     log.info("%s: motion through %d targets, %.2f s, %d tool samples in keep-out volumes",
              case.name, len(picks), motion.duration, result["tool_samples_in_keep_out"])
     return manifest, tables, result
+
+
+def empty_motion(case: Case, kin: Kinematics, p: np.ndarray, reason: str, t0: float) -> tuple[dict, dict, dict]:
+    """A case with no motion to plan: an empty-but-valid FMU manifest (no trajectories, the
+    reason under ``empty``), a header-only trajectory table and a result saying why; the FMU
+    check of an empty manifest checks nothing and the summary carries the reason as an alert."""
+    manifest, _ = build_manifest(f"{STUDY}_{case.name}", case.arm, dict(zip(kin.arm.design_names, p)), [],
+                                 case.motion.dt_s, extra={"case": case.name, "empty": reason})
+    cols = ["t"] + [f"{k}{i + 1}" for k in ("q", "qd", "qdd") for i in range(kin.n)]
+    result = {"case": case.name, "n_targets": 0, "targets": [], "n_via_points": 0, "duration_s": 0.0,
+              "segment_durations_s": [], "margin": case.motion.margin, "tool_samples_in_keep_out": 0,
+              "keep_out_hit": [], "kinematic_duration_s": 0.0, "empty": reason,
+              "torque": {"skipped": reason, "timing": False, "infeasible": None},
+              "notes": [], "runtime_s": time.perf_counter() - t0}
+    return manifest, {case.name: pd.DataFrame(columns=cols)}, result

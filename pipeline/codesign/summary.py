@@ -14,14 +14,43 @@ from .settings import Case
 STUDY = "codesign"
 
 
+def _reach_note(optimum: Mapping, name: str) -> str:
+    """How far a design's reached share can be trusted (the escalation's report)."""
+    r = optimum.get("reach", {}).get("designs", {}).get(name)
+    if not r or r["extra_starts"] is None:
+        return "first pass only (no escalation): a lower bound"
+    note = (f"{r['extra_starts']} extra IK starts on {r['targets_escalated']} targets; "
+            f"{r['excluded']} proven unreachable")
+    return note + (f"; {r['unsettled']} unsettled at the budget: a lower bound" if r["unsettled"]
+                   else "; every target settled")
+
+
+def _start_row(case: Case, optimum: Mapping) -> Headline | None:
+    st = optimum.get("start")
+    if not st:
+        return None
+    pairs = ", ".join(f"{n} {a:.4g} -> {b:.4g}" for n, a, b in zip(st["objectives"], st["initial"], st["chosen"]))
+    verdict = ("the front holds a design at least as good in every objective" if st["front_dominates_or_equals"]
+               else "NO front design is at least as good in every objective")
+    return Headline("arm file's design vs the chosen design (dominated by the start?)", "-", None,
+                    int(st["chosen_dominated_by_initial"]),
+                    f"{pairs}; {verdict}; start {'seeded into' if st['seeded'] else 'not in'} the first population"
+                    + ("" if st["initial_in_bounds"] else " (clipped into the design bounds)"))
+
+
 def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[Headline]:
     ini, ch = optimum["initial"], optimum["chosen"]
     rows = [
         Headline("targets", "-", None, task["n_targets"], f"from {case.task} ({task['source']})"),
-        Headline("reachability of the initial design (arm file)", "%", None, 100 * ini["reachability"]),
+        Headline("reachability of the initial design (arm file)", "%", None, 100 * ini["reachability"],
+                 _reach_note(optimum, "initial")),
         Headline("reachability of the chosen design", "%", None, 100 * ch["reachability"],
-                 f"weighted sum of normalised objectives, weights {list(case.weights)}"),
+                 f"weighted sum of normalised objectives, weights {list(case.weights)}; "
+                 + _reach_note(optimum, "chosen")),
     ]
+    start = _start_row(case, optimum)
+    if start is not None:
+        rows.append(start)
     for n, meta in optimum["objectives"].items():
         rows.append(Headline(f"{n} of the chosen design", meta["unit"], None, ch[n], f"{meta['sense']}imised"))
     for c in optimum["constraints"]:
@@ -29,27 +58,33 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
             rows.append(Headline("peak torque / motor limit of the chosen design's motion set", "-", None,
                                  ch["motion_set_peak_torque"], f"constraint torque_feasible: <= {c['value']:g}; "
                                  f"home <-> {ch['motion_set_n_motions']} targets at kinematic timing"))
-    rows += [
-        Headline("NSGA-II generations run", "-", None, optimum["generations"],
-                 f"converged at generation {optimum['converged_at']} (beta rule)" if optimum["converged_at"]
-                 else f"generation cap {optimum['optimiser']['n_gen']} reached"),
-        Headline("motion duration through the sampled targets", "s", None, motion["duration_s"],
-                 f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the joint limits"
-                 + (f" and {motion['torque']['margin']:g} of the motors' {motion['torque']['which']} torques"
-                    if motion["torque"]["timing"] and not motion["torque"]["infeasible"] else "")),
-        Headline("peak joint torque of the motion / motor limit", "-", None, motion["torque"]["peak_ratio"],
-                 f"joint {motion['torque']['peak_joint']} at t = {motion['torque']['peak_t_s']:.2f} s, "
-                 f"{motion['torque']['which']} torque limits of {case.arm}"),
-        Headline("mechanical energy of the motion", "J", None, motion["torque"]["energy_J"],
-                 "int sum |tau qd| dt over the trajectory table (no regeneration)"),
-        Headline("FMU co-simulated trajectories passed", "-", None,
-                 sum(1 for t in fmu["trajectories"] if t["passed"]),
-                 "; ".join(f"{t['name']}: {t['reason']}" for t in fmu["trajectories"])),
-    ]
+    rows.append(Headline("NSGA-II generations run", "-", None, optimum["generations"],
+                         f"converged at generation {optimum['converged_at']} (beta rule)" if optimum["converged_at"]
+                         else f"generation cap {optimum['optimiser']['n_gen']} reached"))
+    tq = motion["torque"]
+    if motion.get("empty"):
+        rows.append(Headline("motion duration through the sampled targets", "s", None, 0.0, motion["empty"]))
+    else:
+        rows.append(Headline("motion duration through the sampled targets", "s", None, motion["duration_s"],
+                             f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the "
+                             "joint limits" + (f" and {tq['margin']:g} of the motors' {tq['which']} torques"
+                                               if tq["timing"] and not tq["infeasible"] else "")))
+    if "skipped" not in tq:
+        rows += [
+            Headline("peak joint torque of the motion / motor limit", "-", None, tq["peak_ratio"],
+                     f"joint {tq['peak_joint']} at t = {tq['peak_t_s']:.2f} s, {tq['which']} torque limits of {case.arm}"),
+            Headline("mechanical energy of the motion", "J", None, tq["energy_J"],
+                     "int sum |tau qd| dt over the trajectory table (no regeneration)"),
+        ]
+    rows.append(Headline("FMU co-simulated trajectories passed", "-", None,
+                         sum(1 for t in fmu["trajectories"] if t["passed"]),
+                         "; ".join(f"{t['name']}: {t['reason']}" for t in fmu["trajectories"])
+                         or "no trajectory to co-simulate"))
     return rows
 
 
 def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
+    e = case.reach.escalation
     out = [f"Task file {case.task}: {task['source']}.",
            f"Random streams keyed by {list(case.namespace)} (task space, IK restarts, NSGA-II, motion sample).",
            "Posture-free reach: a target is solved in the first search band that admits an IK solution; "
@@ -57,15 +92,52 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
            f"IK: {case.reach.restarts} seeded restarts, {case.reach.max_iter} iterations, "
            f"{case.reach.tol_pos_m * 1e3:g} mm / {case.reach.tol_rot_deg:g} deg tolerances; "
            f"warm starts {'on' if case.reach.warm_start else 'off'}.",
+           (f"Reach escalation: a target the first pass misses gets up to {e.max_starts} more IK starts (postures of "
+            f"its {e.neighbours} nearest solved targets, the previous design's, then seeded random ones"
+            + (", each turned about the arm's base axis towards the target" if e.align_base else "")
+            + "); a target beyond the design's largest reach or rejected by the pre-filter is proven unreachable. "
+            "Where targets stay unsettled at the budget, the reached share is a lower bound."
+            if e.max_starts > 0 else "No reach escalation (reach.escalation.max_starts 0): the reached share is a "
+            "lower bound."),
            "Motions: home = zero posture clipped to the limits; targets visited nearest first, each "
-           "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin.",
-           f"Joint torques: inverse dynamics of {case.arm}'s inertial data (construction model, payload "
-           f"{motion['torque']['payload_kg']:g} kg) against its motors' {case.motion.torque.which} torques; "
-           + (f"segments lengthened until every torque is within {case.motion.torque.margin:g} of its limit."
-              if case.motion.torque.use else "timing by the kinematic limits only (torque_limits.use false).")]
+           "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin."]
+    tq = motion["torque"]
+    if "skipped" in tq:
+        out.append(f"Joint torques skipped: {tq['skipped']}.")
+    else:
+        out.append(f"Joint torques: inverse dynamics of {case.arm}'s inertial data (construction model, payload "
+                   f"{tq['payload_kg']:g} kg) against its motors' {case.motion.torque.which} torques; "
+                   + (f"segments lengthened until every torque is within {case.motion.torque.margin:g} of its limit."
+                      if case.motion.torque.use else "timing by the kinematic limits only (torque_limits.use false)."))
     if motion["tool_samples_in_keep_out"]:
         out.append(f"The planned tool path enters keep-out volume(s) {motion['keep_out_hit']} at "
                    f"{motion['tool_samples_in_keep_out']} samples: motions are not collision-planned (reported, not fixed).")
+    return out
+
+
+def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[str]:
+    out = [f"{t['name']} failed the FMU check: {t['reason']}" for t in fmu["trajectories"] if not t["passed"]]
+    if motion.get("empty"):
+        out.append(f"no motion planned: {motion['empty']}")
+    tq = motion["torque"]
+    if tq.get("infeasible"):
+        out.append(f"torque-aware timing refused (kinematic timing kept): {tq['infeasible']}")
+    if "skipped" not in tq and tq["peak_ratio"] > 1:
+        out.append(f"the motion needs {tq['peak_ratio']:.3g} x the {tq['which']} torque of joint {tq['peak_joint']}")
+    if optimum["optimiser"].get("beta") is not None and not optimum["converged_at"]:
+        out.append(f"NSGA-II reached its generation cap ({optimum['optimiser']['n_gen']}) before the beta rule "
+                   f"(beta = {optimum['optimiser']['beta']:g}) was met")
+    st = optimum.get("start")
+    if st and not st["front_dominates_or_equals"]:
+        out.append("the optimiser lost to the start: no design of the front is at least as good as the arm file's "
+                   f"design in every objective ({dict(zip(st['objectives'], st['initial']))})")
+    if st and st["chosen_dominated_by_initial"]:
+        out.append("the chosen design is dominated by the arm file's design "
+                   f"({dict(zip(st['objectives'], st['chosen']))} against {dict(zip(st['objectives'], st['initial']))})")
+    r = optimum.get("reach", {}).get("designs", {}).get("chosen")
+    if r and r["unsettled"]:
+        out.append(f"reach of the chosen design is a lower bound: {r['unsettled']} targets neither reached nor proven "
+                   f"unreachable after {case.reach.escalation.max_starts} extra IK starts each")
     return out
 
 
@@ -75,23 +147,15 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
     details = {"case": case.name, "arm": case.arm, "task": task, "initial": optimum["initial"],
                "chosen": optimum["chosen"], "reference_designs": optimum["reference_designs"],
                "front_size": optimum["front_size"], "n_evaluations": optimum["n_evaluations"],
-               "motion": {k: motion[k] for k in ("n_targets", "duration_s", "kinematic_duration_s",
-                                                 "tool_samples_in_keep_out", "torque")},
+               "motion": {k: motion.get(k) for k in ("n_targets", "duration_s", "kinematic_duration_s",
+                                                     "tool_samples_in_keep_out", "torque", "empty")},
+               "start": optimum.get("start"), "reach": optimum.get("reach"),
                "motion_set": optimum.get("motion_set"),
                "fmu": [{k: t.get(k) for k in ("name", "passed", "reason", "max_tool_position_error_m")}
                        for t in fmu["trajectories"]]}
-    alerts = [f"{t['name']} failed the FMU check: {t['reason']}" for t in fmu["trajectories"] if not t["passed"]]
-    tq = motion["torque"]
-    if tq["infeasible"]:
-        alerts.append(f"torque-aware timing refused (kinematic timing kept): {tq['infeasible']}")
-    if tq["peak_ratio"] > 1:
-        alerts.append(f"the motion needs {tq['peak_ratio']:.3g} x the {tq['which']} torque of joint {tq['peak_joint']}")
-    if optimum["optimiser"].get("beta") is not None and not optimum["converged_at"]:
-        alerts.append(f"NSGA-II reached its generation cap ({optimum['optimiser']['n_gen']}) before the beta rule "
-                      f"(beta = {optimum['optimiser']['beta']:g}) was met")
     return write_summary(path, study=STUDY, config_name=run_name, seed=seed, runtime_s=runtime,
                          headline=headline(case, task, optimum, motion, fmu), details=details,
-                         assumptions=assumptions(case, task, motion), alerts=alerts,
+                         assumptions=assumptions(case, task, motion), alerts=alerts(case, optimum, motion, fmu),
                          method=(f"Case {case.name}: arm {case.arm} and task {case.task} as data. Seeded targets from "
                                  "the task file; posture-free reachability through the batched IK engine; NSGA-II over "
                                  f"the arm file's design variables minimising/maximising {list(case.objectives)}; "

@@ -69,14 +69,24 @@ def check_manifests(manifests: list[str], results: str, rules: Iterable, sources
 
 
 def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
-    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` (or a codesign case's arm)
-    that has no motors in its arm file: the dynamics FMU needs inertial data and motors."""
+    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` that has no motors in its
+    arm file (the dynamics FMU needs inertial data and motors), or for a codesign case whose arm has
+    none while the case asks for torques (:func:`pipeline.codesign.settings.torque_requests`). A
+    kinematics-only case asking for none is valid: its FMU torque check does not run
+    (:func:`pipeline.codesign.settings.torque_check_runs`)."""
     from casadi_models.arm import load_arm
+    from pipeline.codesign.settings import has_motors, torque_requests
 
-    named = [(f"fmu_check.dynamics.arms[{i}]", a) for i, a in enumerate(arms)]
-    named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate(cases)]
-    for fieldname, name in named:
+    for i, name in enumerate(arms):
         arm = load_arm(name)
-        if arm.dynamics is None or not arm.dynamics.motors:
-            raise ConfigError(f"config ({sources}): field '{fieldname}': arm {name!r} has no motors in its "
-                              f"dynamics block ({arm.path}); the dynamics FMU needs inertial data and motors")
+        if not has_motors(arm):
+            raise ConfigError(f"config ({sources}): field 'fmu_check.dynamics.arms[{i}]': arm {name!r} has no motors "
+                              f"in its dynamics block ({arm.path}); the dynamics FMU needs inertial data and motors")
+    for i, c in enumerate(cases):
+        arm = load_arm(c["arm"])
+        asks = torque_requests(c)
+        if asks and not has_motors(arm):
+            f, v = asks[0]
+            raise ConfigError(f"config ({sources}): field 'codesign.cases[{i}].{f}': {v!r} needs joint torques, and arm "
+                              f"{c['arm']!r} has no motors in its dynamics block ({arm.path}); the torque objectives, "
+                              f"torque_feasible and torque-aware timing need inertial data and motors")

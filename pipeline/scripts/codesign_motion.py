@@ -10,6 +10,7 @@ from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.study import motion_study, read_targets
 from pipeline.logs import redirect_log
 from pipeline.toolkit.motion import write_manifest
+from pipeline.trajectory import write_trajectory
 
 with redirect_log(snakemake.log[0]):
     out, p = snakemake.output, snakemake.params
@@ -18,5 +19,7 @@ with redirect_log(snakemake.log[0]):
     manifest, tables, result = motion_study(case, p.seed, st, json.loads(Path(snakemake.input.optimum).read_text()),
                                             p.limits)
     write_manifest(out.manifest, manifest, tables)  # trajectories/<case>.csv beside it
+    if not manifest["trajectories"]:  # nothing reached: an empty-but-valid manifest and a header-only table
+        write_trajectory(tables[case.name], out.trajectory)
     write_json(result, out.result)
     plot_motion(tables[case.name], result, None, out.motion_fig)

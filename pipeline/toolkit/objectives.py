@@ -8,8 +8,10 @@ Registry (name: unit, sense):
 
 * ``sigma``: mean deviation from the ideal tool frame, deg, min (Peng et al. 2024, Eq. 11).
 * ``unreachability``: share of targets not reached, -, min (1 - reachability, Eq. 15).
-* ``total_length``: sum of |a| + |d| over the DH rows plus the tool offset, mm, min (Eq. 12
-  for tomato7, whose rows hold only d1, d3, d5, d7).
+* ``total_length``: sum of |a| + |d| over the DH rows (constant offsets), plus the stroke
+  upper - lower of every prismatic joint (at the design: a design variable setting a limit
+  counts), plus the tool offset, mm, min (Eq. 12 for tomato7, whose rows hold only d1, d3, d5,
+  d7; :func:`total_length_mm`).
 * ``manipulability``: mean translational manipulability sqrt(det(J J^T)) over the reached
   targets' postures, m^3 (3 x n linear Jacobian), max (Molaei & Ghatrehsamani 2022, Eq. 5).
 * ``isotropy``: mean det(J J^T)^(1/3) / (trace(J J^T) / 3) over the same postures, -, max (Eq. 7-9).
@@ -177,11 +179,17 @@ class Objective:
 
 
 def total_length_mm(kin: Kinematics, p: np.ndarray) -> float:
-    """Sum of |a| + |d| over the DH rows plus |tool d| [mm] (prismatic joints at zero)."""
+    """What a designer pays for in length [mm]: the sum over the DH rows of |a| + |d| (d the
+    row's constant offset), plus each prismatic joint's stroke upper - lower (resolved at design
+    ``p``, so a design variable that sets a limit counts through it), plus |tool d|. A lift of
+    200-800 mm adds 600 mm; tomato7 (revolute only) keeps Eq. 12's d1 + d3 + d5 + d7."""
     arm = kin.arm
+    lo, hi = arm.joint_limits(p)
     s = 0.0
-    for j in arm.joints:
+    for i, j in enumerate(arm.joints):
         s += abs(arm.resolve(j.a, p)) + abs(arm.resolve(j.d, p))
+        if j.type == "P":
+            s += hi[i] - lo[i]
     s += abs(arm.tool_d)
     return float(s * 1e3)
 

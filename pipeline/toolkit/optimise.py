@@ -101,6 +101,22 @@ class Progress(Callback):
                 log.info("converged: change < beta = %g for %d generations", self.opts.beta, self.opts.patience)
 
 
+class SeededSampling(FloatRandomSampling):
+    """Uniform random designs within the bounds (pymoo's seeded stream) whose first rows are
+    replaced by given designs [mm] (clipped into the bounds): the designs a user brings enter
+    the initial population, so an elitist NSGA-II never ends with a front they dominate."""
+
+    def __init__(self, designs_mm: np.ndarray):
+        super().__init__()
+        self.designs_mm = np.atleast_2d(np.asarray(designs_mm, float))
+
+    def _do(self, problem, n_samples: int, *args, **kwargs):
+        X = super()._do(problem, n_samples, *args, **kwargs)
+        k = min(len(self.designs_mm), n_samples)
+        X[:k] = np.clip(self.designs_mm[:k], problem.xl, problem.xu)
+        return X
+
+
 @dataclass(frozen=True)
 class OptimisationResult:
     front: pd.DataFrame       # Pareto set: <var>_mm..., objectives (own units)
@@ -111,13 +127,16 @@ class OptimisationResult:
 
 def run_nsga2(evaluate: Evaluate, var_names: Sequence[str], lower_mm, upper_mm, objectives: Sequence[str],
               senses: Sequence[str], opts: NSGA2Settings, seed: int, constraints: Sequence[str] = (),
-              weights: Sequence[float] | None = None) -> OptimisationResult:
+              weights: Sequence[float] | None = None, initial_mm: np.ndarray | None = None) -> OptimisationResult:
     """Seeded NSGA-II; the same seed and objectives give the same result.
 
     ``weights`` (per objective, for the convergence rule; default equal) weigh the objectives
-    in their minimised form.
+    in their minimised form. ``initial_mm`` (k, n_var): designs [mm] that enter the initial
+    population (:class:`SeededSampling`; the rest uniform random), e.g. the arm file's design
+    and the reference designs; None: all random (as before).
     """
-    algorithm = PymooNSGA2(pop_size=opts.pop_size, sampling=FloatRandomSampling(),
+    sampling = FloatRandomSampling() if initial_mm is None or len(initial_mm) == 0 else SeededSampling(initial_mm)
+    algorithm = PymooNSGA2(pop_size=opts.pop_size, sampling=sampling,
                            crossover=SBX(prob=opts.pc, eta=opts.eta_c),
                            mutation=PM(prob=1.0, prob_var=opts.pm, eta=opts.eta_m), eliminate_duplicates=True)
     problem = DesignProblem(evaluate, lower_mm, upper_mm, senses, len(constraints))
@@ -133,6 +152,18 @@ def run_nsga2(evaluate: Evaluate, var_names: Sequence[str], lower_mm, upper_mm, 
     ev = pd.DataFrame(problem.evaluated, columns=["generation", *cols, *objectives, *[f"g_{c}" for c in constraints]])
     ev["generation"] = ev["generation"].astype(int)
     return OptimisationResult(front, ev, pd.DataFrame(progress.rows), progress.converged_at)
+
+
+def weakly_dominates(a: Sequence[float], b: Sequence[float], senses: Sequence[str], tol: float = 1e-12) -> bool:
+    """True if objective vector ``a`` is at least as good as ``b`` in every objective (own senses)."""
+    sign = np.array([1.0 if s == "min" else -1.0 for s in senses])
+    da, db = np.asarray(a, float) * sign, np.asarray(b, float) * sign
+    return bool(np.all(da <= db + tol * np.maximum(1.0, np.abs(db))))
+
+
+def dominates(a: Sequence[float], b: Sequence[float], senses: Sequence[str], tol: float = 1e-12) -> bool:
+    """True if ``a`` weakly dominates ``b`` and is better in at least one objective."""
+    return weakly_dominates(a, b, senses, tol) and not weakly_dominates(b, a, senses, tol)
 
 
 def choose_weighted(front: pd.DataFrame, objectives: Sequence[str], senses: Sequence[str],
