@@ -230,3 +230,12 @@ def test_task_file_fixtures_load():
         st = sample_task(load_task(f), np.random.default_rng(0))
         assert len(st.T) in (200, 50)
     assert copy.deepcopy(_case())["arm"] == ARM
+
+
+def test_table_approach_columns_all_or_none(tmp_path):
+    pd.DataFrame({"x": [1.0], "y": [2.0], "z": [3.0], "ax": [1.0]}).to_csv(tmp_path / "t.csv", index=False)
+    task = {"name": "t", "source": "test", "units": {"length": "mm", "angle": "deg"}, "frame": "base",
+            "target_sets": [{"name": "s", "generator": {"kind": "table", "file": "t.csv"}, "target": {"kind": "position"}}]}
+    (tmp_path / "t.yaml").write_text(yaml.safe_dump(task))
+    with pytest.raises(ValueError, match=r"t\.yaml: target_sets\[0\]\.generator\.file: .*\['ax'\]; allowed: all of ax, ay, az"):
+        sample_task(load_task(tmp_path / "t.yaml"), np.random.default_rng(0))

@@ -16,7 +16,7 @@ A band's batch holds only the targets no narrower band solved that pass the opti
 Escalation (:class:`Escalation`, :func:`escalate`): after that first pass, only the targets
 still not reached get more starts, until a stated budget of IK starts per target: first the
 postures of their nearest solved neighbours, then the previous design's postures (where the
-caller has them), then seeded random postures in doubling rounds. Every start is turned
+caller has them), then seeded random postures in doubling rounds. Every random start is turned
 about the arm's base axis (where the arm has one: the first revolute joint, with only
 prismatic joints along that axis before it) so that the tool points at the target's azimuth:
 the analytic sub-solution of the waist angle. A target beyond the design's largest reach
@@ -232,13 +232,13 @@ def escalate(kin: Kinematics, p: np.ndarray, X: np.ndarray, attempt: Attempt, es
     align = (lambda q, idx: align_to_targets(kin, p, q, X[idx])) if esc.align_base else (lambda q, idx: q)  # noqa: E731
     rounds = 0
 
-    def run(idx: np.ndarray, q0: np.ndarray, restarts: int) -> None:
+    def run(idx: np.ndarray, q0: np.ndarray, restarts: int, turn: bool = True) -> None:
         nonlocal rounds
         rounds += 1
         if idx.size == 0:
             return
         s = int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
-        ok, starts = attempt(idx, np.clip(align(q0, idx), lo, hi), restarts, s)
+        ok, starts = attempt(idx, np.clip(align(q0, idx) if turn else q0, lo, hi), restarts, s)
         used[idx] += starts
         open_[idx[ok]] = False
 
@@ -250,10 +250,10 @@ def escalate(kin: Kinematics, p: np.ndarray, X: np.ndarray, attempt: Attempt, es
         near = np.argsort(d, axis=1)[:, :esc.neighbours]
         for k in range(near.shape[1]):
             idx = np.flatnonzero(open_ & (used < budget))
-            run(idx, solved_q[near[idx, k]], 0)
+            run(idx, solved_q[near[idx, k]], 0, turn=False)  # a neighbour's posture points near it already
     if q_prev is not None:
         idx = np.flatnonzero(open_ & (used < budget) & np.isfinite(q_prev).all(axis=1))
-        run(idx, q_prev[idx], 0)
+        run(idx, q_prev[idx], 0, turn=False)
     rng = np.random.default_rng([seed, 0xE5CA1A7E])
     r = esc.first_round
     while True:
@@ -345,8 +345,10 @@ def _escalate_banded(kin: Kinematics, T: np.ndarray, pv: np.ndarray, spec: Postu
     phi, Q, band_of = r.phi.copy(), r.q.copy(), r.band.copy()
     within = [j for j, b in enumerate(spec.bands) if b <= spec.acceptable + 1e-9] or [0]
     excluded = beyond_reach(kin, T, pv)
-    if prefilter is not None:
-        excluded |= ~np.any([prefilter(T, spec.bands[j]) for j in within], axis=0)
+    if prefilter is not None:  # only the targets not reached can be excluded
+        miss = np.flatnonzero(~r.reachable & ~excluded)
+        if miss.size:
+            excluded[miss] = ~np.any([prefilter(T[miss], spec.bands[j]) for j in within], axis=0)
     starts = np.zeros(len(T), int)
     cand = np.flatnonzero(~r.reachable & ~excluded)
     if cand.size:

@@ -30,7 +30,7 @@ $defs:
           required: [file]
           properties:
             kind: {}
-            file: {type: string, pattern: "\\.(csv|parquet)$"}
+            file: {type: string, pattern: "\\.(csv|parquet)$", description: "CSV or Parquet table, a path relative to the folder of this task file (or absolute); columns x, y, z in units.length (base or world frame as frame says) and optionally ax, ay, az (the approach, tool z; all three or none, default: the set's approach); other columns are ignored"}
       - if: {properties: {kind: {const: box}}}
         then:
           additionalProperties: false
