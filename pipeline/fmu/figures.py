@@ -13,8 +13,22 @@ from pipeline.plotting import STUDY_COLOURS, plt, save, set_equal_3d
 from pipeline.trajectory import joint_arrays, read_trajectory
 
 
+def _nothing(check: dict, out: str | Path) -> bool:
+    """An empty manifest (a codesign case that reaches nothing): a figure saying so, True."""
+    if check["trajectories"]:
+        return False
+    fig, ax = plt.subplots(figsize=(6, 2.5))
+    ax.text(0.5, 0.5, f"{check['study']}: no trajectory to co-simulate", ha="center", va="center",
+            transform=ax.transAxes)
+    ax.set_axis_off()
+    save(fig, out)
+    return True
+
+
 def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> None:
     """One row per trajectory: reference (dashed) and simulated (solid) joints, and the tracking error."""
+    if _nothing(check, out):
+        return
     arm = load_arm(check["arm"])
     rows = check["trajectories"]
     fig, axes = plt.subplots(len(rows), 2, figsize=(10, 2.6 * len(rows) + 0.4), squeeze=False)
@@ -46,6 +60,8 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
 
 def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) -> None:
     """3-D tool paths of every trajectory: planned (FK of the reference) and simulated, pick points marked."""
+    if _nothing(check, out):
+        return
     arm = load_arm(check["arm"])
     kin = build_kinematics(arm)
     p = arm.design_vector(check["design"])
