@@ -130,7 +130,9 @@ def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[
     st = optimum.get("start")
     if st and not st["front_dominates_or_equals"]:
         out.append("the optimiser lost to the start: no design of the front is at least as good as the arm file's "
-                   f"design in every objective ({dict(zip(st['objectives'], st['initial']))})")
+                   f"design in every objective ({dict(zip(st['objectives'], st['initial']))})"
+                   + ("" if st["initial_in_bounds"] else "; the arm file's design lies outside the design bounds "
+                      "(its clipped copy entered the first population)"))
     if st and st["chosen_dominated_by_initial"]:
         out.append("the chosen design is dominated by the arm file's design "
                    f"({dict(zip(st['objectives'], st['chosen']))} against {dict(zip(st['objectives'], st['initial']))})")
