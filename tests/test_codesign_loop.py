@@ -16,14 +16,14 @@ import pytest
 import yaml
 
 from casadi_models import kinematics
-from casadi_models.arm import available_arms, load_arm
+from casadi_models.arm_files import available_arms, load_arm
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.settings import section_with_defaults, torque_check_runs
 from pipeline.codesign.study import evaluator, motion_study, optimise_study, task_study
 from pipeline.codesign.summary import write_case_summary
-from pipeline.config import ROOT, ConfigError
+from pipeline.core.config import ROOT, ConfigError
 from pipeline.toolkit.objectives import total_length_mm
-from pipeline.toolkit.optimise import NSGA2Settings, dominates, run_nsga2
+from pipeline.toolkit.optimisation import NSGA2Settings, dominates, run_nsga2
 from pipeline.toolkit.reach import largest_reach
 from pipeline.toolkit.tasks import load_task, sample_task
 
@@ -202,9 +202,9 @@ def test_kinematics_only_arm_refuses_torques_only_when_asked(over, field):
 
 # --------------------------------------------------------------------------- every case ends in a summary
 def test_case_reaching_nothing_ends_in_a_summary_with_the_reason(tmp_path):
-    from pipeline.fmu.check import read_manifest
+    from pipeline.fmu.servo.check import read_manifest
     from pipeline.toolkit.motion import write_manifest
-    from pipeline.trajectory import write_trajectory
+    from pipeline.toolkit.trajectory import write_trajectory
 
     case = case_settings(_case(name="far", task=FAR_TASK), 0)
     st, task = task_study(case, 7)

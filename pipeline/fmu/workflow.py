@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterable
 
-from pipeline.config import ConfigError
+from pipeline.core.config import ConfigError
 
 
 CASE_STUDIES = ("codesign",)  # studies with one folder (and one manifest) per case
@@ -74,7 +74,7 @@ def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> Non
     none while the case asks for torques (:func:`pipeline.codesign.settings.torque_requests`). A
     kinematics-only case asking for none is valid: its FMU torque check does not run
     (:func:`pipeline.codesign.settings.torque_check_runs`)."""
-    from casadi_models.arm import load_arm
+    from casadi_models.arm_files import load_arm
     from pipeline.codesign.settings import has_motors, torque_requests
 
     for i, name in enumerate(arms):
