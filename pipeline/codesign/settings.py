@@ -10,7 +10,7 @@ from typing import Any, Mapping
 from casadi_models.arm_files import load_arm
 from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
-from pipeline.toolkit.objectives import TORQUE_NAMES
+from pipeline.toolkit.objectives import TORQUE_NAMES, has_motors, torque_check_runs, torque_requests  # noqa: F401
 from pipeline.toolkit.optimisation import NSGA2Settings
 from pipeline.toolkit.reach import Escalation
 
@@ -117,30 +117,6 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
                       torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")),
         seed_designs=bool(o.get("seed_designs", True)))
-
-
-def has_motors(arm) -> bool:
-    """True if ``arm`` has a ``dynamics`` block with motors (torques can be computed)."""
-    return arm.dynamics is not None and bool(arm.dynamics.motors)
-
-
-def torque_requests(c: Mapping[str, Any]) -> list[tuple[str, Any]]:
-    """(field, value) of every part of case ``c`` (a config mapping) that needs joint torques:
-    torque objectives, the torque_feasible constraint, torque-aware motion timing."""
-    out = [("objectives", n) for n in c.get("objectives", []) if n in TORQUE_NAMES]
-    out += [(f"constraints[{k}].name", g["name"]) for k, g in enumerate(c.get("constraints", []))
-            if g.get("name") in TORQUE_NAMES]
-    if (c.get("motion", {}).get("torque_limits") or {}).get("use"):
-        out.append(("motion.torque_limits.use", True))
-    return out
-
-
-def torque_check_runs(c: Mapping[str, Any]) -> bool:
-    """Whether the FMU torque check (arm_dynamics FMU) of case ``c`` runs: its arm has inertial
-    data and motors. A kinematics-only arm runs every kinematic part of the loop and the servo
-    FMU check; its torque numbers are skipped with that reason in the summary (a case asking
-    for torques with such an arm is refused by :func:`case`)."""
-    return has_motors(load_arm(c["arm"]))
 
 
 TORQUE_SKIPPED = "no torques: arm {arm} has no dynamics block with motors (kinematics-only arm file {path})"

@@ -71,11 +71,11 @@ def check_manifests(manifests: list[str], results: str, rules: Iterable, sources
 def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
     """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` that has no motors in its
     arm file (the dynamics FMU needs inertial data and motors), or for a codesign case whose arm has
-    none while the case asks for torques (:func:`pipeline.codesign.settings.torque_requests`). A
+    none while the case asks for torques (:func:`pipeline.toolkit.objectives.torque_requests`). A
     kinematics-only case asking for none is valid: its FMU torque check does not run
-    (:func:`pipeline.codesign.settings.torque_check_runs`)."""
+    (:func:`pipeline.toolkit.objectives.torque_check_runs`)."""
     from casadi_models.arm_files import load_arm
-    from pipeline.codesign.settings import has_motors, torque_requests
+    from pipeline.toolkit.objectives import has_motors, torque_requests
 
     for i, name in enumerate(arms):
         arm = load_arm(name)

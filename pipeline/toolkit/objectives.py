@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
@@ -256,6 +256,33 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("energy", "J", "min", lambda ev, p: ev.torques(p)["energy"]),
 )}
 TORQUE_NAMES = ("peak_torque", "energy", "torque_feasible")  # need a motion set
+
+
+def has_motors(arm) -> bool:
+    """True if ``arm`` has a ``dynamics`` block with motors (torques can be computed)."""
+    return arm.dynamics is not None and bool(arm.dynamics.motors)
+
+
+def torque_requests(c: Mapping[str, Any]) -> list[tuple[str, Any]]:
+    """(field, value) of every part of case ``c`` (a config mapping) that needs joint torques:
+    torque objectives, the torque_feasible constraint, torque-aware motion timing."""
+    out = [("objectives", n) for n in c.get("objectives", []) if n in TORQUE_NAMES]
+    out += [(f"constraints[{k}].name", g["name"]) for k, g in enumerate(c.get("constraints", []))
+            if g.get("name") in TORQUE_NAMES]
+    if (c.get("motion", {}).get("torque_limits") or {}).get("use"):
+        out.append(("motion.torque_limits.use", True))
+    return out
+
+
+def torque_check_runs(c: Mapping[str, Any]) -> bool:
+    """Whether the FMU torque check (arm_dynamics FMU) of case ``c`` runs: its arm has inertial
+    data and motors. A kinematics-only arm runs every kinematic part of the loop and the servo
+    FMU check; its torque numbers are skipped with that reason in the summary (a case asking
+    for torques with such an arm is refused by :func:`pipeline.codesign.settings.case`)."""
+    from casadi_models.arm_files import load_arm
+
+    return has_motors(load_arm(c["arm"]))
+
 
 CONSTRAINTS: dict[str, Callable[[Evaluator, np.ndarray, float], float]] = {
     "min_reachability": lambda ev, p, v: v - ev(p).reachability,
