@@ -10,7 +10,8 @@ from typing import Any, Mapping
 from casadi_models.arm_files import load_arm
 from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
-from pipeline.toolkit.objectives import TORQUE_NAMES, has_motors, torque_check_runs, torque_requests  # noqa: F401
+from pipeline.toolkit.objectives import (TORQUE_NAMES, TORQUE_SKIPPED, has_motors, torque_check_runs,  # noqa: F401
+                                         torque_requests)
 from pipeline.toolkit.optimisation import NSGA2Settings
 from pipeline.toolkit.reach import Escalation
 
@@ -119,7 +120,6 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         seed_designs=bool(o.get("seed_designs", True)))
 
 
-TORQUE_SKIPPED = "no torques: arm {arm} has no dynamics block with motors (kinematics-only arm file {path})"
 
 
 def settings(section: Mapping[str, Any]) -> dict[str, Case]:

@@ -284,6 +284,10 @@ def torque_check_runs(c: Mapping[str, Any]) -> bool:
     return has_motors(load_arm(c["arm"]))
 
 
+# why a case's torque numbers are skipped (the summary's and the FMU summary's wording)
+TORQUE_SKIPPED = "no torques: arm {arm} has no dynamics block with motors (kinematics-only arm file {path})"
+
+
 CONSTRAINTS: dict[str, Callable[[Evaluator, np.ndarray, float], float]] = {
     "min_reachability": lambda ev, p, v: v - ev(p).reachability,
     "torque_feasible": lambda ev, p, v: ev.torques(p)["peak_torque"] - v,
