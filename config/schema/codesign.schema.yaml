@@ -79,7 +79,7 @@ properties:
                 tool: {type: string, description: "design variable of the wrist-to-tool-point length"}
                 elbow_joint: {type: integer, minimum: 1, maximum: 20, description: "joint number (1-based) of the elbow whose range bounds the shoulder-wrist distance"}
         objectives:
-          description: "one to four objectives of the registry (pipeline/toolkit/objectives.py: name, unit, minimised or maximised); a torque objective needs unreachability, sigma or the constraint min_reachability beside it"
+          description: "one to four objectives of the registry (pipeline/toolkit/objectives.py: name, unit, minimised or maximised); a torque objective needs unreachability, sigma or the constraint min_reachability beside it; total_length [mm] sums |a| + |d| of every DH row, the stroke upper - lower of every prismatic joint at the design and the tool offset"
           type: array
           minItems: 1
           maxItems: 4
