@@ -49,6 +49,23 @@ properties:
             tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01, description: "position tolerance of a solved target [mm]"}
             tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001, description: "orientation tolerance of a solved target [deg]"}
             warm_start: {type: boolean, default: false, description: "start each design from the nearest evaluated design's postures"}
+            escalation:
+              type: object
+              additionalProperties: false
+              default: {}
+              description: >
+                extra IK starts for the targets a design's first pass (restarts above) did not reach, and
+                only for those: the postures of the nearest solved targets, the previous design's postures,
+                then seeded random postures in doubling rounds, every start turned about the arm's base axis
+                towards the target (pipeline/toolkit/reach.py). A target is given up when it has used
+                max_starts extra starts; targets beyond the design's largest reach or rejected by the
+                pre-filter are settled without a start. The summary reports the starts used and the targets
+                still unsettled at the budget (then the reached share is a lower bound). max_starts 0: off.
+              properties:
+                max_starts: {type: integer, minimum: 0, maximum: 100000, default: 32, description: "budget of extra IK starts per target not reached by the first pass"}
+                neighbours: {type: integer, minimum: 0, maximum: 100, default: 4, description: "nearest solved targets whose postures are tried first (one start each)"}
+                first_round: {type: integer, minimum: 1, maximum: 10000, default: 8, description: "random starts of the first random round (doubled each round)"}
+                align_base: {type: boolean, default: true, description: "turn every start about the arm's base axis (first revolute joint, only prismatic joints along it before) so the tool points at the target's azimuth"}
             prefilter:
               type: object
               additionalProperties: false
@@ -62,7 +79,7 @@ properties:
                 tool: {type: string, description: "design variable of the wrist-to-tool-point length"}
                 elbow_joint: {type: integer, minimum: 1, maximum: 20, description: "joint number (1-based) of the elbow whose range bounds the shoulder-wrist distance"}
         objectives:
-          description: "one to four objectives of the registry (pipeline/toolkit/objectives.py: name, unit, minimised or maximised); a torque objective needs unreachability, sigma or the constraint min_reachability beside it"
+          description: "one to four objectives of the registry (pipeline/toolkit/objectives.py: name, unit, minimised or maximised); a torque objective needs unreachability, sigma or the constraint min_reachability beside it; total_length [mm] sums |a| + |d| of every DH row, the stroke upper - lower of every prismatic joint at the design and the tool offset"
           type: array
           minItems: 1
           maxItems: 4
@@ -93,6 +110,7 @@ properties:
             eta_m: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 20, description: "polynomial-mutation distribution index"}
             beta: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "convergence threshold of the best weighted sum (Peng et al. 2024); null: run n_gen"}
             patience: {type: integer, minimum: 1, maximum: 1000, default: 3, description: "generations in a row with a change below beta before the run stops"}
+            seed_designs: {type: boolean, default: true, description: "the arm file's design and every reference_designs_mm entry enter the first population (clipped into the design bounds), so the front is never dominated by them; false: all random (tomato_harvest's study)"}
         choice:
           description: "how the chosen design is picked from the final front"
           type: object

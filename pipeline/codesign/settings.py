@@ -10,8 +10,10 @@ from typing import Any, Mapping
 from casadi_models.arm_files import load_arm
 from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
-from pipeline.toolkit.objectives import TORQUE_NAMES
+from pipeline.toolkit.objectives import (TORQUE_NAMES, TORQUE_SKIPPED, has_motors, torque_check_runs,  # noqa: F401
+                                         torque_requests)
 from pipeline.toolkit.optimisation import NSGA2Settings
+from pipeline.toolkit.reach import Escalation
 
 SECTION = "codesign"
 
@@ -28,6 +30,7 @@ class Reach:
     tol_rot_deg: float
     warm_start: bool
     prefilter: dict | None
+    escalation: Escalation = Escalation()
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,7 @@ class Case:
     weights: tuple[float, ...]
     reference_designs: dict[str, dict[str, float]]  # name -> {variable: value [m]}
     motion: Motion
+    seed_designs: bool = True  # the arm file's and the reference designs enter NSGA-II's first population
 
 
 def case(c: Mapping[str, Any], i: int) -> Case:
@@ -69,9 +73,12 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         _fail(f"{where}.choice.weights", list(w), f"{len(objs)} non-negative weights (one per objective), not all 0")
     cons = tuple((g["name"], float(g["value"])) for g in c.get("constraints", []))
     torque_used = sorted(set(objs) & set(TORQUE_NAMES) | {n for n, _ in cons if n in TORQUE_NAMES})
+    if not has_motors(arm):
+        for fieldname, what in torque_requests(c):
+            _fail(f"{where}.{fieldname}", what, f"an objective, constraint or timing without torques: {what} needs "
+                  f"inertial data and motors (a dynamics block with motors), and arm {arm.name} "
+                  f"({arm.path}) is kinematics-only")
     if torque_used:
-        if arm.dynamics is None or not arm.dynamics.motors:
-            _fail(f"{where}.objectives", torque_used, f"torque objectives need an arm file with dynamics.motors ({arm.name} has none)")
         if not ({"unreachability", "sigma"} & set(objs) or any(n == "min_reachability" for n, _ in cons)):
             _fail(f"{where}.objectives", list(objs), f"with {torque_used} also unreachability or sigma, or the "
                   "constraint min_reachability (a design reaching nothing has an empty motion set)")
@@ -103,13 +110,16 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         task_sizes=dict(c.get("task_sizes", {})),
         namespace=tuple(c.get("seed_namespace", [SECTION, c["name"]])),
         reach=Reach(int(r["restarts"]), int(r["max_iter"]), r["tol_pos_mm"] * 1e-3, float(r["tol_rot_deg"]),
-                    bool(r["warm_start"]), dict(pre) if pre else None),
+                    bool(r["warm_start"]), dict(pre) if pre else None, Escalation(**r.get("escalation", {}))),
         objectives=objs, constraints=cons,
         optimiser=NSGA2Settings(int(o["pop_size"]), int(o["n_gen"]), float(o["pc"]), float(o["pm"]),
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),
         weights=w, reference_designs=refs,
         motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
-                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")))
+                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")),
+        seed_designs=bool(o.get("seed_designs", True)))
+
+
 
 
 def settings(section: Mapping[str, Any]) -> dict[str, Case]:

@@ -30,7 +30,7 @@ $defs:
           required: [file]
           properties:
             kind: {}
-            file: {type: string, pattern: "\\.(csv|parquet)$", description: "CSV or Parquet table with columns x, y, z [units.length] and optionally ax, ay, az (the approach per row; all three are needed, otherwise the set's approach is used); a relative path is read from the task file's folder"}
+            file: {type: string, pattern: "\\.(csv|parquet)$", description: "CSV or Parquet table with columns x, y, z [units.length] and optionally ax, ay, az (the approach per row: all three or none; none: the set's approach); a relative path is read from the task file's folder; other columns are ignored"}
       - if: {properties: {kind: {const: box}}}
         then:
           additionalProperties: false
