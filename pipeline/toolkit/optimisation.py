@@ -24,6 +24,7 @@ from pymoo.core.callback import Callback
 from pymoo.core.problem import Problem
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
+from pymoo.core.sampling import Sampling
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.optimize import minimize
 
@@ -43,6 +44,10 @@ class NSGA2Settings:
     eta_m: float = 20.0
     beta: float | None = None   # convergence threshold of the best weighted sum (None: run n_gen)
     patience: int = 3           # generations in a row below beta before stopping
+    # What pm is the probability of: "variable" (each variable of every offspring mutates with
+    # probability pm), or "individual" (an offspring mutates with probability pm, then each
+    # variable with pymoo's default 1/n_var; vine_prune's reading of Molaei & Ghatrehsamani).
+    pm_per: str = "variable"
 
 
 class DesignProblem(Problem):
@@ -117,6 +122,15 @@ class SeededSampling(FloatRandomSampling):
         return X
 
 
+def nsga2_algorithm(opts: NSGA2Settings, sampling: Sampling | None = None) -> PymooNSGA2:
+    """The project's one NSGA-II set-up (Deb et al. 2002): SBX crossover and polynomial
+    mutation as ``opts`` says, duplicates eliminated; uniform random sampling unless given."""
+    mutation = (PM(prob=1.0, prob_var=opts.pm, eta=opts.eta_m) if opts.pm_per == "variable"
+                else PM(prob=opts.pm, eta=opts.eta_m))
+    return PymooNSGA2(pop_size=opts.pop_size, sampling=sampling or FloatRandomSampling(),
+                      crossover=SBX(prob=opts.pc, eta=opts.eta_c), mutation=mutation, eliminate_duplicates=True)
+
+
 @dataclass(frozen=True)
 class OptimisationResult:
     front: pd.DataFrame       # Pareto set: <var>_mm..., objectives (own units)
@@ -136,9 +150,7 @@ def run_nsga2(evaluate: Evaluate, var_names: Sequence[str], lower_mm, upper_mm, 
     and the reference designs; None: all random (as before).
     """
     sampling = FloatRandomSampling() if initial_mm is None or len(initial_mm) == 0 else SeededSampling(initial_mm)
-    algorithm = PymooNSGA2(pop_size=opts.pop_size, sampling=sampling,
-                           crossover=SBX(prob=opts.pc, eta=opts.eta_c),
-                           mutation=PM(prob=1.0, prob_var=opts.pm, eta=opts.eta_m), eliminate_duplicates=True)
+    algorithm = nsga2_algorithm(opts, sampling)
     problem = DesignProblem(evaluate, lower_mm, upper_mm, senses, len(constraints))
     w = np.ones(len(objectives)) if weights is None else np.asarray(weights, float)
     progress = Progress(objectives, problem.sign, w, opts)

@@ -16,11 +16,10 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
-from pymoo.operators.crossover.sbx import SBX
-from pymoo.operators.mutation.pm import PM
 from pymoo.optimize import minimize
+
+from pipeline.toolkit.optimisation import NSGA2Settings, nsga2_algorithm
 
 log = logging.getLogger("pipeline.vine_prune")
 
@@ -64,9 +63,10 @@ def run_nsga2(space: DesignSpace, objectives: Objectives, pop_size: int, n_gen: 
     ``X`` (pop, 2) [m], ``F`` (pop, 2), ``G`` (pop, 2) [m] and ``rank`` of the final
     population; ``front_X``/``front_F`` the feasible non-dominated members.
     """
-    algorithm = NSGA2(pop_size=pop_size, crossover=SBX(prob=crossover_prob, eta=15),
-                      mutation=PM(prob=mutation_prob, eta=20), eliminate_duplicates=True)
-    res = minimize(PrubotDesign(space, objectives), algorithm, ("n_gen", n_gen), seed=seed, verbose=False)
+    # The toolkit's NSGA-II; the paper's mutation probability is per offspring (pm_per).
+    opts = NSGA2Settings(pop_size=pop_size, n_gen=n_gen, pc=crossover_prob, pm=mutation_prob, eta_c=15.0,
+                         eta_m=20.0, pm_per="individual")
+    res = minimize(PrubotDesign(space, objectives), nsga2_algorithm(opts), ("n_gen", n_gen), seed=seed, verbose=False)
     pop = res.pop
     X, F, G = pop.get("X"), pop.get("F"), pop.get("G")
     rank = pop.get("rank")
