@@ -225,8 +225,15 @@ def planning_headline(pl: dict) -> list[Headline]:
             Headline(f"Test 2 median planner time, {name} (paper's {role})", "s", 5 if role == "best" else 15,
                      r["wall_test2_median_s"],
                      f"native C++ on this machine; paper: CoppeliaSim on a 1.8 GHz laptop, "
-                     f"{'<= 5' if role == 'best' else '>= 15'} s"),
+                     f"{'<= 5' if role == 'best' else '>= 15'} s. No tolerance: an absolute time measures the "
+                     "machine and its load as much as the planner; the ratio row below is compared instead"),
         ]
+    if best_p in t and worst_p in t and t[best_p]["wall_test2_median_s"] > 0:
+        # Both medians come from the same job on the same machine: their ratio cancels the
+        # machine's speed and (to first order) its load, unlike either time alone.
+        out.append(Headline(f"{RATIO_ROW}, {worst_p} / {best_p} (paper's worst / best)", "-", 15 / 5,
+                            t[worst_p]["wall_test2_median_s"] / t[best_p]["wall_test2_median_s"],
+                            "paper: >= 15 s against <= 5 s; ours: both medians timed in the same job"))
     b, w = t[rk["best"]], t[rk["worst"]]
     out += [
         Headline(f"Test 2 success, best-ranked planner ({b['planner']})", "%", 100, b["test2_success_pct"],
@@ -272,13 +279,23 @@ TOL_DESIGN = {
     "cut-points reached": (1.0, "1 pp: a success share over seeded cut-points (the paper simulates one vine)"),
     "elbow-to-wall clearance": (0.01, "1 cm: the paper states the clearance to the centimetre"),
 }
+RATIO_ROW = "Test 2 median planner time ratio"
 TOL_PLANNING = {
     "paper planners run": ("printed", "all eight of the paper's planners should run"),
     "rank of": (1.0, "one place in a ranking of eight"),
     "Test 1 success": (10.0, "10 pp: a success share over a few queries moves in steps of 7-14 pp"),
     "Test 2 success": (10.0, "10 pp: a success share over a few queries moves in steps of 7-14 pp"),
-    "Test 2 median planner time": ("50%", "planner times depend on the machine and the collision model"),
+    # Timings decide no verdict on their own (absolute times carry no tolerance): only the ratio
+    # of two planners timed in the same job is compared.
+    RATIO_ROW: ("50%", "a ratio of two planners' times in one job; the collision model "
+                                         "(capsules, not meshes) changes what a check costs"),
 }
+
+
+def _planning_rows(pl: dict) -> list[Headline]:
+    rows = planning_headline(pl)
+    ratio = any(h.quantity.startswith(RATIO_ROW) for h in rows)  # absent unless both of the paper's planners ran
+    return with_tolerances(rows, {k: v for k, v in TOL_PLANNING.items() if ratio or k != RATIO_ROW})
 
 
 def write_vine_summary(path, section: Mapping[str, Any], config_name: str, seed: int, ix: dict, opt: dict,
@@ -299,7 +316,7 @@ def write_vine_summary(path, section: Mapping[str, Any], config_name: str, seed:
         sum(r.get("runtime_s", 0.0) for r in rev.values())
     c = section["indices"]
     rows = (with_tolerances(headline(ix, opt, ev), TOL_DESIGN)
-            + (with_tolerances(planning_headline(pl), TOL_PLANNING) if pl else [])
+            + (_planning_rows(pl) if pl else [])
             + with_tolerances(readings_headline(ix, opt, rev, c["paper_a"], c["paper_b"]), TOL_DESIGN, strict=False))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
                          headline=rows, details=details, assumptions=assumptions(section) + readings_assumptions(section),
