@@ -16,7 +16,8 @@ def redirect_log(path: str | Path) -> Iterator[logging.Logger]:
     The first line records the threads the job may use: Snakemake sets
     ``$OMP_NUM_THREADS`` (and the BLAS variables) to the rule's ``threads``, which the
     IK engine honours (`casadi_models.ik.threads_for`), so a cluster job's log shows
-    whether it used the cores it asked for.
+    whether it used the cores it asked for. The last line records the job's CPU time
+    (:func:`cpu_note`), which the cost estimate of bin/run calibrates on.
     """
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w") as fh:
@@ -34,6 +35,7 @@ def redirect_log(path: str | Path) -> Iterator[logging.Logger]:
             traceback.print_exc(file=fh)
             raise
         finally:
+            logger.info(cpu_note())
             logger.removeHandler(handler)
 
 
@@ -41,3 +43,18 @@ def thread_note() -> str:
     """One line: ``$OMP_NUM_THREADS`` and the CPUs this process may run on."""
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     return f"threads: OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, {cpus} CPUs available"
+
+
+CPU_NOTE = "job cpu time:"
+
+
+def cpu_note() -> str:
+    """One line: CPU seconds of this process (all its threads, since it started) and of its
+    finished children (compilers, solvers run as subprocesses), for the cost estimate
+    (`pipeline.core.cost`). Snakemake's benchmark files sample CPU time every 30 s and miss
+    the rest of a long job; this is the whole of it."""
+    import resource
+
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+    return f"{CPU_NOTE} {cpu:.3f} s (this process and its children)"
