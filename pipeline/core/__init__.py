@@ -1,0 +1,1 @@
+"""Floor 1b of the pipeline: what every study and the run driver share."""
