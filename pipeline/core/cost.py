@@ -374,9 +374,28 @@ def load_rates(path: str | Path = RATES_FILE) -> dict[str, Any]:
     return json.loads(Path(path).read_text())
 
 
-def _nearest(records: list[dict], wildcards: Mapping[str, str], w: float) -> dict:
-    same = [r for r in records if r.get("wildcards", {}) == dict(wildcards)] or records
-    return min(same, key=lambda r: abs(math.log(max(r["work"], 1e-12) / w)))
+def _line(points: list[tuple[float, float]], w: float, fixed: float) -> float:
+    """CPU seconds at work ``w`` from calibration points (work, cpu) of one job.
+
+    Two or more points: the straight line through the two nearest in log-work (slope >= 0,
+    intercept >= 0), so that a config between two calibration runs interpolates and one beyond
+    them extrapolates from the nearer two. One point: ``fixed`` seconds plus the rest in
+    proportion to the work.
+    """
+    pts = sorted(set(points))
+    if len({p[0] for p in pts}) < 2:
+        wr, cr = pts[0]
+        a = min(fixed, cr)
+        return a + (cr - a) * w / max(wr, 1e-12)
+    near = sorted(pts, key=lambda p: abs(math.log(max(p[0], 1e-12) / w)))
+    (w1, c1) = near[0]
+    (w2, c2) = next(p for p in near[1:] if p[0] != w1)
+    b = max(0.0, (c2 - c1) / (w2 - w1))
+    a = c1 - b * w1
+    if a < 0:  # a line through the origin's side: keep the slope of the larger point alone
+        wl, cl = max((w1, c1), (w2, c2))
+        a, b = 0.0, cl / wl
+    return a + b * w
 
 
 def job_cpu(job: Job, cfg: Mapping[str, Any], rates: Mapping[str, Any]) -> float | None:
@@ -384,10 +403,15 @@ def job_cpu(job: Job, cfg: Mapping[str, Any], rates: Mapping[str, Any]) -> float
     records = rates["rules"].get(job.rule)
     if not records:
         return None
+    same = [r for r in records if r.get("wildcards", {}) == dict(job.wildcards)] or records
     w = work(job.rule, cfg, job.wildcards)
-    ref = _nearest(records, job.wildcards, w)
-    fixed = min(rates["fixed_s"], ref["cpu_s"])
-    return fixed + (ref["cpu_s"] - fixed) * w / max(ref["work"], 1e-12)
+    if not any(r.get("wildcards", {}) == dict(job.wildcards) for r in records):
+        # another wildcard value of the rule (a new arm, case, study): the mean job of each run
+        by_work: dict[float, list[float]] = {}
+        for r in records:
+            by_work.setdefault(r["work"], []).append(r["cpu_s"])
+        same = [{"work": k, "cpu_s": sum(v) / len(v)} for k, v in by_work.items()]
+    return _line([(r["work"], r["cpu_s"]) for r in same], w, rates["fixed_s"])
 
 
 def estimate(jobs: Iterable[Job], cfg: Mapping[str, Any], rates: Mapping[str, Any] | None = None) -> Estimate:
@@ -427,22 +451,29 @@ def dry_run_all(config_files: list[str], root: str | Path = ".") -> list[Job]:
     return jobs_from_dry_run(r.stdout + "\n" + r.stderr)
 
 
-def calibrate(jobs: Iterable[Job], cfg: Mapping[str, Any], root: str | Path = ".", source: str = "") -> dict[str, Any]:
-    """The calibration file's content from the job logs of a finished run of ``cfg``."""
+def calibrate(runs: Iterable[tuple[Iterable[Job], Mapping[str, Any]]], root: str | Path = ".",
+              source: str = "") -> dict[str, Any]:
+    """The calibration file's content from the job logs of finished runs, each given as
+    (its jobs, its merged config)."""
     rules: dict[str, list[dict]] = {}
-    cpus = []
-    for job in jobs:
-        c = job_log_cpu(Path(root, job.log)) if job.log else None
-        if c is None:
-            continue
-        cpus.append(c)
-        rules.setdefault(job.rule, []).append({"wildcards": dict(job.wildcards), "work": work(job.rule, cfg, job.wildcards),
-                                               "cpu_s": round(c, 3)})
+    cpus, names, totals = [], [], {}
+    for jobs, cfg in runs:
+        name, total = cfg.get("run_name"), 0.0
+        for job in jobs:
+            c = job_log_cpu(Path(root, job.log)) if job.log else None
+            if c is None:
+                continue
+            cpus.append(c)
+            total += c
+            rules.setdefault(job.rule, []).append({"run": name, "wildcards": dict(job.wildcards),
+                                                   "work": work(job.rule, cfg, job.wildcards), "cpu_s": round(c, 3)})
+        names.append(name)
+        totals[name] = round(total, 1)
     if not cpus:
-        raise ValueError("no job log with a 'job cpu time:' line: run the config first")
+        raise ValueError("no job log with a 'job cpu time:' line: run the configs first")
     cpus.sort()
-    return {"source": source, "run": cfg.get("run_name"), "jobs": len(cpus), "total_cpu_s": round(sum(cpus), 1),
-            "fixed_s": cpus[0], "median_job_s": cpus[len(cpus) // 2], "rules": dict(sorted(rules.items()))}
+    return {"source": source, "runs": names, "jobs_cpu_s": totals, "fixed_s": cpus[0],
+            "median_job_s": cpus[len(cpus) // 2], "rules": dict(sorted(rules.items()))}
 
 
 # ----------------------------------------------------------------------------- confirmation
@@ -502,7 +533,7 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("--yes", action="store_true")
     c.add_argument("--configfiles", nargs="+", required=True)
     k = sub.add_parser("calibrate")
-    k.add_argument("--configfiles", nargs="+", required=True)
+    k.add_argument("--configfiles", nargs="+", action="append", required=True, help="one run's config files (repeat)")
     k.add_argument("--source", default="")
     k.add_argument("--out", default=str(RATES_FILE))
     a = p.parse_args(argv)
@@ -528,10 +559,10 @@ def main(argv: list[str] | None = None) -> int:
         print("\n".join(est.lines()), flush=True)
         return 0 if confirm(est, a.yes) else 1
     if a.cmd == "calibrate":
-        cfg = _config(a.configfiles)
-        rates = calibrate(dry_run_all(a.configfiles), cfg, source=a.source)
+        rates = calibrate([(dry_run_all(files), _config(files)) for files in a.configfiles], source=a.source)
         Path(a.out).write_text(json.dumps(rates, indent=1) + "\n")
-        print(f"{a.out}: {rates['jobs']} jobs of run {rates['run']}, {fmt_cpu(rates['total_cpu_s'])} in all")
+        print(f"{a.out}: runs {', '.join(map(str, rates['runs']))}; CPU time of their jobs: "
+              + ", ".join(f"{k} {fmt_cpu(v)}" for k, v in rates["jobs_cpu_s"].items()))
         return 0
     return 2
 

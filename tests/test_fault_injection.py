@@ -1,0 +1,111 @@
+"""Fault injection: bin/run killed with SIGKILL at a seeded random job boundary, then run again
+with the same command, ends with the same summaries as a run that was never interrupted.
+
+A cheap part of the smoke DAG (apple_pick's five jobs, two of them cluster-sized, up to its
+summary.json) runs in two copies of the workflow: once straight through, once killed (the
+whole process group, as a lost terminal or an OOM kill would) when the seeded k-th job has
+finished, with jobs still running, and resumed by the same bin/run command (stale lock
+removed by pipeline/resume.py, unfinished outputs rerun by the profile's rerun-incomplete).
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import random
+import re
+import shutil
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TARGET = "results/smoke/apple_pick/summary.json"
+N_JOBS = 5            # apple_workspace, apple_ik_check, apple_trajectories, apple_checks, apple_summary
+SEED = 20261218       # which boundary the run is killed at
+TIMEOUT_S = 900
+
+spec = importlib.util.spec_from_file_location("compare", ROOT / "tests/fake_cluster/compare.py")
+compare = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(compare)
+
+
+def _copy_workflow(dest: Path) -> Path:
+    """The workflow's files (its .venv linked, not copied) without results or Snakemake state."""
+    shutil.copytree(ROOT, dest, ignore=shutil.ignore_patterns(
+        "results", ".venv", ".snakemake", ".git", "__pycache__", ".pytest_cache", "*.egg-info"))
+    (dest / ".venv").symlink_to(ROOT / ".venv")
+    return dest
+
+
+def _env(base: Path) -> dict:
+    env = dict(os.environ, AGRI_ARM_BUILD_CACHE=str(base / "build"), PYTHONUNBUFFERED="1")
+    env.pop("OMP_NUM_THREADS", None)
+    return env
+
+
+def _command() -> list[str]:
+    return ["bash", "bin/run", "smoke", TARGET]
+
+
+def _finished(log: Path) -> int:
+    found = re.findall(r"^(\d+) of \d+ steps", log.read_text(errors="replace"), re.M) if log.exists() else []
+    return int(found[-1]) if found else 0
+
+
+def _run_killed_at(wf: Path, env: dict, k: int) -> None:
+    """Start bin/run, SIGKILL its whole process group once ``k`` jobs have finished."""
+    log = wf / "killed_run.log"
+    with open(log, "w") as fh:
+        p = subprocess.Popen(_command(), cwd=wf, env=env, stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
+    deadline = time.time() + TIMEOUT_S
+    while _finished(log) < k:
+        assert p.poll() is None, f"the run ended before job {k}:\n{log.read_text()[-3000:]}"
+        assert time.time() < deadline, "the run took too long"
+        time.sleep(0.2)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait(timeout=60)
+
+
+def _summary(wf: Path) -> dict:
+    return compare.strip(json.loads((wf / TARGET).read_text()))
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    base = tmp_path_factory.mktemp("fault")
+    env = _env(base)
+    straight = _copy_workflow(base / "straight")
+    r = subprocess.run(_command(), cwd=straight, env=env, capture_output=True, text=True, timeout=TIMEOUT_S)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-3000:]
+    killed = _copy_workflow(base / "killed")
+    # a boundary before the last job (the summary) can start, so that it is certainly left to the resume
+    k = random.Random(SEED).randint(1, N_JOBS - 2)
+    _run_killed_at(killed, env, k)
+    lock_left = any((killed / ".snakemake/locks").glob("*.lock"))
+    summary_after_kill = (killed / TARGET).exists()
+    r = subprocess.run(_command(), cwd=killed, env=env, capture_output=True, text=True, timeout=TIMEOUT_S)
+    return {"straight": straight, "killed": killed, "k": k, "lock_left": lock_left,
+            "summary_after_kill": summary_after_kill, "resume": r}
+
+
+def test_sigkill_leaves_a_stale_lock_and_no_summary(runs):
+    assert runs["lock_left"], "SIGKILL should leave Snakemake's lock (the case pipeline/resume.py handles)"
+    assert not runs["summary_after_kill"], f"killed after job {runs['k']} of {N_JOBS}: the summary is the last job"
+
+
+def test_the_same_command_resumes_and_gives_the_uninterrupted_summary(runs):
+    r = runs["resume"]
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-3000:]
+    assert "stale Snakemake lock" in r.stderr
+    assert _summary(runs["killed"]) == _summary(runs["straight"])
+
+
+def test_resumed_run_reruns_only_what_the_kill_left_unfinished(runs):
+    # Jobs finished before the kill are not run again: their outputs keep the first run's times.
+    out = runs["resume"].stdout + runs["resume"].stderr
+    ran_again = set(re.findall(r"^(?:local)?rule (\w+):", out, re.M))
+    assert len(ran_again) <= N_JOBS - runs["k"] and "apple_summary" in ran_again
