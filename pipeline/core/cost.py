@@ -352,7 +352,7 @@ class Estimate:
 
     def lines(self, top: int = 5) -> list[str]:
         n = sum(c for c, _ in self.by_rule.values())
-        head = f"[run] cost estimate: {n} jobs, about {fmt_cpu(self.total_s)} of CPU time"
+        head = f"[run] cost estimate: {n} jobs, about {fmt_cpu(self.total_s)}"
         biggest = sorted(self.by_rule.items(), key=lambda kv: -kv[1][1])[:top]
         parts = [f"{r} {fmt_cpu(s)}" + (f" ({c} jobs)" if c > 1 else "") for r, (c, s) in biggest if s > 0]
         out = [head + (f"; largest: {', '.join(parts)}" if parts else "")]
@@ -443,7 +443,7 @@ def job_log_cpu(path: str | Path) -> float | None:
 
 def dry_run_all(config_files: list[str], root: str | Path = ".") -> list[Job]:
     """Every job of a config (``snakemake -n -F``), with its log file."""
-    cmd = [sys.executable, "-m", "snakemake", "--profile", "profiles/local", "--cores", "2", "-n", "-F",
+    cmd = [sys.executable, "-m", "snakemake", "--profile", "profiles/local", "--cores", "2", "-n", "-F", "--nolock",
            "--configfile", *config_files]
     r = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
     if r.returncode != 0:
