@@ -1,4 +1,4 @@
-"""The cost estimate bin/run prints before a run (pipeline/core/cost.py): jobs read from a dry
+"""The cost estimate bin/run prints before a run (pipeline/workflow/cost.py): jobs read from a dry
 run, each priced from the calibration runs by its rule's work, confirmation above the threshold."""
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import io
 
 import pytest
 
-from pipeline.config import load_config
-from pipeline.core import cost
-from pipeline.core.cost import Estimate, Job, confirm, estimate, jobs_from_dry_run, work
+from pipeline.workflow.precheck import load_config
+from pipeline.workflow import cost
+from pipeline.workflow.cost import Estimate, Job, confirm, estimate, jobs_from_dry_run, work
 
 DRY_RUN = """Building DAG of jobs...
 Job stats:
@@ -139,7 +139,7 @@ def test_the_threshold_is_set_by_its_environment_variable(monkeypatch):
 
 
 def test_job_cpu_line_of_a_log_is_read(tmp_path):
-    from pipeline.logs import redirect_log
+    from pipeline.core.logs import redirect_log
 
     log = tmp_path / "job.log"
     with redirect_log(log):

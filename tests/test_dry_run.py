@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.core.cost import is_dry_run, run_mode
+from pipeline.workflow.cost import is_dry_run, run_mode
 
 ROOT = Path(__file__).resolve().parents[1]
 PDF = "results/smoke/report/report.pdf"

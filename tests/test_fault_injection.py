@@ -5,7 +5,7 @@ A cheap part of the smoke DAG (apple_pick's five jobs, two of them cluster-sized
 summary.json) runs in two copies of the workflow: once straight through, once killed (the
 whole process group, as a lost terminal or an OOM kill would) when the seeded k-th job has
 finished, with jobs still running, and resumed by the same bin/run command (stale lock
-removed by pipeline/resume.py, unfinished outputs rerun by the profile's rerun-incomplete).
+removed by pipeline/core/resume.py, unfinished outputs rerun by the profile's rerun-incomplete).
 """
 from __future__ import annotations
 
@@ -93,7 +93,7 @@ def runs(tmp_path_factory):
 
 
 def test_sigkill_leaves_a_stale_lock_and_no_summary(runs):
-    assert runs["lock_left"], "SIGKILL should leave Snakemake's lock (the case pipeline/resume.py handles)"
+    assert runs["lock_left"], "SIGKILL should leave Snakemake's lock (the case pipeline/core/resume.py handles)"
     assert not runs["summary_after_kill"], f"killed after job {runs['k']} of {N_JOBS}: the summary is the last job"
 
 

@@ -10,9 +10,9 @@ import sys
 
 import pytest
 
-from pipeline.ik_baselines import headlines as ik_headlines
-from pipeline.ik_baselines import table3
-from pipeline.overview import overview
+from pipeline.ik.baselines import headlines as ik_headlines
+from pipeline.ik.baselines import table3
+from pipeline.reporting.overview import overview
 from pipeline.vine_prune.summary import RATIO_ROW, _planning_rows
 
 TIMING_KEYS = ("duration_s", "cpu_s", "cpu_s_per_pose")
