@@ -35,6 +35,9 @@ def workflow(tmp_path_factory) -> Path:
     shutil.copytree(ROOT, dest, ignore=shutil.ignore_patterns(
         "results", ".venv", ".snakemake", ".git", "__pycache__", ".pytest_cache", "*.egg-info"))
     (dest / ".venv").symlink_to(ROOT / ".venv")
+    # The copy shares this checkout's .venv: a set-up run from the copy (bin/run calls bin/setup)
+    # would point the editable install at the temporary copy. The set-up is not under test here.
+    (dest / "bin/setup").write_text("#!/usr/bin/env bash\nexit 0\n")
     if (ROOT / "results/smoke").is_dir():
         shutil.copytree(ROOT / "results/smoke", dest / "results/smoke", ignore=shutil.ignore_patterns("_build"))
     else:

@@ -38,6 +38,9 @@ def _copy_workflow(dest: Path) -> Path:
     shutil.copytree(ROOT, dest, ignore=shutil.ignore_patterns(
         "results", ".venv", ".snakemake", ".git", "__pycache__", ".pytest_cache", "*.egg-info"))
     (dest / ".venv").symlink_to(ROOT / ".venv")
+    # The copy shares this checkout's .venv: a set-up run from the copy (bin/run calls bin/setup)
+    # would point the editable install at the temporary copy. The set-up is not under test here.
+    (dest / "bin/setup").write_text("#!/usr/bin/env bash\nexit 0\n")
     return dest
 
 
