@@ -147,3 +147,40 @@ def test_job_cpu_line_of_a_log_is_read(tmp_path):
     c = cost.job_log_cpu(log)
     assert c is not None and c > 0
     assert cost.job_log_cpu(tmp_path / "missing.log") is None
+
+
+# --- the shipped calibration (pipeline/workflow/cost_rates.json) ----------------------------
+
+def _jobs_of(rates, run: str) -> list[Job]:
+    return [Job(rule, r["wildcards"]) for rule, recs in rates["rules"].items() for r in recs if r["run"] == run]
+
+
+@pytest.fixture(scope="module")
+def rates():
+    return cost.load_rates()
+
+
+def test_each_calibration_run_is_priced_at_its_measured_cpu_time(rates):
+    for run, files in (("smoke", ["config/config.yaml", "config/smoke.yaml"]),
+                       ("quarter", ["config/config.yaml", "config/quarter.yaml"])):
+        est = estimate(_jobs_of(rates, run), load_config(*files), rates)
+        assert est.total_s == pytest.approx(rates["jobs_cpu_s"][run], rel=0.1), run
+
+
+def test_the_full_config_is_estimated_within_a_factor_2_of_its_measured_cpu_time(rates, full):
+    # The quarter run has every job of the full DAG (same arms, cases and studies). A full run
+    # on this machine (README, 2026-12-18) took 28 CPU-minutes, 22.4 of them summed over the jobs.
+    est = estimate(_jobs_of(rates, "quarter"), full, rates)
+    assert 22.4 * 60 / 2 <= est.total_s <= 22.4 * 60 * 2
+    assert est.total_s < cost.threshold_s()      # the shipped full config runs without asking
+
+
+def test_sizes_at_the_schema_caps_ask_first(rates, full, monkeypatch):
+    monkeypatch.setenv("CI", "")
+    monkeypatch.delenv(cost.THRESHOLD_ENV, raising=False)
+    big = copy.deepcopy(full)
+    big["vine_prune"]["optimisation"].update(pop_size=100_000, n_gen=100_000)
+    est = estimate(_jobs_of(rates, "quarter"), big, rates)
+    assert est.total_s > 100 * 3600
+    out = io.StringIO()
+    assert not confirm(est, False, stdin=io.StringIO(), out=out) and "--yes" in out.getvalue()
