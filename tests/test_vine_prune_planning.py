@@ -202,8 +202,8 @@ def test_two_runs_differ_only_in_timings():
     assert all(r["waypoints_rad"] == [] for r in doc["paths"] if not r["success"])
     strip = _compare_module().strip
     assert strip(a["headline"]) == strip(b["headline"]) and strip(a["details"]) == strip(b["details"])
-    # timing rows are the only rows in seconds, and no quantity names a planner chosen by a time
-    assert all(h["unit"] == "s" for h in a["headline"] if "time" in h["quantity"])
+    # timing rows are in seconds (or ratios of two timings), and no quantity names a planner chosen by a time
+    assert all(h["unit"] == "s" or "time ratio" in h["quantity"] for h in a["headline"] if "time" in h["quantity"])
     assert [h["quantity"] for h in a["headline"]] == [h["quantity"] for h in b["headline"]]
 
 
