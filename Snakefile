@@ -1,12 +1,14 @@
 # Agricultural robot arm design workflow. Set-up only: config, validation, includes.
 #   snakemake --cores 2                                  # full, paper scale
 #   snakemake --cores 2 --configfile config/smoke.yaml   # small, for CI
+import sys
 from pathlib import Path
 
 from snakemake.utils import min_version, validate
 
 from pipeline.config import check_config, check_config_files, section_schemas
 from pipeline.provenance import source_digest
+from pipeline.selection import selection_hint
 
 min_version("9.0")
 
@@ -26,12 +28,17 @@ check_config(config, CONFIG_FILES)
 validate(config, "config/schema/config.schema.yaml")
 for _section, _schema in section_schemas().items():
     validate(config.setdefault(_section, {}), str(_schema))
+# What runs is the config's `studies` list (default: everything; pipeline/selection.py). A
+# config naming its own cases but no `studies` runs everything: say so, and how to run less.
+if (_hint := selection_hint(CONFIG_FILES)) is not None:
+    print(f"[config] note: {_hint}", file=sys.stderr)
 
 
 report: "pipeline/report/workflow.rst"
 
 
-# Each rule file appends the final outputs of its step to TARGETS. Rule files refer to
+# Each rule file appends the final outputs of its step to TARGETS (for the studies the config
+# selects: STUDIES of common.smk). Rule files refer to
 # each other's outputs by path only, so their order does not matter; a rule that needs
 # every target (the reports) takes TARGETS through a function, evaluated after all includes.
 TARGETS = []

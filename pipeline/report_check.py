@@ -195,7 +195,9 @@ def check_reports(results: str | Path = "results", digits: int | None = None) ->
     rep = Path(results) / "report"
     manifest = rep / "figures.json"
     digits = digits or json.loads(manifest.read_text())["significant_digits"]
-    summaries = load_summaries(results)
+    # the summaries the report was built from (a run of some studies: config `studies`)
+    only = json.loads(manifest.read_text()).get("summaries")
+    summaries = load_summaries(results, only=only)
     return (check_html_report(rep / "report.html", manifest)
             + check_pdf_tables(rep / "report_pdf.html", summaries, digits)
             + check_pdf_text(rep / "report.pdf", manifest, summaries, digits)

@@ -93,13 +93,21 @@ def headline_rows(summary: Mapping[str, Any], digits: int = 6) -> list[dict[str,
 # --- summaries -------------------------------------------------------------------------
 
 
-def load_summaries(results: str | Path) -> dict[str, dict[str, Any]]:
+def load_summaries(results: str | Path, only: Iterable[str | Path] | None = None) -> dict[str, dict[str, Any]]:
     """Every ``<study>/summary.json`` of a run folder, keyed by study folder name, and
-    every case of a study with cases (``codesign/<case>/summary.json``, key "codesign/<case>")."""
+    every case of a study with cases (``codesign/<case>/summary.json``, key "codesign/<case>").
+
+    ``only``: the summary files of what the run builds (paths, or keys as above), so that a
+    summary left by an earlier run of another selection (config ``studies``) is not read.
+    """
     out = {}
     found = list(Path(results).glob("*/summary.json"))
     found += [f for f in Path(results).glob("*/*/summary.json")
               if f.parents[1].name not in ("logs", "benchmarks", "report", "_build")]
+    if only is not None:
+        keep = {Path(str(k)).parent.as_posix() if str(k).endswith("summary.json") else str(k) for k in only}
+        keep = {k[len(str(results)) + 1:] if k.startswith(f"{Path(results).as_posix()}/") else k for k in keep}
+        found = [f for f in found if f.parent.relative_to(results).as_posix() in keep]
     for f in sorted(found):
         try:
             data = json.loads(f.read_text())
@@ -306,7 +314,10 @@ def resolve_figures(figures: Iterable[Mapping[str, Any]], root: str | Path, conf
             caption = caption_file.read_text()
         except OSError as exc:
             raise ReportError(f"caption file {fig['caption']} of {fig['path']}: {exc}") from None
+        only = fig.get("only") or {}  # wildcard -> the values this run produces (pipeline.selection)
         for rel, wc in match_pattern(fig["path"], root):
+            if any(wc.get(k) not in set(v) for k, v in only.items()):
+                continue
             labels = {k: _fill(str(v), wc) for k, v in (fig.get("labels") or {}).items()}
             entry = {"path": rel, "pattern": fig["path"], "category": _fill(fig["category"], wc),
                      "subcategory": _fill(fig["subcategory"], wc),
@@ -446,7 +457,9 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         "study_runtime_s": sum(float(s.get("runtime_s", 0.0)) for s in summaries.values()),
         "studies": [s for s in studies if not s["appendix"]],
         "appendix_figures": [f for s in studies if s["appendix"] for _, figs in s["steps"] for f in figs],
-        "overview": view, "notes": notes["notes"], "assumptions": assumptions,
+        "overview": view, "assumptions": assumptions,
+        # the papers' inconsistencies of the studies in this report (all of them in a full run)
+        "notes": [n for n in notes["notes"] if n["study"] in names or n["study"].split("/")[0] in names],
         "workflow_html": workflow_html, "fmt": lambda x: format_number(x, digits),
     }
 
@@ -477,14 +490,18 @@ def write_pdf(html: str, pdf: str | Path, templates: str | Path = TEMPLATES) -> 
 
 def build_report(*, config: Mapping[str, Any], figures: Iterable[Mapping[str, Any]], root: str | Path,
                  results: str | Path, paper_notes: str | Path, pdf: str | Path, html: str | Path,
-                 manifest: str | Path, workflow_rst: str | Path | None = None) -> dict[str, Any]:
-    """Build the PDF report (and its HTML source and figure manifest); return the context."""
+                 manifest: str | Path, workflow_rst: str | Path | None = None,
+                 summaries: Iterable[str | Path] | None = None) -> dict[str, Any]:
+    """Build the PDF report (and its HTML source and figure manifest); return the context.
+
+    ``summaries``: the summary files of what the run builds (default: every one on disk).
+    """
     root, results = Path(root), Path(results)
     figures = list(figures)
     opts = config["report"]
     figs = resolve_figures(figures, root, config, opts["significant_digits"], opts["max_table_rows"])
     log.info("%d registered figure patterns matched %d files", len(figures), len(figs))
-    summaries = load_summaries(results)
+    summaries = load_summaries(results, only=summaries)
     log.info("summaries: %s", ", ".join(summaries) or "none")
     wf = root / workflow_rst if workflow_rst else None
     context = build_context(
@@ -509,5 +526,6 @@ def write_manifest(path: str | Path, figures: Iterable[Mapping[str, Any]], match
     fonts = {m["path"]: {"width_mm": m["width_mm"], "font_pt": m["font_pt"]} for m in matched if m["kind"] == "image"}
     Path(path).write_text(json.dumps({
         "studies": [s["name"] for s in context["studies"]], "significant_digits": context["digits"],
+        "summaries": [s["name"] for s in context["studies"] if s["summary"]],  # the ones this report shows
         "patterns": patterns, "figures": [{k: m[k] for k in keys} | fonts.get(m["path"], {}) for m in matched]},
         indent=2) + "\n")

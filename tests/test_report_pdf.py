@@ -158,8 +158,12 @@ def test_closing_table_lists_paper_notes_and_assumptions(built):
     tmp, out, context, summaries, config = built
     notes = load_paper_notes(config["report"]["paper_notes"])["notes"]
     text = " ".join(pdf_text(out / "report.pdf", layout=False).split())
-    assert "left-handed frame" in text and "assumption of apple_pick" in text
-    assert len(context["notes"]) == len(notes)
+    assert "assumption of apple_pick" in text
+    # the notes of the studies this report shows (every one in a full run), not of studies left out
+    shown = {s["name"].split("/")[0] for s in context["studies"]}
+    assert context["notes"] == [n for n in notes if n["study"] in shown] != []
+    assert " ".join(context["notes"][0]["issue"].split()[:6]) in text
+    assert "tomato_harvest" not in shown and "left-handed frame" not in text  # a tomato_harvest note
 
 
 def test_repository_paper_notes_cover_every_paper():

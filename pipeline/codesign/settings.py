@@ -136,3 +136,25 @@ def section_with_defaults(section: Mapping[str, Any] | None = None) -> dict:
     if errors:
         raise ValueError(f"config {SECTION}: {errors[0].message}")
     return out
+
+
+def dynamics_missing(arm_name: str) -> str | None:
+    """Why ``arm_name`` has no torque check (None when it has one): an arm file without a
+    ``dynamics`` block with motors is kinematics-only. The FMU check of a case then skips
+    the dynamics FMU and states this reason (pipeline/rules/fmu_dynamics.smk)."""
+    arm = load_arm(arm_name)
+    if arm.dynamics is not None and arm.dynamics.motors:
+        return None
+    what = "no dynamics block" if arm.dynamics is None else "no motors in its dynamics block"
+    return (f"arm {arm_name!r} has {what} ({arm.path}): kinematics only, so no dynamics FMU and no torque "
+            "verdict (the servo FMU check runs)")
+
+
+def torque_asked(c: Mapping[str, Any]) -> list[str]:
+    """The fields of a (schema-filled) case that ask for joint torques: torque objectives and
+    constraints, and ``motion.torque_limits.use``. Empty for a kinematics-only case."""
+    asked = [f"objectives: {n}" for n in c.get("objectives", []) if n in TORQUE_NAMES]
+    asked += [f"constraints: {g['name']}" for g in c.get("constraints", []) if g["name"] in TORQUE_NAMES]
+    if ((c.get("motion") or {}).get("torque_limits") or {}).get("use"):
+        asked.append("motion.torque_limits.use: true")
+    return asked

@@ -161,12 +161,19 @@ def _load(paths) -> list[dict[str, Any]]:
     return [json.loads(Path(p).read_text()) for p in paths]
 
 
-def summarise(checks: list[str], verifies: list[str], reference: str, skipped: list[str], out_json: str,
+def summarise(checks: list[str], verifies: list[str], reference: str | None, skipped: list[str], out_json: str,
               out_table: str, config_name: str, seed: int, torques: list[str] = (),
-              dynamics_verifies: list[str] = (), out_torques: str | None = None) -> dict[str, Any]:
+              dynamics_verifies: list[str] = (), out_torques: str | None = None,
+              torque_skipped: dict[str, str] | None = None) -> dict[str, Any]:
     """Write the pass/fail and torque tables and the summary from the per-study checks (servo and
-    torques) and the per-arm verifications (servo and dynamics FMUs)."""
-    checks_d, ver_d, ref = _load(checks), _load(verifies), json.loads(Path(reference).read_text())
+    torques) and the per-arm verifications (servo and dynamics FMUs).
+
+    ``reference`` is None in a run without the scipy reference check (a run of codesign cases
+    only, config ``studies``); ``torque_skipped`` maps the FMU studies without a torque verdict
+    to the reason (a kinematics-only arm), stated in the summary."""
+    checks_d, ver_d = _load(checks), _load(verifies)
+    ref = json.loads(Path(reference).read_text()) if reference else None
+    torque_skipped = dict(torque_skipped or {})
     torques_d, dyn_d = _load(torques), _load(dynamics_verifies)
     table = pass_fail_table(checks_d)
     Path(out_table).parent.mkdir(parents=True, exist_ok=True)
@@ -187,14 +194,18 @@ def summarise(checks: list[str], verifies: list[str], reference: str, skipped: l
         _worst("max joint tracking error (revolute), passed trajectories", "rad", passed, "max_joint_error_rad"),
         _worst("max tool position error during motion", "m", ok, "max_tool_position_error_m"),
         _worst("max tool position error at pick points", "m", ok, "max_pick_position_error_m"),
-        Headline("FMU vs scipy reference, max joint difference", "rad", None, ref["fmu_vs_reference"]["q"],
-                 f"tolerance {ref['tolerance']['q']:g} rad"),
+        Headline("FMU vs scipy reference, max joint difference", "rad", None, ref["fmu_vs_reference"]["q"] if ref else None,
+                 f"tolerance {ref['tolerance']['q']:g} rad" if ref else ""),
         Headline("FMU FK vs pipeline FK, max pose difference", "m", None,
-                 max(v["fk_max_error"] for v in ver_d), f"{len(ver_d)} arms"),
+                 max((v["fk_max_error"] for v in ver_d), default=None), f"{len(ver_d)} arms"),
     ]
     headline = [h for h in headline if h.ours is not None]  # rows without a value yet (no trajectories)
     headline += [h for c in checks_d for h in study_rows(c)]
-    headline += dynamics_rows(torques_d, dyn_d)
+    dyn = dynamics_rows(torques_d, dyn_d)
+    if torque_skipped and dyn and dyn[0].quantity.startswith("trajectories within"):
+        dyn[0] = replace(dyn[0], note=(dyn[0].note + " No torque verdict for " + "; ".join(
+            f"{k}: {v}" for k, v in torque_skipped.items()) + ".").strip())
+    headline += dyn
     headline += [h for c in torques_d for h in torque_rows(c)]
     details = {
         "trajectories": table.astype(object).where(table.notna(), None).to_dict(orient="records"),
@@ -206,8 +217,11 @@ def summarise(checks: list[str], verifies: list[str], reference: str, skipped: l
         "verification": {v["arm"]: {k: v[k] for k in ("validate_fmu_problems", "fk_max_error", "passed")} for v in ver_d},
         "reference": ref,
         "skipped_manifests": skipped,
+        **({"skipped_torque_checks": torque_skipped} if torque_skipped else {}),
         "fmus": {v["arm"]: v["fmu"] for v in ver_d},
     }
+    if ref is None:
+        del details["reference"]  # no reference check in this run
     runtime = sum(c.get("runtime_s", 0.0) for c in checks_d + ver_d + torques_d + dyn_d)
     # Failed co-simulations, trajectories beyond a motor's limit and failed FMU verifications go
     # to the reports' overview.

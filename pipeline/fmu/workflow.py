@@ -1,6 +1,7 @@
 """Helpers for ``pipeline/rules/fmu_check.smk``: which manifests can be checked."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
 
@@ -69,14 +70,103 @@ def check_manifests(manifests: list[str], results: str, rules: Iterable, sources
 
 
 def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
-    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` (or a codesign case's arm)
-    that has no motors in its arm file: the dynamics FMU needs inertial data and motors."""
+    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` that has no motors in
+    its arm file (the dynamics FMU needs inertial data and motors), and for a codesign case
+    whose arm has none while the case asks for torques (a kinematics-only case's torque check
+    is skipped instead, with the reason in the FMU summary: :func:`fmu_plan`)."""
     from casadi_models.arm import load_arm
+    from pipeline.codesign.settings import dynamics_missing, torque_asked
 
-    named = [(f"fmu_check.dynamics.arms[{i}]", a) for i, a in enumerate(arms)]
-    named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate(cases)]
-    for fieldname, name in named:
+    for i, name in enumerate(arms):
         arm = load_arm(name)
         if arm.dynamics is None or not arm.dynamics.motors:
-            raise ConfigError(f"config ({sources}): field '{fieldname}': arm {name!r} has no motors in its "
-                              f"dynamics block ({arm.path}); the dynamics FMU needs inertial data and motors")
+            raise ConfigError(f"config ({sources}): field 'fmu_check.dynamics.arms[{i}]': arm {name!r} has no "
+                              f"motors in its dynamics block ({arm.path}); the dynamics FMU needs inertial data "
+                              "and motors")
+    for i, c in enumerate(cases):
+        asked = torque_asked(c)
+        reason = dynamics_missing(c["arm"]) if asked else None
+        if reason:
+            raise ConfigError(f"config ({sources}): field 'codesign.cases[{i}]': case {c['name']!r} asks for joint "
+                              f"torques ({'; '.join(asked)}) but {reason}; add a dynamics block with motors to "
+                              "the arm file or drop those fields")
+
+
+@dataclass(frozen=True)
+class FmuPlan:
+    """What the FMU check of a run builds (pipeline/rules/fmu_check.smk, fmu_dynamics.smk).
+
+    FMU studies are the keys of :func:`manifests_by_study` (``apple_pick``, ``codesign_<case>``).
+    Servo FMUs are built for the arms whose motions are checked and the arms verified;
+    dynamics FMUs for the arms whose torque verdicts run and the configured dynamics arms;
+    no FMU of any other arm.
+    """
+    manifests: dict[str, str]  # FMU study -> manifest path, co-simulated through the servo FMU
+    arms: dict[str, str]  # FMU study -> arm of its motions
+    verify_arms: tuple[str, ...]  # servo FMUs verified (FMU FK vs the pipeline's FK)
+    reference: bool  # the servo model against the stored scipy reference (apple6's FMU)
+    torque_arms: dict[str, str]  # FMU study -> arm, for the studies with a torque verdict
+    torque_skipped: dict[str, str]  # FMU study -> why it has no torque verdict
+    dynamics_verify_arms: tuple[str, ...]  # dynamics FMUs verified
+
+    @property
+    def servo_arms(self) -> list[str]:
+        """Arms whose servo FMU is built."""
+        return list(dict.fromkeys([*self.verify_arms, *self.arms.values()]))
+
+    @property
+    def dynamics_arms(self) -> list[str]:
+        """Arms whose dynamics FMU is built."""
+        return list(dict.fromkeys([*self.dynamics_verify_arms, *self.torque_arms.values()]))
+
+    @property
+    def runs(self) -> bool:
+        """Whether the run has an FMU check at all (then its summary is a target)."""
+        return bool(self.manifests or self.verify_arms or self.reference)
+
+
+REFERENCE_ARM = "apple6"  # the arm of the stored reference result (fmus/arm_servo/arm_servo_in.csv)
+
+
+def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
+    """The FMU check of a validated ``config`` that runs ``studies`` (its ``studies`` list).
+
+    With ``fmu_check`` selected: the configured manifests of the selected studies, the servo
+    FMUs of every arm in ``arms`` verified, the scipy reference, the dynamics FMUs of
+    ``fmu_check.dynamics.arms`` verified. With ``codesign`` selected: each case's motions, its
+    arm's servo FMU verified, and, when the arm file has motors, its dynamics FMU verified and
+    the torque verdict; a kinematics-only arm's torque check is skipped with the reason
+    (:func:`pipeline.codesign.settings.dynamics_missing`).
+    """
+    from pipeline.codesign.settings import dynamics_missing
+
+    studies = set(studies)
+    cfg = config["fmu_check"]
+    cases = config.get("codesign", {}).get("cases", []) if "codesign" in studies else []
+    paper = [m for m in cfg["manifests"] if Path(m).parts[0] in studies] if "fmu_check" in studies else []
+    manifests = manifests_by_study(paper + [f"codesign/{c['name']}/trajectories/manifest.json" for c in cases],
+                                   results)
+    arms = {}
+    for key in manifests:
+        section = config.get(key)
+        arms[key] = section["arm"] if isinstance(section, dict) and isinstance(section.get("arm"), str) else None
+    for c in cases:
+        arms[f"codesign_{c['name']}"] = c["arm"]
+    unknown = [k for k, a in arms.items() if a is None]
+    if unknown:
+        raise ConfigError(f"config: field 'fmu_check.manifests': no arm known for the motions of {unknown} "
+                          "(a study's section needs a field 'arm')")
+    verify = [*config["arms"]] if "fmu_check" in studies else []
+    verify += [c["arm"] for c in cases]
+    torque_arms, skipped = {}, {}
+    missing = {a: dynamics_missing(a) for a in dict.fromkeys(arms.values())}
+    for key, arm in arms.items():
+        if missing[arm]:
+            skipped[key] = missing[arm]
+        else:
+            torque_arms[key] = arm
+    dyn_verify = [*cfg["dynamics"]["arms"]] if "fmu_check" in studies else []
+    dyn_verify += [a for a in (c["arm"] for c in cases) if not missing[a]]
+    return FmuPlan(manifests=manifests, arms=arms, verify_arms=tuple(dict.fromkeys(verify)),
+                   reference="fmu_check" in studies, torque_arms=torque_arms, torque_skipped=skipped,
+                   dynamics_verify_arms=tuple(dict.fromkeys(dyn_verify)))

@@ -177,4 +177,5 @@ rule apple_summary:
         "../scripts/apple_summary.py"
 
 
-TARGETS += [f"{APPLE_DIR}/summary.json", f"{APPLE_DIR}/trajectories/manifest.json"]
+if "apple_pick" in STUDIES:
+    TARGETS += [f"{APPLE_DIR}/summary.json", f"{APPLE_DIR}/trajectories/manifest.json"]

@@ -37,7 +37,9 @@ rule fk_check:
         "../scripts/fk_check.py"
 
 
-TARGETS += expand(f"{RESULTS}/arms/{{arm}}/fk_check.json", arm=config["arms"])
+if "arms" in STUDIES:
+    TARGETS += expand(f"{RESULTS}/arms/{{arm}}/fk_check.json", arm=config["arms"])
+FIGURE_VALUES["arm"] = config["arms"]
 
 
 rule urdf_export:
@@ -118,6 +120,9 @@ rule codesign_urdf:
         "../scripts/urdf_export.py"
 
 
-TARGETS += expand(f"{RESULTS}/arms/{{arm}}/{{arm}}.urdf", arm=config["arms"])
-TARGETS += expand(f"{RESULTS}/arms/designs/codesign_{{case}}.urdf", case=list(CODESIGN_ARMS))
-TARGETS += expand(f"{RESULTS}/arms/designs/{{study}}.urdf", study=config["urdf_check"]["designs"])
+if "arms" in STUDIES:
+    TARGETS += expand(f"{RESULTS}/arms/{{arm}}/{{arm}}.urdf", arm=config["arms"])
+# The chosen designs' URDFs belong to their study (a codesign case's to the case).
+if "codesign" in STUDIES:
+    TARGETS += expand(f"{RESULTS}/arms/designs/codesign_{{case}}.urdf", case=list(CODESIGN_ARMS))
+TARGETS += expand(f"{RESULTS}/arms/designs/{{study}}.urdf", study=[s for s in config["urdf_check"]["designs"] if s in STUDIES])

@@ -126,4 +126,5 @@ rule baselines_summary:
         "../scripts/baselines_summary.py"
 
 
-TARGETS += [f"{BASE_DIR}/summary.json"]
+if "baselines" in STUDIES:
+    TARGETS += [f"{BASE_DIR}/summary.json"]

@@ -8,6 +8,7 @@ CODESIGN = config["codesign"]
 CASES = codesign_settings(CODESIGN)  # cross-field checks before any job runs
 CASE_CFG = {c["name"]: c for c in CODESIGN["cases"]}
 CD_DIR = f"{RESULTS}/codesign/{{case}}"
+FIGURE_VALUES["case"] = list(CASE_CFG)
 
 
 localrules:
@@ -146,4 +147,5 @@ rule codesign_summary:
         "../scripts/codesign_summary.py"
 
 
-TARGETS += expand(f"{RESULTS}/codesign/{{case}}/summary.json", case=list(CASE_CFG))
+if "codesign" in STUDIES:
+    TARGETS += expand(f"{RESULTS}/codesign/{{case}}/summary.json", case=list(CASE_CFG))

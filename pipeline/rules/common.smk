@@ -2,6 +2,7 @@
 from pathlib import Path
 
 from casadi_models.arm import arm_path
+from pipeline.selection import selected_studies
 
 ENV = "../envs/pipeline.yaml"  # conda environment file, relative to pipeline/rules
 
@@ -10,6 +11,16 @@ ENV = "../envs/pipeline.yaml"  # conda environment file, relative to pipeline/ru
 # doubled braces). Compiled code (results/_build) is a content-keyed cache shared by all runs.
 RUN = config["run_name"]
 RESULTS = f"results/{RUN}"
+
+# What this run builds (config `studies`, default all; pipeline/selection.py): a rule file
+# appends its final outputs to TARGETS only for a selected study. Every rule stays defined,
+# so a selected study still gets the inputs it needs from another study's rules.
+STUDIES = selected_studies(config)
+# For the reports (pipeline.selection.run_figures), each set by its step's .smk file: the
+# values the wildcards of the registered figures take in this run, and the parts of the FMU
+# check that run.
+FIGURE_VALUES = {}
+FMU_PARTS = None
 
 # Every figure and table registered for the reports: path pattern (may hold wildcards),
 # caption file (relative to the workflow root), category (study) and subcategory (step).
@@ -40,3 +51,18 @@ def figure(path, caption, category, subcategory, **labels):
 def arm_file_relpath(name):
     """The arm YAML of a shipped arm name, relative to the workflow root."""
     return str(Path(arm_path(name)).resolve().relative_to(Path(workflow.basedir).resolve()))
+
+
+# Inputs of the collecting rules, evaluated when the DAG is built (after every rule file).
+def run_summaries():
+    """Every summary.json among the final outputs: the studies and cases this run builds
+    (config `studies`), whatever else is on disk (rules report_overview, report_pdf)."""
+    return [t for t in TARGETS if t.endswith("summary.json")]
+
+
+def torque_studies():
+    """FMU studies with a torque verdict whose manifest is produced (rule fmu_summary;
+    FMU_PLAN and FMU_MANIFESTS of fmu_check.smk)."""
+    from pipeline.fmu.workflow import available_studies
+
+    return [s for s in available_studies(FMU_MANIFESTS, workflow.rules) if s in FMU_PLAN.torque_arms]

@@ -1,9 +1,9 @@
-# FMU-wrapped arm check: build the arm_servo co-simulation FMU of every arm from
-# fmus/arm_servo (the model) and fmus/common (the shared FMI glue), verify it, and
+# FMU-wrapped arm check: build the arm_servo co-simulation FMU of every arm whose check runs
+# from fmus/arm_servo (the model) and fmus/common (the shared FMI glue), verify it, and
 # co-simulate every planned trajectory through it. The torque verdicts (arm_dynamics FMU)
 # are rules of fmu_dynamics.smk; fmu_summary here collects both.
 
-from pipeline.fmu.workflow import available_studies, check_manifests, manifests_by_study, unavailable_manifests
+from pipeline.fmu.workflow import available_studies, check_manifests, fmu_plan, unavailable_manifests
 
 FMU_SRC = "fmus/arm_servo"
 FMU_COMMON = expand("fmus/common/{f}", f=["model_api.h", "fmu_support.c", "fmi2Functions.c", "fmi3Functions.c",
@@ -11,11 +11,16 @@ FMU_COMMON = expand("fmus/common/{f}", f=["model_api.h", "fmu_support.c", "fmi2F
                                            "documentation.html.j2"])
 FMU_BUILD = "results/_build/fmus"
 FMU_CFG = config["fmu_check"]
-# Every codesign case's motions are checked too (one row per case in the summary), with its arm's FMU.
 _CODESIGN_CASES = config.get("codesign", {}).get("cases", [])
-FMU_MANIFESTS = manifests_by_study(
-    FMU_CFG["manifests"] + [f"codesign/{c['name']}/trajectories/manifest.json" for c in _CODESIGN_CASES], RESULTS)
-FMU_ARMS = list(dict.fromkeys(config["arms"] + [c["arm"] for c in _CODESIGN_CASES]))
+# What runs (config `studies`): the manifests of the selected studies (fmu_check) and every
+# codesign case's motions (codesign; one row per case in the summary), each through its own
+# arm's FMU; servo FMUs of the arms verified; dynamics FMUs and torque verdicts of the arms
+# with motors (fmu_dynamics.smk); nothing for any other arm.
+FMU_PLAN = fmu_plan(config, STUDIES, RESULTS)
+FMU_MANIFESTS = FMU_PLAN.manifests
+FMU_ARMS = FMU_PLAN.servo_arms
+FMU_PARTS = {"summary": FMU_PLAN.runs, "reference": FMU_PLAN.reference, "servo": list(FMU_PLAN.manifests),
+             "torques": list(FMU_PLAN.torque_arms)}
 
 # A mistyped manifest is an error before any job (not a silently skipped study); checked
 # once every rule file is included, so manifests of studies included later count.
@@ -131,7 +136,8 @@ rule fmu_reference:
 rule fmu_check:
     input:
         manifest=lambda w: FMU_MANIFESTS[w.study],
-        fmus=expand(f"{FMU_BUILD}/arm_servo_{{arm}}.fmu", arm=FMU_ARMS),
+        # the FMU of the arm of the study's motions only
+        fmus=lambda w: [f"{FMU_BUILD}/arm_servo_{FMU_PLAN.arms[w.study]}.fmu"],
     output:
         json=f"{RESULTS}/fmu_check/{{study}}/checks.json",
         simulated=f"{RESULTS}/fmu_check/{{study}}/simulated.csv",
@@ -153,7 +159,7 @@ rule fmu_check:
         ),
     params:
         section=FMU_CFG,
-        arms=FMU_ARMS,
+        arms=lambda w: [FMU_PLAN.arms[w.study]],
     wildcard_constraints:
         study="|".join(FMU_MANIFESTS) or "^$",
     log:
@@ -171,13 +177,13 @@ rule fmu_summary:
         checks=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/checks.json", study=available_studies(FMU_MANIFESTS, workflow.rules)),
         # The per-study figures are needed by nothing else; depending on them here builds them.
         figures=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/{{f}}.png", study=available_studies(FMU_MANIFESTS, workflow.rules),
-                                 f=["joints", "tool_path", "torque_ratio"]),
-        verify=expand(f"{RESULTS}/fmu_check/verify/{{arm}}.json", arm=config["arms"]),
-        reference=rules.fmu_reference.output.json,
+                                 f=["joints", "tool_path"])
+        + expand(f"{RESULTS}/fmu_check/{{study}}/torque_ratio.png", study=torque_studies()),
+        verify=expand(f"{RESULTS}/fmu_check/verify/{{arm}}.json", arm=FMU_PLAN.servo_arms),
+        reference=[rules.fmu_reference.output.json] if FMU_PLAN.reference else [],
         # torque verdicts of pipeline/rules/fmu_dynamics.smk (paths only: rule files refer to
         # each other's outputs by path)
-        torques=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/torques.json",
-                                 study=available_studies(FMU_MANIFESTS, workflow.rules)),
+        torques=lambda w: expand(f"{RESULTS}/fmu_check/{{study}}/torques.json", study=torque_studies()),
         dynamics_verify=lambda w: expand(f"{RESULTS}/fmu_check/verify_dynamics/{{arm}}.json", arm=DYN_ARMS),
     output:
         summary=f"{RESULTS}/fmu_check/summary.json",
@@ -197,6 +203,8 @@ rule fmu_summary:
         ),
     params:
         skipped=lambda w: unavailable_manifests(FMU_MANIFESTS, workflow.rules),
+        # FMU studies without a torque verdict and why (a kinematics-only arm)
+        torque_skipped=FMU_PLAN.torque_skipped,
         config_name=config["run_name"],
         seed=config["seed"],
     log:
@@ -209,5 +217,8 @@ rule fmu_summary:
         "../scripts/fmu_summary.py"
 
 
-TARGETS += [f"{RESULTS}/fmu_check/summary.json", f"{RESULTS}/fmu_check/pass_fail.csv", f"{RESULTS}/fmu_check/torques.csv",
-            f"{RESULTS}/fmu_check/reference.png"]
+if FMU_PLAN.runs:
+    TARGETS += [f"{RESULTS}/fmu_check/summary.json", f"{RESULTS}/fmu_check/pass_fail.csv",
+                f"{RESULTS}/fmu_check/torques.csv"]
+if FMU_PLAN.reference:
+    TARGETS += [f"{RESULTS}/fmu_check/reference.png"]

@@ -1,16 +1,18 @@
 # Torque verdicts of the FMU check: build the arm_dynamics co-simulation FMU (FMI 2.0 and
-# 3.0) of every arm whose motions are checked, from fmus/arm_dynamics (the model),
+# 3.0) of every arm whose torque verdict runs (FMU_PLAN of fmu_check.smk), from fmus/arm_dynamics (the model),
 # fmus/common (the shared FMI glue) and C that CasADi generates per arm; verify it; and
 # co-simulate every planned trajectory of the manifests of pipeline/rules/fmu_check.smk
-# (FMU_MANIFESTS, FMU_COMMON, FMU_BUILD, FMU_CFG) through it.
+# (FMU_PLAN, FMU_MANIFESTS, FMU_COMMON, FMU_BUILD, FMU_CFG) through it. A study whose arm file
+# has no motors (a kinematics-only codesign arm) has no torque verdict; the FMU summary says why.
 
 from pipeline.fmu.workflow import check_dynamics_arms
 
 DYN_SRC = "fmus/arm_dynamics"
 DYN_CFG = FMU_CFG["dynamics"]
-# The configured arms and every codesign case's arm (its motions are checked too).
-DYN_ARMS = list(dict.fromkeys(DYN_CFG["arms"] + [c["arm"] for c in _CODESIGN_CASES]))
-# An arm without motors is refused before any job (file, field, why).
+# The configured arms (with fmu_check selected) and the arms of the studies' motions with motors.
+DYN_ARMS = FMU_PLAN.dynamics_arms
+# A configured dynamics arm without motors, or a case that asks for torques on such an arm,
+# is refused before any job (file, field, why).
 check_dynamics_arms(DYN_CFG["arms"], _CODESIGN_CASES, CONFIG_SOURCES)
 
 
@@ -85,7 +87,8 @@ rule fmu_dynamics_verify:
 rule fmu_torques:
     input:
         manifest=lambda w: FMU_MANIFESTS[w.study],
-        fmus=expand(f"{FMU_BUILD}/arm_dynamics_{{arm}}.fmu", arm=DYN_ARMS),
+        # the dynamics FMU of the arm of the study's motions only
+        fmus=lambda w: [f"{FMU_BUILD}/arm_dynamics_{FMU_PLAN.torque_arms[w.study]}.fmu"],
     output:
         json=f"{RESULTS}/fmu_check/{{study}}/torques.json",
         simulated=f"{RESULTS}/fmu_check/{{study}}/torques_simulated.csv",
@@ -99,9 +102,9 @@ rule fmu_torques:
         ),
     params:
         section=FMU_CFG,
-        arms=DYN_ARMS,
+        arms=lambda w: [FMU_PLAN.torque_arms[w.study]],
     wildcard_constraints:
-        study="|".join(FMU_MANIFESTS) or "^$",
+        study="|".join(FMU_PLAN.torque_arms) or "^$",
     log:
         f"{RESULTS}/logs/fmu_check/torques_{{study}}.log",
     benchmark:

@@ -39,4 +39,5 @@ rule ik_benchmark:
         "../scripts/ik_benchmark.py"
 
 
-TARGETS += [f"{RESULTS}/ik/summary.json", f"{RESULTS}/ik/table3.png"]
+if "ik" in STUDIES:
+    TARGETS += [f"{RESULTS}/ik/summary.json", f"{RESULTS}/ik/table3.png"]

@@ -12,8 +12,7 @@ localrules:
 
 rule report_overview:
     input:
-        # Every summary.json among the final outputs (evaluated after all rule files).
-        summaries=lambda wildcards: [t for t in TARGETS if t.endswith("summary.json")],
+        summaries=lambda wildcards: run_summaries(),
     output:
         page=f"{RESULTS}/report/overview.html",
         fragment=f"{RESULTS}/report/overview_table.html",
@@ -43,7 +42,9 @@ rule report_pdf:
         html=f"{RESULTS}/report/report_pdf.html",
         manifest=f"{RESULTS}/report/figures.json",
     params:
-        figures=lambda wildcards: FIGURES,
+        # the figures and summaries of what this run builds (config `studies`), not every file on disk
+        figures=lambda wildcards: RUN_FIGURES,
+        summaries=lambda wildcards: run_summaries(),
         results=lambda wildcards, output: str(Path(output.pdf).parents[1]),
     log:
         f"{RESULTS}/logs/report_pdf/report_pdf.log",

@@ -2,6 +2,13 @@
 # download). Included last by the Snakefile, after every rule file has registered its
 # figures; one rule per table, named table_html_<n>.
 
+from pipeline.selection import run_figures
+
+# The registered figures this run produces (config `studies`; pipeline/selection.py): the
+# reports show these, and a table's HTML page is a target only when its table is one of them.
+RUN_FIGURES = run_figures(FIGURES, RESULTS, STUDIES, FMU_PARTS, FIGURE_VALUES)
+_RUN_TABLES = {f["path"] for f in RUN_FIGURES if f.get("html")}
+
 _TABLES = [f for f in FIGURES if f.get("html")]
 
 for _n, _fig in enumerate(_TABLES):
@@ -24,7 +31,8 @@ for _n, _fig in enumerate(_TABLES):
         script:
             "../scripts/table_html.py"
 
-    TARGETS.append(_fig["html"])
+    if _fig["path"] in _RUN_TABLES:
+        TARGETS.append(_fig["html"])
 
 
 # Seconds each: run in the main Snakemake process, not as cluster jobs.

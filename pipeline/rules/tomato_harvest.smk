@@ -165,7 +165,8 @@ rule tomato_harvest_summary:
         "../scripts/tomato_harvest_summary.py"
 
 
-TARGETS += [f"{TOMATO_DIR}/summary.json"]
+if "tomato_harvest" in STUDIES:
+    TARGETS += [f"{TOMATO_DIR}/summary.json"]
 
 
 # Motions of the chosen design through a seeded sample of bunches, for the FMU check

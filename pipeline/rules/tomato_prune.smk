@@ -210,7 +210,8 @@ rule tomato_prune_summary:
         "../scripts/tomato_prune_summary.py"
 
 
-TARGETS += [f"{PRUNE_DIR}/summary.json"]
+if "tomato_prune" in STUDIES:
+    TARGETS += [f"{PRUNE_DIR}/summary.json"]
 
 
 # Motions of the PRRPR arm through a seeded sample of its posture-optimal cut postures, for

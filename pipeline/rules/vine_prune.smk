@@ -152,7 +152,8 @@ rule vine_summary:
         "../scripts/vine_prune_summary.py"
 
 
-TARGETS += [f"{VINE_DIR}/summary.json"]
+if "vine_prune" in STUDIES:
+    TARGETS += [f"{VINE_DIR}/summary.json"]
 
 
 rule vine_planning:

@@ -7,7 +7,7 @@ from pipeline.report_pdf import load_summaries
 
 with redirect_log(snakemake.log[0]):
     cfg = snakemake.config
-    view = overview(load_summaries(snakemake.params.results), cfg["report"]["study_order"])
+    view = overview(load_summaries(snakemake.params.results, only=snakemake.input.summaries), cfg["report"]["study_order"])
     Path(snakemake.output.page).write_text(render_html(view, cfg["report"]["title"], cfg["run_name"]))
     # The fragment goes into the HTML report's front page (pipeline/report/workflow.rst).
     Path(snakemake.output.fragment).write_text(

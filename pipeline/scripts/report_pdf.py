@@ -9,5 +9,5 @@ with redirect_log(snakemake.log[0]):
         config=snakemake.config, figures=snakemake.params.figures, root=Path.cwd(),
         results=snakemake.params.results, paper_notes=snakemake.input.paper_notes,
         pdf=snakemake.output.pdf, html=snakemake.output.html, manifest=snakemake.output.manifest,
-        workflow_rst=snakemake.input.workflow_rst,
+        workflow_rst=snakemake.input.workflow_rst, summaries=snakemake.params.summaries,
     )
