@@ -96,7 +96,7 @@ def test_kinematics_only_case_gets_its_servo_fmu_only_and_a_stated_skip():
     assert plan.servo_arms == [ARM] and plan.dynamics_arms == [] and not plan.reference
     assert list(plan.manifests) == ["codesign_mushroom"] and plan.torque_arms == {}
     reason = plan.torque_skipped["codesign_mushroom"]
-    assert "no dynamics block" in reason and "mushroom5.yaml" in reason and "servo FMU check runs" in reason
+    assert "no dynamics block with motors" in reason and "mushroom5.yaml" in reason
 
 
 def test_case_with_a_dynamics_arm_gets_that_arms_dynamics_fmu_only():
@@ -120,7 +120,7 @@ def test_kinematics_only_arm_is_refused_only_when_the_case_asks_for_torques():
     with pytest.raises(ConfigError) as info:
         check_dynamics_arms(["apple6"], [asking], "mine.yaml")
     msg = str(info.value)
-    assert "codesign.cases[0]" in msg and "motion.torque_limits.use" in msg and "no dynamics block" in msg
+    assert "codesign.cases[0].motion.torque_limits.use" in msg and "no motors" in msg
     with pytest.raises(ConfigError, match=r"fmu_check.dynamics.arms\[1\]"):
         check_dynamics_arms(["apple6", ARM], [], "mine.yaml")
 

@@ -12,6 +12,7 @@ from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
 from pipeline.toolkit.objectives import TORQUE_NAMES
 from pipeline.toolkit.optimise import NSGA2Settings
+from pipeline.toolkit.reach import Escalation
 
 SECTION = "codesign"
 
@@ -28,6 +29,7 @@ class Reach:
     tol_rot_deg: float
     warm_start: bool
     prefilter: dict | None
+    escalation: Escalation = Escalation()
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,7 @@ class Case:
     weights: tuple[float, ...]
     reference_designs: dict[str, dict[str, float]]  # name -> {variable: value [m]}
     motion: Motion
+    seed_designs: bool = True  # the arm file's and the reference designs enter NSGA-II's first population
 
 
 def case(c: Mapping[str, Any], i: int) -> Case:
@@ -69,9 +72,12 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         _fail(f"{where}.choice.weights", list(w), f"{len(objs)} non-negative weights (one per objective), not all 0")
     cons = tuple((g["name"], float(g["value"])) for g in c.get("constraints", []))
     torque_used = sorted(set(objs) & set(TORQUE_NAMES) | {n for n, _ in cons if n in TORQUE_NAMES})
+    if not has_motors(arm):
+        for fieldname, what in torque_requests(c):
+            _fail(f"{where}.{fieldname}", what, f"an objective, constraint or timing without torques: {what} needs "
+                  f"inertial data and motors (a dynamics block with motors), and arm {arm.name} "
+                  f"({arm.path}) is kinematics-only")
     if torque_used:
-        if arm.dynamics is None or not arm.dynamics.motors:
-            _fail(f"{where}.objectives", torque_used, f"torque objectives need an arm file with dynamics.motors ({arm.name} has none)")
         if not ({"unreachability", "sigma"} & set(objs) or any(n == "min_reachability" for n, _ in cons)):
             _fail(f"{where}.objectives", list(objs), f"with {torque_used} also unreachability or sigma, or the "
                   "constraint min_reachability (a design reaching nothing has an empty motion set)")
@@ -103,13 +109,41 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         task_sizes=dict(c.get("task_sizes", {})),
         namespace=tuple(c.get("seed_namespace", [SECTION, c["name"]])),
         reach=Reach(int(r["restarts"]), int(r["max_iter"]), r["tol_pos_mm"] * 1e-3, float(r["tol_rot_deg"]),
-                    bool(r["warm_start"]), dict(pre) if pre else None),
+                    bool(r["warm_start"]), dict(pre) if pre else None, Escalation(**r.get("escalation", {}))),
         objectives=objs, constraints=cons,
         optimiser=NSGA2Settings(int(o["pop_size"]), int(o["n_gen"]), float(o["pc"]), float(o["pm"]),
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),
         weights=w, reference_designs=refs,
         motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
-                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")))
+                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")),
+        seed_designs=bool(o.get("seed_designs", True)))
+
+
+def has_motors(arm) -> bool:
+    """True if ``arm`` has a ``dynamics`` block with motors (torques can be computed)."""
+    return arm.dynamics is not None and bool(arm.dynamics.motors)
+
+
+def torque_requests(c: Mapping[str, Any]) -> list[tuple[str, Any]]:
+    """(field, value) of every part of case ``c`` (a config mapping) that needs joint torques:
+    torque objectives, the torque_feasible constraint, torque-aware motion timing."""
+    out = [("objectives", n) for n in c.get("objectives", []) if n in TORQUE_NAMES]
+    out += [(f"constraints[{k}].name", g["name"]) for k, g in enumerate(c.get("constraints", []))
+            if g.get("name") in TORQUE_NAMES]
+    if (c.get("motion", {}).get("torque_limits") or {}).get("use"):
+        out.append(("motion.torque_limits.use", True))
+    return out
+
+
+def torque_check_runs(c: Mapping[str, Any]) -> bool:
+    """Whether the FMU torque check (arm_dynamics FMU) of case ``c`` runs: its arm has inertial
+    data and motors. A kinematics-only arm runs every kinematic part of the loop and the servo
+    FMU check; its torque numbers are skipped with that reason in the summary (a case asking
+    for torques with such an arm is refused by :func:`case`)."""
+    return has_motors(load_arm(c["arm"]))
+
+
+TORQUE_SKIPPED = "no torques: arm {arm} has no dynamics block with motors (kinematics-only arm file {path})"
 
 
 def settings(section: Mapping[str, Any]) -> dict[str, Case]:
@@ -137,24 +171,3 @@ def section_with_defaults(section: Mapping[str, Any] | None = None) -> dict:
         raise ValueError(f"config {SECTION}: {errors[0].message}")
     return out
 
-
-def dynamics_missing(arm_name: str) -> str | None:
-    """Why ``arm_name`` has no torque check (None when it has one): an arm file without a
-    ``dynamics`` block with motors is kinematics-only. The FMU check of a case then skips
-    the dynamics FMU and states this reason (pipeline/rules/fmu_dynamics.smk)."""
-    arm = load_arm(arm_name)
-    if arm.dynamics is not None and arm.dynamics.motors:
-        return None
-    what = "no dynamics block" if arm.dynamics is None else "no motors in its dynamics block"
-    return (f"arm {arm_name!r} has {what} ({arm.path}): kinematics only, so no dynamics FMU and no torque "
-            "verdict (the servo FMU check runs)")
-
-
-def torque_asked(c: Mapping[str, Any]) -> list[str]:
-    """The fields of a (schema-filled) case that ask for joint torques: torque objectives and
-    constraints, and ``motion.torque_limits.use``. Empty for a kinematics-only case."""
-    asked = [f"objectives: {n}" for n in c.get("objectives", []) if n in TORQUE_NAMES]
-    asked += [f"constraints: {g['name']}" for g in c.get("constraints", []) if g["name"] in TORQUE_NAMES]
-    if ((c.get("motion") or {}).get("torque_limits") or {}).get("use"):
-        asked.append("motion.torque_limits.use: true")
-    return asked

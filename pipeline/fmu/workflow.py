@@ -70,26 +70,27 @@ def check_manifests(manifests: list[str], results: str, rules: Iterable, sources
 
 
 def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
-    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` that has no motors in
-    its arm file (the dynamics FMU needs inertial data and motors), and for a codesign case
-    whose arm has none while the case asks for torques (a kinematics-only case's torque check
-    is skipped instead, with the reason in the FMU summary: :func:`fmu_plan`)."""
+    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` that has no motors in its
+    arm file (the dynamics FMU needs inertial data and motors), or for a codesign case whose arm has
+    none while the case asks for torques (:func:`pipeline.codesign.settings.torque_requests`). A
+    kinematics-only case asking for none is valid: its FMU torque check does not run
+    (:func:`pipeline.codesign.settings.torque_check_runs`)."""
     from casadi_models.arm import load_arm
-    from pipeline.codesign.settings import dynamics_missing, torque_asked
+    from pipeline.codesign.settings import has_motors, torque_requests
 
     for i, name in enumerate(arms):
         arm = load_arm(name)
-        if arm.dynamics is None or not arm.dynamics.motors:
-            raise ConfigError(f"config ({sources}): field 'fmu_check.dynamics.arms[{i}]': arm {name!r} has no "
-                              f"motors in its dynamics block ({arm.path}); the dynamics FMU needs inertial data "
-                              "and motors")
+        if not has_motors(arm):
+            raise ConfigError(f"config ({sources}): field 'fmu_check.dynamics.arms[{i}]': arm {name!r} has no motors "
+                              f"in its dynamics block ({arm.path}); the dynamics FMU needs inertial data and motors")
     for i, c in enumerate(cases):
-        asked = torque_asked(c)
-        reason = dynamics_missing(c["arm"]) if asked else None
-        if reason:
-            raise ConfigError(f"config ({sources}): field 'codesign.cases[{i}]': case {c['name']!r} asks for joint "
-                              f"torques ({'; '.join(asked)}) but {reason}; add a dynamics block with motors to "
-                              "the arm file or drop those fields")
+        arm = load_arm(c["arm"])
+        asks = torque_requests(c)
+        if asks and not has_motors(arm):
+            f, v = asks[0]
+            raise ConfigError(f"config ({sources}): field 'codesign.cases[{i}].{f}': {v!r} needs joint torques, and arm "
+                              f"{c['arm']!r} has no motors in its dynamics block ({arm.path}); the torque objectives, "
+                              f"torque_feasible and torque-aware timing need inertial data and motors")
 
 
 @dataclass(frozen=True)
@@ -136,9 +137,10 @@ def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     ``fmu_check.dynamics.arms`` verified. With ``codesign`` selected: each case's motions, its
     arm's servo FMU verified, and, when the arm file has motors, its dynamics FMU verified and
     the torque verdict; a kinematics-only arm's torque check is skipped with the reason
-    (:func:`pipeline.codesign.settings.dynamics_missing`).
+    (:func:`pipeline.codesign.settings.torque_check_runs`, ``TORQUE_SKIPPED``).
     """
-    from pipeline.codesign.settings import dynamics_missing
+    from casadi_models.arm import load_arm
+    from pipeline.codesign.settings import TORQUE_SKIPPED, torque_check_runs
 
     studies = set(studies)
     cfg = config["fmu_check"]
@@ -159,7 +161,8 @@ def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     verify = [*config["arms"]] if "fmu_check" in studies else []
     verify += [c["arm"] for c in cases]
     torque_arms, skipped = {}, {}
-    missing = {a: dynamics_missing(a) for a in dict.fromkeys(arms.values())}
+    missing = {a: None if torque_check_runs({"arm": a}) else TORQUE_SKIPPED.format(arm=a, path=load_arm(a).path)
+               for a in dict.fromkeys(arms.values())}
     for key, arm in arms.items():
         if missing[arm]:
             skipped[key] = missing[arm]
