@@ -96,7 +96,7 @@ def test_kinematics_only_case_gets_its_servo_fmu_only_and_a_stated_skip():
     assert plan.servo_arms == [ARM] and plan.dynamics_arms == [] and not plan.reference
     assert list(plan.manifests) == ["codesign_mushroom"] and plan.torque_arms == {}
     reason = plan.torque_skipped["codesign_mushroom"]
-    assert "no dynamics block with motors" in reason and "mushroom5.yaml" in reason
+    assert "no dynamics block with motors" in reason and f"arm file {ARM})" in reason  # relative path
 
 
 def test_case_with_a_dynamics_arm_gets_that_arms_dynamics_fmu_only():

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
 
-from pipeline.config import ConfigError
+from pipeline.config import ROOT, ConfigError
 
 
 CASE_STUDIES = ("codesign",)  # studies with one folder (and one manifest) per case
@@ -161,7 +161,7 @@ def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     verify = [*config["arms"]] if "fmu_check" in studies else []
     verify += [c["arm"] for c in cases]
     torque_arms, skipped = {}, {}
-    missing = {a: None if torque_check_runs({"arm": a}) else TORQUE_SKIPPED.format(arm=a, path=load_arm(a).path)
+    missing = {a: None if torque_check_runs({"arm": a}) else TORQUE_SKIPPED.format(arm=a, path=_shown(load_arm(a).path))
                for a in dict.fromkeys(arms.values())}
     for key, arm in arms.items():
         if missing[arm]:
@@ -173,3 +173,9 @@ def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     return FmuPlan(manifests=manifests, arms=arms, verify_arms=tuple(dict.fromkeys(verify)),
                    reference="fmu_check" in studies, torque_arms=torque_arms, torque_skipped=skipped,
                    dynamics_verify_arms=tuple(dict.fromkeys(dyn_verify)))
+
+
+def _shown(path) -> str:
+    """A file as the summary names it: relative to the workflow root when inside it."""
+    p = Path(path).resolve()
+    return p.relative_to(ROOT).as_posix() if p.is_relative_to(ROOT) else str(path)
