@@ -271,3 +271,75 @@ def test_smoke_config_plans_every_study_as_before(tmp_path):
                     "baselines_summary", "ik_benchmark", "fmu_summary", "report_pdf"):
         assert rules[summary] == 1, summary
     assert sum(1 for r in rules if r.startswith("table_html_")) == 6
+
+
+# --- reports of a partial run, from a real Snakemake run ---------------------------------
+
+STUDY_RULES = '''
+rule {study}_plot:
+    output:
+        figure=figure("results/part/{study}/plot.png", "demo.rst", category="{study}", subcategory="plots"),
+    run:
+        import matplotlib; matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(3, 2))
+        ax.plot([0, 1], [0, 1]); ax.set_xlabel("t [s]"); ax.set_ylabel("q [rad]")
+        from pipeline.plotting import save
+        save(fig, output.figure)
+
+
+rule {study}_summary:
+    input:
+        "results/part/{study}/plot.png",
+    output:
+        "results/part/{study}/summary.json",
+    run:
+        from pipeline.summary import Headline, write_summary
+        write_summary(output[0], study="{study}", config_name=config["run_name"], seed=config["seed"],
+                      runtime_s=0.5, headline=[Headline("answer of {study}", "1", None, 42.0, "")],
+                      details={{}}, assumptions=["one"], method="A line.")
+
+
+if "{study}" in STUDIES:
+    TARGETS += ["results/part/{study}/summary.json"]
+'''
+
+
+@pytest.mark.skipif(__import__("shutil").which("pdftotext") is None, reason="needs poppler-utils (bin/system-deps)")
+def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
+    """Two selectable studies (as rule files), one selected; files of the other one left by
+    an earlier run are on disk: the overview, the PDF and the HTML report show only the
+    selected study, and their checks pass."""
+    import shutil
+
+    from pipeline.report_check import check_reports, html_report_files, parse_report_html
+
+    shutil.copy(ROOT / "Snakefile", tmp_path)
+    shutil.copytree(ROOT / "config", tmp_path / "config")
+    shutil.copytree(ROOT / "pipeline" / "report", tmp_path / "pipeline" / "report")
+    shutil.copytree(ROOT / "pipeline" / "envs", tmp_path / "pipeline" / "envs")
+    for d in ("rules", "scripts"):
+        (tmp_path / "pipeline" / d).mkdir()
+    for f in ("rules/common.smk", "rules/report.smk", "rules/tables.smk", "scripts/report_pdf.py",
+              "scripts/report_overview.py", "scripts/table_html.py"):
+        shutil.copy(ROOT / "pipeline" / f, tmp_path / "pipeline" / f)
+    for study in ("ik", "baselines"):  # two names `studies` allows
+        (tmp_path / "pipeline" / "rules" / f"{study}.smk").write_text(STUDY_RULES.format(study=study))
+    (tmp_path / "pipeline" / "report" / "demo.rst").write_text("A demo plot.\n")
+    stale = tmp_path / "results" / "part" / "baselines"  # left by an earlier run of both
+    stale.mkdir(parents=True)
+    (stale / "summary.json").write_text(json.dumps({"headline": [{"quantity": "stale", "unit": "1", "paper": None,
+                                                                  "ours": 1.0, "note": ""}], "config": "part"}))
+    shutil.copy(ROOT / "pipeline" / "report" / "templates" / "report.css", stale / "plot.png")  # any file
+    (tmp_path / "part.yaml").write_text("run_name: part\nstudies: [ik]\n")
+    args = ["--cores", "2", "--configfile", "part.yaml"]
+    for extra in ([], ["--report", "results/part/report/report.html"]):
+        r = subprocess.run(SNAKEMAKE + args + extra, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    out = tmp_path / "results" / "part"
+    assert parse_report_html(out / "report" / "report_pdf.html").sections == ["ik"]
+    assert json.loads((out / "report" / "figures.json").read_text())["summaries"] == ["ik"]
+    overview = (out / "report" / "overview.html").read_text()
+    assert "answer of ik" in overview and "stale" not in overview and "baselines" not in overview
+    assert html_report_files(out / "report" / "report.html") == {"results/part/ik/plot.png"}
+    assert check_reports(out) == []
