@@ -6,9 +6,10 @@ from pathlib import Path
 
 from snakemake.utils import min_version, validate
 
-from pipeline.config import check_config, check_config_files, section_schemas
-from pipeline.provenance import source_digest
-from pipeline.selection import selection_hint
+from pipeline.core.config import check_config_files, section_schemas
+from pipeline.core.provenance import source_digest
+from pipeline.workflow.precheck import check_config
+from pipeline.workflow.selection import selection_hint
 
 min_version("9.0")
 
@@ -28,13 +29,13 @@ check_config(config, CONFIG_FILES)
 validate(config, "config/schema/config.schema.yaml")
 for _section, _schema in section_schemas().items():
     validate(config.setdefault(_section, {}), str(_schema))
-# What runs is the config's `studies` list (default: everything; pipeline/selection.py). A
+# What runs is the config's `studies` list (default: everything; pipeline/workflow/selection.py). A
 # config naming its own cases but no `studies` runs everything: say so, and how to run less.
 if (_hint := selection_hint(CONFIG_FILES)) is not None:
     print(f"[config] note: {_hint}", file=sys.stderr)
 
 
-report: "pipeline/report/workflow.rst"
+report: "pipeline/reporting/workflow.rst"
 
 
 # Each rule file appends the final outputs of its step to TARGETS (for the studies the config
@@ -65,7 +66,7 @@ for _check in CHECKS_AFTER_INCLUDES:
 
 
 # Code provenance: a script rule reruns when any project module its script imports
-# changes, not only the script itself (pipeline/provenance.py).
+# changes, not only the script itself (pipeline/core/provenance.py).
 for _rule in list(workflow.rules):
     if _rule.script and not str(_rule.script).startswith(("http:", "https:")):
         _script = Path(_rule.basedir.get_path_or_uri(secret_free=True), _rule.script)

@@ -17,9 +17,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from pipeline.config import ROOT, ConfigError, check_config, load_config
+from pipeline.core.config import ROOT, ConfigError
+from pipeline.workflow.precheck import check_config, load_config
 from pipeline.fmu.workflow import check_dynamics_arms, fmu_plan
-from pipeline.selection import STUDIES, run_figures, selected_studies, selection_hint
+from pipeline.workflow.selection import STUDIES, run_figures, selected_studies, selection_hint
 
 FIXTURES = Path(__file__).parent / "fixtures" / "selection"
 ARM = str((FIXTURES / "mushroom5.yaml").relative_to(ROOT))
@@ -145,7 +146,7 @@ def test_run_figures_keeps_what_the_selection_builds():
 
 
 def test_pdf_figures_and_summaries_leave_out_files_of_another_selection(tmp_path):
-    from pipeline.report_pdf import load_summaries, resolve_figures
+    from pipeline.reporting.pdf import load_summaries, resolve_figures
 
     res = tmp_path / "results" / "r"
     for case_name in ("a", "stale"):
@@ -284,7 +285,7 @@ rule {study}_plot:
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(3, 2))
         ax.plot([0, 1], [0, 1]); ax.set_xlabel("t [s]"); ax.set_ylabel("q [rad]")
-        from pipeline.plotting import save
+        from pipeline.core.plotting import save
         save(fig, output.figure)
 
 
@@ -294,7 +295,7 @@ rule {study}_summary:
     output:
         "results/part/{study}/summary.json",
     run:
-        from pipeline.summary import Headline, write_summary
+        from pipeline.core.summary import Headline, write_summary
         write_summary(output[0], study="{study}", config_name=config["run_name"], seed=config["seed"],
                       runtime_s=0.5, headline=[Headline("answer of {study}", "1", None, 42.0, "")],
                       details={{}}, assumptions=["one"], method="A line.")
@@ -312,11 +313,11 @@ def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
     selected study, and their checks pass."""
     import shutil
 
-    from pipeline.report_check import check_reports, html_report_files, parse_report_html
+    from pipeline.reporting.check import check_reports, html_report_files, parse_report_html
 
     shutil.copy(ROOT / "Snakefile", tmp_path)
     shutil.copytree(ROOT / "config", tmp_path / "config")
-    shutil.copytree(ROOT / "pipeline" / "report", tmp_path / "pipeline" / "report")
+    shutil.copytree(ROOT / "pipeline" / "reporting", tmp_path / "pipeline" / "reporting")
     shutil.copytree(ROOT / "pipeline" / "envs", tmp_path / "pipeline" / "envs")
     for d in ("rules", "scripts"):
         (tmp_path / "pipeline" / d).mkdir()
@@ -325,12 +326,12 @@ def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
         shutil.copy(ROOT / "pipeline" / f, tmp_path / "pipeline" / f)
     for study in ("ik", "baselines"):  # two names `studies` allows
         (tmp_path / "pipeline" / "rules" / f"{study}.smk").write_text(STUDY_RULES.format(study=study))
-    (tmp_path / "pipeline" / "report" / "demo.rst").write_text("A demo plot.\n")
+    (tmp_path / "pipeline" / "reporting" / "captions" / "demo.rst").write_text("A demo plot.\n")
     stale = tmp_path / "results" / "part" / "baselines"  # left by an earlier run of both
     stale.mkdir(parents=True)
     (stale / "summary.json").write_text(json.dumps({"headline": [{"quantity": "stale", "unit": "1", "paper": None,
                                                                   "ours": 1.0, "note": ""}], "config": "part"}))
-    shutil.copy(ROOT / "pipeline" / "report" / "templates" / "report.css", stale / "plot.png")  # any file
+    shutil.copy(ROOT / "pipeline" / "reporting" / "templates" / "report.css", stale / "plot.png")  # any file
     (tmp_path / "part.yaml").write_text("run_name: part\nstudies: [ik]\n")
     args = ["--cores", "2", "--configfile", "part.yaml"]
     for extra in ([], ["--report", "results/part/report/report.html"]):

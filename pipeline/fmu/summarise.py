@@ -6,9 +6,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pipeline.fmu.check import pass_fail_table
-from pipeline.fmu.dynamics_check import torque_table
-from pipeline.summary import Headline, write_summary
+from pipeline.fmu.servo.check import pass_fail_table
+from pipeline.fmu.dynamics.check import torque_table
+from pipeline.core.summary import Headline, write_summary
+from pipeline.core.io import read_json
 
 METHOD = """
 Each arm becomes a Co-Simulation FMU (FMI 2.0) compiled with gcc from the sources in
@@ -158,7 +159,7 @@ def dynamics_rows(torques: list[dict[str, Any]], dyn_verifies: list[dict[str, An
 
 
 def _load(paths) -> list[dict[str, Any]]:
-    return [json.loads(Path(p).read_text()) for p in paths]
+    return [read_json(p) for p in paths]
 
 
 def summarise(checks: list[str], verifies: list[str], reference: str | None, skipped: list[str], out_json: str,
@@ -172,7 +173,7 @@ def summarise(checks: list[str], verifies: list[str], reference: str | None, ski
     only, config ``studies``); ``torque_skipped`` maps the FMU studies without a torque verdict
     to the reason (a kinematics-only arm), stated in the summary."""
     checks_d, ver_d = _load(checks), _load(verifies)
-    ref = json.loads(Path(reference).read_text()) if reference else None
+    ref = read_json(reference) if reference else None
     torque_skipped = dict(torque_skipped or {})
     torques_d, dyn_d = _load(torques), _load(dynamics_verifies)
     table = pass_fail_table(checks_d)

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable
 
-from pipeline.config import ROOT, ConfigError
+from pipeline.core.config import ROOT, ConfigError
 
 
 CASE_STUDIES = ("codesign",)  # studies with one folder (and one manifest) per case
@@ -75,7 +75,7 @@ def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> Non
     none while the case asks for torques (:func:`pipeline.codesign.settings.torque_requests`). A
     kinematics-only case asking for none is valid: its FMU torque check does not run
     (:func:`pipeline.codesign.settings.torque_check_runs`)."""
-    from casadi_models.arm import load_arm
+    from casadi_models.arm_files import load_arm
     from pipeline.codesign.settings import has_motors, torque_requests
 
     for i, name in enumerate(arms):
@@ -139,7 +139,7 @@ def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     the torque verdict; a kinematics-only arm's torque check is skipped with the reason
     (:func:`pipeline.codesign.settings.torque_check_runs`, ``TORQUE_SKIPPED``).
     """
-    from casadi_models.arm import load_arm
+    from casadi_models.arm_files import load_arm
     from pipeline.codesign.settings import TORQUE_SKIPPED, torque_check_runs
 
     studies = set(studies)

@@ -1,8 +1,8 @@
 # Shared helpers for the rule files.
 from pathlib import Path
 
-from casadi_models.arm import arm_path
-from pipeline.selection import selected_studies
+from casadi_models.arm_files import arm_path
+from pipeline.workflow.selection import selected_studies
 
 ENV = "../envs/pipeline.yaml"  # conda environment file, relative to pipeline/rules
 
@@ -12,11 +12,11 @@ ENV = "../envs/pipeline.yaml"  # conda environment file, relative to pipeline/ru
 RUN = config["run_name"]
 RESULTS = f"results/{RUN}"
 
-# What this run builds (config `studies`, default all; pipeline/selection.py): a rule file
+# What this run builds (config `studies`, default all; pipeline/workflow/selection.py): a rule file
 # appends its final outputs to TARGETS only for a selected study. Every rule stays defined,
 # so a selected study still gets the inputs it needs from another study's rules.
 STUDIES = selected_studies(config)
-# For the reports (pipeline.selection.run_figures), each set by its step's .smk file: the
+# For the reports (pipeline.workflow.selection.run_figures), each set by its step's .smk file: the
 # values the wildcards of the registered figures take in this run, and the parts of the FMU
 # check that run.
 FIGURE_VALUES = {}
@@ -34,17 +34,17 @@ TABLE_SUFFIXES = (".csv", ".tsv")
 def figure(path, caption, category, subcategory, **labels):
     """Register an output for both reports (call it inside an output section).
 
-    ``caption`` is the caption file name in pipeline/report/ (e.g. "arm_figure.rst").
+    ``caption`` is the caption file name in pipeline/reporting/captions/ (e.g. "arm_figure.rst").
     A CSV/TSV table is shown in the HTML report as ``<path>.html`` (rendered by the
     rules of pipeline/rules/tables.smk, so it displays instead of downloading).
     """
-    entry = dict(path=path, caption=f"pipeline/report/{caption}", category=category,
+    entry = dict(path=path, caption=f"pipeline/reporting/captions/{caption}", category=category,
                  subcategory=subcategory, labels=labels)
     FIGURES.append(entry)
     if path.endswith(TABLE_SUFFIXES):
         entry["html"] = f"{path}.html"
         return path
-    return report(path, caption=f"../report/{caption}", category=category,
+    return report(path, caption=f"../reporting/captions/{caption}", category=category,
                   subcategory=subcategory, labels=labels or None)
 
 

@@ -2,9 +2,9 @@
 # download). Included last by the Snakefile, after every rule file has registered its
 # figures; one rule per table, named table_html_<n>.
 
-from pipeline.selection import run_figures
+from pipeline.workflow.selection import run_figures
 
-# The registered figures this run produces (config `studies`; pipeline/selection.py): the
+# The registered figures this run produces (config `studies`; pipeline/workflow/selection.py): the
 # reports show these, and a table's HTML page is a target only when its table is one of them.
 RUN_FIGURES = run_figures(FIGURES, RESULTS, STUDIES, FMU_PARTS, FIGURE_VALUES)
 _RUN_TABLES = {f["path"] for f in RUN_FIGURES if f.get("html")}
