@@ -460,7 +460,7 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         "appendix_figures": [f for s in studies if s["appendix"] for _, figs in s["steps"] for f in figs],
         "overview": view, "assumptions": assumptions,
         # the papers' inconsistencies of the studies in this report (all of them in a full run)
-        "notes": [n for n in notes["notes"] if n["study"] in names or n["study"].split("/")[0] in names],
+        "notes": [n for n in notes["notes"] if n["study"] in set(names) | {m.split("/")[0] for m in names}],
         "workflow_html": workflow_html, "fmt": lambda x: format_number(x, digits),
     }
 
