@@ -126,9 +126,6 @@ class FmuPlan:
         return bool(self.manifests or self.verify_arms or self.reference)
 
 
-REFERENCE_ARM = "apple6"  # the arm of the stored reference result (fmus/arm_servo/arm_servo_in.csv)
-
-
 def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     """The FMU check of a validated ``config`` that runs ``studies`` (its ``studies`` list).
 
