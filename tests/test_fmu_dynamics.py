@@ -287,7 +287,7 @@ def test_pd_gravity_matches_an_independent_scipy_integration(planar):
 
 def test_arm_without_motors_is_refused_before_any_job():
     from pipeline.core.config import ConfigError
-    from pipeline.fmu.workflow import check_dynamics_arms
+    from pipeline.workflow.fmu_plan import check_dynamics_arms
 
     check_dynamics_arms(["apple6", PLANAR], [{"arm": "tomato7"}], "config.yaml")
     bare = str(ROOT / "tests/fixtures/arms/prrrp_telescope_last.yaml")  # kinematics only

@@ -19,7 +19,7 @@ import yaml
 
 from pipeline.core.config import ROOT, ConfigError
 from pipeline.workflow.precheck import check_config, load_config
-from pipeline.fmu.workflow import check_dynamics_arms, fmu_plan
+from pipeline.workflow.fmu_plan import check_dynamics_arms, fmu_plan
 from pipeline.workflow.selection import STUDIES, run_figures, selected_studies, selection_hint
 
 FIXTURES = Path(__file__).parent / "fixtures" / "selection"

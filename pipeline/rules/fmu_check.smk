@@ -3,7 +3,8 @@
 # co-simulate every planned trajectory through it. The torque verdicts (arm_dynamics FMU)
 # are rules of fmu_dynamics.smk; fmu_summary here collects both.
 
-from pipeline.fmu.workflow import available_studies, check_manifests, fmu_plan, unavailable_manifests
+from pipeline.fmu.workflow import available_studies, check_manifests, unavailable_manifests
+from pipeline.workflow.fmu_plan import fmu_plan
 
 FMU_SRC = "fmus/arm_servo"
 FMU_COMMON = expand("fmus/common/{f}", f=["model_api.h", "fmu_support.c", "fmi2Functions.c", "fmi3Functions.c",

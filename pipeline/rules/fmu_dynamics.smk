@@ -5,7 +5,7 @@
 # (FMU_PLAN, FMU_MANIFESTS, FMU_COMMON, FMU_BUILD, FMU_CFG) through it. A study whose arm file
 # has no motors (a kinematics-only codesign arm) has no torque verdict; the FMU summary says why.
 
-from pipeline.fmu.workflow import check_dynamics_arms
+from pipeline.workflow.fmu_plan import check_dynamics_arms
 
 DYN_SRC = "fmus/arm_dynamics"
 DYN_CFG = FMU_CFG["dynamics"]
