@@ -19,7 +19,8 @@ import yaml
 
 from pipeline.core.config import ROOT, ConfigError
 from pipeline.workflow.precheck import check_config, load_config
-from pipeline.workflow.fmu_plan import check_dynamics_arms, fmu_plan
+from pipeline.fmu.workflow import check_dynamics_arms
+from pipeline.workflow.fmu_plan import fmu_plan
 from pipeline.workflow.selection import STUDIES, run_figures, selected_studies, selection_hint
 
 FIXTURES = Path(__file__).parent / "fixtures" / "selection"
@@ -62,7 +63,7 @@ def test_unknown_study_is_refused_with_the_allowed_names():
     with pytest.raises(ConfigError) as info:
         merged({"studies": ["codesign", "tomato_harvests"]})
     msg = str(info.value)
-    assert "mine.yaml" in msg and "field 'studies.1'" in msg and "tomato_harvest" in msg
+    assert "mine.yaml" in msg and "field 'studies[1]'" in msg and "tomato_harvest" in msg
 
 
 def test_hint_for_a_config_with_cases_but_no_studies(tmp_path):

@@ -8,8 +8,9 @@ required: [run_name, seed, arms]
 properties:
   run_name:
     type: string
-    pattern: "^[A-Za-z0-9_.-]+$"
-    description: name of this run (recorded in every summary.json)
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"
+    maxLength: 64
+    description: "folder results/<run_name>/ of this run's outputs (recorded in every summary.json); not _build, logs or benchmarks"
   seed:
     type: integer
     minimum: 0

@@ -1,8 +1,6 @@
-"""The FMU check a run builds (config ``studies``) and the dynamics-arm checks before any job.
-
-Called by pipeline/rules/fmu_check.smk and fmu_dynamics.smk. It sits on the top floor
-because it reads the codesign cases' settings (which arm has motors, which case asks for
-torques) as well as the FMU helpers of :mod:`pipeline.fmu.workflow`.
+"""The FMU check a run builds (config ``studies``): pipeline/rules/fmu_check.smk and
+fmu_dynamics.smk. On the top floor: it reads the config's studies and codesign cases as
+well as the FMU helpers of :mod:`pipeline.fmu.workflow`.
 """
 from __future__ import annotations
 
@@ -12,30 +10,6 @@ from typing import Iterable
 
 from pipeline.core.config import ROOT, ConfigError
 from pipeline.fmu.workflow import manifests_by_study
-
-
-def check_dynamics_arms(arms: list[str], cases: list[dict], sources: str) -> None:
-    """Raise :class:`ConfigError` for an arm of ``fmu_check.dynamics.arms`` that has no motors in its
-    arm file (the dynamics FMU needs inertial data and motors), or for a codesign case whose arm has
-    none while the case asks for torques (:func:`pipeline.codesign.settings.torque_requests`). A
-    kinematics-only case asking for none is valid: its FMU torque check does not run
-    (:func:`pipeline.codesign.settings.torque_check_runs`)."""
-    from casadi_models.arm_files import load_arm
-    from pipeline.codesign.settings import has_motors, torque_requests
-
-    for i, name in enumerate(arms):
-        arm = load_arm(name)
-        if not has_motors(arm):
-            raise ConfigError(f"config ({sources}): field 'fmu_check.dynamics.arms[{i}]': arm {name!r} has no motors "
-                              f"in its dynamics block ({arm.path}); the dynamics FMU needs inertial data and motors")
-    for i, c in enumerate(cases):
-        arm = load_arm(c["arm"])
-        asks = torque_requests(c)
-        if asks and not has_motors(arm):
-            f, v = asks[0]
-            raise ConfigError(f"config ({sources}): field 'codesign.cases[{i}].{f}': {v!r} needs joint torques, and arm "
-                              f"{c['arm']!r} has no motors in its dynamics block ({arm.path}); the torque objectives, "
-                              f"torque_feasible and torque-aware timing need inertial data and motors")
 
 
 @dataclass(frozen=True)
@@ -82,7 +56,7 @@ def fmu_plan(config: dict, studies: Iterable[str], results: str) -> FmuPlan:
     (:func:`pipeline.codesign.settings.torque_check_runs`, ``TORQUE_SKIPPED``).
     """
     from casadi_models.arm_files import load_arm
-    from pipeline.codesign.settings import TORQUE_SKIPPED, torque_check_runs
+    from pipeline.toolkit.objectives import TORQUE_SKIPPED, torque_check_runs
 
     studies = set(studies)
     cfg = config["fmu_check"]

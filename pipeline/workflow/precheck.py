@@ -15,6 +15,8 @@ from casadi_models.arm_files import load_arm
 from pipeline.core.config import (SCHEMA, ConfigError, Draft202012Validator, _allowed, _arm_fields, _field,
                                   _merge, _non_finite, _registry, _with_defaults, full_schema, read_config_file)
 from pipeline.toolkit.tasks import TaskFileError, load_task, resolve_task_path
+from pipeline.workflow.checks import FieldError, precheck
+from pipeline.workflow.checks.run_name import check as check_run_name
 
 
 def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
@@ -22,12 +24,19 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
     """Validate ``config`` in place (filling defaults) and return it.
 
     Raises :class:`ConfigError` naming the config file(s), the field and the allowed
-    range. Also loads every arm named in ``config['arms']``.
+    range. Also loads every arm and task file the config names and runs the cross-field
+    rules of :mod:`pipeline.workflow.checks` (studies, arm families, codesign cases).
     """
     where = " + ".join(str(s) for s in sources)
+    given = set(config) if isinstance(config, dict) else set()  # sections the files give (before defaults)
     schema = full_schema(schema_path)
     cls = _with_defaults(Draft202012Validator)
     validator = cls(schema, registry=_registry(schema_path))
+    if isinstance(config, dict) and isinstance(config.get("run_name"), str):
+        try:  # before the schema: its words say more than the schema's pattern
+            check_run_name(config["run_name"])
+        except FieldError as exc:
+            raise ConfigError(f"config ({where}): field '{exc.field}': {exc.problem}") from None
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
         e = errors[0]
@@ -45,6 +54,11 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
             load_task(resolve_task_path(name))
         except TaskFileError as exc:
             raise ConfigError(f"config ({where}): field '{fieldname}': task file {name!r} is invalid: {exc}") from None
+    # Cross-field rules (run_name, study settings, arm families, codesign cases): pipeline/workflow/checks.
+    try:
+        precheck(config, given)
+    except FieldError as exc:
+        raise ConfigError(f"config ({where}): field '{exc.field}': {exc.problem}") from None
     return config
 
 
