@@ -21,3 +21,15 @@ properties:
     uniqueItems: true
     items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
     description: arm files (casadi_models/arms/<name>.yaml) to build and check
+  studies:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items:
+      enum: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check, codesign]
+    default: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check, codesign]
+    description: >
+      studies this run builds, default every one; the reports show what ran. codesign: the
+      cases with their URDFs and FMU checks (torque verdict only for an arm with motors);
+      fmu_check: the selected studies' motions and every configured arm's FMUs verified.
+      `studies: [codesign]` runs only your cases (docs/usage.md, Design your own arm)

@@ -146,3 +146,4 @@ def section_with_defaults(section: Mapping[str, Any] | None = None) -> dict:
     if errors:
         raise ValueError(f"config {SECTION}: {errors[0].message}")
     return out
+

@@ -79,13 +79,17 @@ CHECKS: dict[str, Callable[[Mapping[str, Any]], None]] = {
 
 
 def dynamics_arms(config: Mapping[str, Any]) -> None:
-    """Every arm whose motions the dynamics FMU checks (``fmu_check.dynamics.arms`` and each
-    codesign case's arm) has inertial data and motors (pipeline/rules/fmu_dynamics.smk)."""
+    """Every arm whose motions the dynamics FMU checks (``fmu_check.dynamics.arms``, and the arm of
+    each codesign case that asks for torques) has inertial data and motors
+    (pipeline/rules/fmu_dynamics.smk). A kinematics-only case's torque check is skipped, with
+    the reason in the FMU summary (pipeline/workflow/fmu_plan.py)."""
     from casadi_models.arm_files import load_arm
+    from pipeline.toolkit.objectives import torque_requests
 
     dyn = (config.get("fmu_check") or {}).get("dynamics") or {}
     named = [(f"fmu_check.dynamics.arms[{i}]", a) for i, a in enumerate(dyn.get("arms") or [])]
-    named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate((config.get("codesign") or {}).get("cases") or [])]
+    named += [(f"codesign.cases[{i}].arm", c["arm"]) for i, c in enumerate((config.get("codesign") or {}).get("cases") or [])
+              if torque_requests(c)]
     for fieldname, name in named:
         arm = load_arm(name)
         if arm.dynamics is None or not arm.dynamics.motors:
