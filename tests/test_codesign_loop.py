@@ -237,5 +237,7 @@ def test_table_approach_columns_all_or_none(tmp_path):
     task = {"name": "t", "source": "test", "units": {"length": "mm", "angle": "deg"}, "frame": "base",
             "target_sets": [{"name": "s", "generator": {"kind": "table", "file": "t.csv"}, "target": {"kind": "position"}}]}
     (tmp_path / "t.yaml").write_text(yaml.safe_dump(task))
-    with pytest.raises(ValueError, match=r"t\.yaml: target_sets\[0\]\.generator\.file: .*\['ax'\]; allowed: all of ax, ay, az"):
-        sample_task(load_task(tmp_path / "t.yaml"), np.random.default_rng(0))
+    # refused when the task file is loaded (before any job), naming the file, the field and the columns
+    with pytest.raises(ValueError, match=r"t\.yaml: field 'target_sets\[0\]\.generator\.file': table .*t\.csv: "
+                                         r"approach columns \['ax'\] without \['ay', 'az'\]; allowed: all of ax, ay, az or none"):
+        load_task(tmp_path / "t.yaml")

@@ -395,11 +395,8 @@ def _generate(g: dict, approach: np.ndarray, rng: np.random.Generator) -> tuple[
         if missing:
             raise ValueError(f"{g['where']}.file: {g['file']} lacks column(s) {sorted(missing)}")
         P = df[["x", "y", "z"]].to_numpy(float) * g["scale"]
-        part = {"ax", "ay", "az"} & set(df.columns)
-        if part and part != {"ax", "ay", "az"}:
-            raise ValueError(f"{g['where']}.file: {g['file']} has approach column(s) {sorted(part)}; "
-                             "allowed: all of ax, ay, az or none")
-        A = df[["ax", "ay", "az"]].to_numpy(float) if part else np.tile(approach, (len(P), 1))
+        # load_task has checked the columns: all of ax, ay, az or none
+        A = df[["ax", "ay", "az"]].to_numpy(float) if "ax" in df.columns else np.tile(approach, (len(P), 1))
         return _frames(P, A), pd.DataFrame()
     n = int(g.get("n", 0))
     if k == "box":
