@@ -11,6 +11,13 @@ localrules:
 BASE_ARMS = {task: [arm_file_relpath(a) for a in BASE[task]["arms"]] for task in ("tomato_harvest", "apple_pick", "vine_prune")}
 
 
+def mounted_arm_files(task):
+    """The arm files with the task's end-effector that the study writes (named after the file:
+    <arm>_tool<mm>mm.yaml, pipeline.baselines.study.mounted_arms)."""
+    mm = round(BASE[task]["end_effector_mm"] * 1e-3 * 1e3)
+    return [f"{BASE_DIR}/arms/{task}/{a}_tool{mm}mm.yaml" for a in BASE[task]["arms"]]
+
+
 rule baselines_tomato_harvest:
     input:
         arms=BASE_ARMS["tomato_harvest"],
@@ -18,7 +25,7 @@ rule baselines_tomato_harvest:
         optimum=f"{RESULTS}/tomato_harvest/optimum.json",
     output:
         result=f"{BASE_DIR}/tomato_harvest.json",
-        arms=expand(f"{BASE_DIR}/arms/tomato_harvest/{{arm}}.yaml", arm=BASE["tomato_harvest"]["arms"]),
+        arms=mounted_arm_files("tomato_harvest"),
         figure=figure(
             f"{BASE_DIR}/tomato_harvest.png",
             "baselines_tomato_harvest.rst",
@@ -48,7 +55,7 @@ rule baselines_apple_pick:
         manifest=f"{RESULTS}/apple_pick/trajectories/manifest.json",
     output:
         result=f"{BASE_DIR}/apple_pick.json",
-        arms=expand(f"{BASE_DIR}/arms/apple_pick/{{arm}}.yaml", arm=BASE["apple_pick"]["arms"]),
+        arms=mounted_arm_files("apple_pick"),
         figure=figure(
             f"{BASE_DIR}/apple_pick.png",
             "baselines_apple_pick.rst",
@@ -76,7 +83,7 @@ rule baselines_vine_prune:
         cut_points=f"{RESULTS}/vine_prune/cut_points.csv",
     output:
         result=f"{BASE_DIR}/vine_prune.json",
-        arms=expand(f"{BASE_DIR}/arms/vine_prune/{{arm}}.yaml", arm=BASE["vine_prune"]["arms"]),
+        arms=mounted_arm_files("vine_prune"),
         figure=figure(
             f"{BASE_DIR}/vine_prune.png",
             "baselines_vine_prune.rst",
