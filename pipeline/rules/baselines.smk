@@ -9,13 +9,13 @@ localrules:
 
 
 BASE_ARMS = {task: [arm_file_relpath(a) for a in BASE[task]["arms"]] for task in ("tomato_harvest", "apple_pick", "vine_prune")}
-
-
-def mounted_arm_files(task):
-    """The arm files with the task's end-effector that the study writes (named after the file:
-    <arm>_tool<mm>mm.yaml, pipeline.baselines.study.mounted_arms)."""
-    mm = round(BASE[task]["end_effector_mm"] * 1e-3 * 1e3)
-    return [f"{BASE_DIR}/arms/{task}/{a}_tool{mm}mm.yaml" for a in BASE[task]["arms"]]
+# The arm files with the task's end-effector that the study writes, named after the file
+# (<arm>_tool<mm>mm.yaml, pipeline.baselines.study.mounted_arms).
+MOUNTED_ARMS = {
+    task: [f"{BASE_DIR}/arms/{task}/{a}_tool{round(BASE[task]['end_effector_mm'] * 1e-3 * 1e3)}mm.yaml"
+           for a in BASE[task]["arms"]]
+    for task in ("tomato_harvest", "apple_pick", "vine_prune")
+}
 
 
 rule baselines_tomato_harvest:
@@ -25,7 +25,7 @@ rule baselines_tomato_harvest:
         optimum=f"{RESULTS}/tomato_harvest/optimum.json",
     output:
         result=f"{BASE_DIR}/tomato_harvest.json",
-        arms=mounted_arm_files("tomato_harvest"),
+        arms=MOUNTED_ARMS["tomato_harvest"],
         figure=figure(
             f"{BASE_DIR}/tomato_harvest.png",
             "baselines_tomato_harvest.rst",
@@ -55,7 +55,7 @@ rule baselines_apple_pick:
         manifest=f"{RESULTS}/apple_pick/trajectories/manifest.json",
     output:
         result=f"{BASE_DIR}/apple_pick.json",
-        arms=mounted_arm_files("apple_pick"),
+        arms=MOUNTED_ARMS["apple_pick"],
         figure=figure(
             f"{BASE_DIR}/apple_pick.png",
             "baselines_apple_pick.rst",
@@ -83,7 +83,7 @@ rule baselines_vine_prune:
         cut_points=f"{RESULTS}/vine_prune/cut_points.csv",
     output:
         result=f"{BASE_DIR}/vine_prune.json",
-        arms=mounted_arm_files("vine_prune"),
+        arms=MOUNTED_ARMS["vine_prune"],
         figure=figure(
             f"{BASE_DIR}/vine_prune.png",
             "baselines_vine_prune.rst",
