@@ -16,8 +16,8 @@ import re
 import sys
 from pathlib import Path
 
-# wall_*: measured times; _time_..._s, _by_time: older planner timings and rankings by them
-TIMING_KEY = re.compile(r"runtime|versions|_per_s$|_per_s_|_us$|^ratio_vs|^speed_ratio|duration_s|seconds|speedup|^load_|^wall_"
+# wall_*, cpu_s*: measured times; _time_..._s, _by_time: older planner timings and rankings by them
+TIMING_KEY = re.compile(r"runtime|versions|^cpu_s|_per_s$|_per_s_|_us$|^ratio_vs|^speed_ratio|duration_s|seconds|speedup|^load_|^wall_"
                         r"|_time_\w*_s$|_by_time$")
 
 
