@@ -21,6 +21,10 @@ from .views import parse_view
 from .yamlio import YamlFileError, load_yaml
 
 ARMS_DIR = Path(__file__).resolve().parent / "arms"
+# Arm files derived from a shipped or user arm file by a design sweep (codesign.sweeps, an axis
+# into the arm file): written by the pre-check under a content-keyed name (pipeline/workflow/
+# sweeps.py), so they are found by name like the files of ARMS_DIR and never overwrite one.
+DERIVED_ARMS_DIR = Path(__file__).resolve().parents[1] / "results" / "_build" / "arms"
 
 COLUMNS = ("type", "a", "alpha", "d", "theta", "lower", "upper")
 TOP_LEVEL = {
@@ -45,7 +49,9 @@ def arm_path(name_or_path: str | Path) -> Path:
         return ARMS_DIR / p.name  # a shipped URDF arm, e.g. "panda.urdf"
     if p.suffix in (".yaml", ".yml", ".urdf") or p.exists():
         return p
-    return ARMS_DIR / f"{name_or_path}.yaml"
+    shipped = ARMS_DIR / f"{name_or_path}.yaml"
+    derived = DERIVED_ARMS_DIR / f"{name_or_path}.yaml"
+    return derived if not shipped.exists() and derived.exists() else shipped
 
 
 def available_arms() -> list[str]:
@@ -80,6 +86,18 @@ def load_arm(name_or_path: str | Path) -> Arm:
         if len(_LOADED) >= 64:
             _LOADED.pop(next(iter(_LOADED)))
         _LOADED[key] = arm
+    return arm
+
+
+def arm_from_data(data: Any, path: str | Path) -> Arm:
+    """Validate a parsed arm mapping as if read from ``path`` (its name must be the file's); the
+    file need not exist (design sweeps check their derived arm files before writing them)."""
+    path = Path(path)
+    if isinstance(data, dict) and "view_of" in data:
+        arm = parse_view(data, path, load_arm)
+    else:
+        arm = parse_arm(data, path)
+    check_name(arm, path)
     return arm
 
 

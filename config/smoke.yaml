@@ -126,3 +126,19 @@ codesign:
       constraints: [{name: torque_feasible, value: 1.0}]
       optimiser: {pop_size: 8, n_gen: 4, beta: 1.0e-6, patience: 2}
       motion: {n_targets: 2, torque_limits: {use: true, margin: 0.8, which: peak}}
+  # A 2 x 2 design sweep (docs/usage.md, Design sweeps): the sweet-pepper case's mount height and
+  # plant spacing, four cases of a tiny NSGA-II, compared in results/smoke/codesign/sweeps/pepper_mount/.
+  sweeps:
+    - name: pepper_mount
+      description: How the chosen design moves with the trolley's base height and the plant spacing
+      base:
+        arm: tomato7
+        task: config/tasks/sweet_pepper.yaml
+        task_sizes: {fruits: {n_plants: 2, per_plant: 3}}
+        objectives: [unreachability, total_length]
+        choice: {weights: [0.7, 0.3]}
+        optimiser: {pop_size: 6, n_gen: 2}
+        motion: {n_targets: 1}
+      axes:
+        - {field: "task.mount.base_xyz[2]", label: z, values: [800, 1000]}
+        - {field: "task.target_sets[0].generator.spacing", label: spacing, values: [300, 450]}

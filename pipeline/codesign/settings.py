@@ -58,6 +58,7 @@ class Case:
     reference_designs: dict[str, dict[str, float]]  # name -> {variable: value [m]}
     motion: Motion
     seed_designs: bool = True  # the arm file's and the reference designs enter NSGA-II's first population
+    sweep: dict | None = None  # a case of a design sweep: its sweep, values, base files, overrides
 
 
 def case(c: Mapping[str, Any], i: int) -> Case:
@@ -117,7 +118,7 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         weights=w, reference_designs=refs,
         motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
                       torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")),
-        seed_designs=bool(o.get("seed_designs", True)))
+        seed_designs=bool(o.get("seed_designs", True)), sweep=copy.deepcopy(c["sweep"]) if c.get("sweep") else None)
 
 
 

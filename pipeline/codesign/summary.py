@@ -101,6 +101,13 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
             "lower bound."),
            "Motions: home = zero posture clipped to the limits; targets visited nearest first, each "
            "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin."]
+    if case.sweep:
+        sw = case.sweep
+        base = "; ".join(f"{k} file {sw[f'base_{k}']}" for k in ("task", "arm") if sw.get(f"base_{k}"))
+        over = "; ".join(f"{where}: " + ", ".join(f"{f} = {v!r}" for f, v in fields.items())
+                         for where, fields in (sw.get("overrides") or {}).items())
+        out.append(f"Case of design sweep {sw['name']}" + (f", derived from the {base}" if base else "")
+                   + (f"; overrides {over}" if over else "") + ".")
     tq = motion["torque"]
     if "skipped" in tq:
         out.append(f"Joint torques skipped: {tq['skipped']}.")
@@ -155,6 +162,8 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
                "motion_set": optimum.get("motion_set"),
                "fmu": [{k: t.get(k) for k in ("name", "passed", "reason", "max_tool_position_error_m")}
                        for t in fmu["trajectories"]]}
+    if case.sweep:  # a case of a design sweep: where its derived files come from
+        details["sweep"] = case.sweep
     return write_summary(path, study=STUDY, config_name=run_name, seed=seed, runtime_s=runtime,
                          headline=headline(case, task, optimum, motion, fmu), details=details,
                          assumptions=assumptions(case, task, motion), alerts=alerts(case, optimum, motion, fmu),

@@ -282,6 +282,14 @@ def load_task(path: str | Path) -> Task:
         raw = load_yaml(path)  # the strict loader: duplicate keys, empty files, non-mappings refused
     except YamlFileError as exc:
         raise TaskFileError(path, "<file>", (f"line {exc.line}: " if exc.line else "") + exc.problem) from None
+    return task_from_data(raw, path)
+
+
+def task_from_data(raw: Any, path: str | Path) -> Task:
+    """Validate and convert a parsed task mapping as if read from ``path`` (relative table
+    files resolve against its folder); the file need not exist (design sweeps check their
+    derived task files before writing them)."""
+    path = Path(path)
     d = validate_task(raw, path)
     _ordered(d, "", path)
     L = LENGTH[d["units"]["length"]]

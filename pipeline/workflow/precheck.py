@@ -17,6 +17,8 @@ from pipeline.core.config import (SCHEMA, ConfigError, Draft202012Validator, _al
 from pipeline.toolkit.tasks import TaskFileError, load_task, resolve_task_path
 from pipeline.workflow.checks import FieldError, precheck
 from pipeline.workflow.checks.run_name import check as check_run_name
+from pipeline.workflow.sweeps import SweepError
+from pipeline.workflow.sweeps import apply as apply_sweeps
 
 
 def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
@@ -25,7 +27,9 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
 
     Raises :class:`ConfigError` naming the config file(s), the field and the allowed
     range. Also loads every arm and task file the config names and runs the cross-field
-    rules of :mod:`pipeline.workflow.checks` (studies, arm families, codesign cases).
+    rules of :mod:`pipeline.workflow.checks` (studies, arm families, codesign cases). The
+    design sweeps (``codesign.sweeps``) are expanded into cases of ``codesign.cases`` here, their
+    derived task and arm files written (:func:`pipeline.workflow.sweeps.apply`).
     """
     where = " + ".join(str(s) for s in sources)
     given = set(config) if isinstance(config, dict) else set()  # sections the files give (before defaults)
@@ -54,6 +58,12 @@ def check_config(config: dict, sources: Iterable[str] = ("config/config.yaml",),
             load_task(resolve_task_path(name))
         except TaskFileError as exc:
             raise ConfigError(f"config ({where}): field '{fieldname}': task file {name!r} is invalid: {exc}") from None
+    # Design sweeps: expanded into ordinary cases of codesign.cases (their derived task and arm
+    # files written), every axis value checked before any job: pipeline/workflow/sweeps.py.
+    try:
+        apply_sweeps(config)
+    except SweepError as exc:
+        raise ConfigError(f"config ({where}): field '{exc.field}': {exc.problem}") from None
     # Cross-field rules (run_name, study settings, arm families, codesign cases): pipeline/workflow/checks.
     try:
         precheck(config, given)
