@@ -9,6 +9,7 @@ the ``dynamics`` block of :mod:`~casadi_models.inertia`); they build an
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, Mapping
@@ -21,10 +22,16 @@ from .views import parse_view
 from .yamlio import YamlFileError, load_yaml
 
 ARMS_DIR = Path(__file__).resolve().parent / "arms"
-# Arm files derived from a shipped or user arm file by a design sweep (codesign.sweeps, an axis
-# into the arm file): written by the pre-check under a content-keyed name (pipeline/workflow/
-# sweeps.py), so they are found by name like the files of ARMS_DIR and never overwrite one.
-DERIVED_ARMS_DIR = Path(__file__).resolve().parents[1] / "results" / "_build" / "arms"
+
+
+def derived_arms_dir() -> Path:
+    """Arm files derived from a shipped or user arm file by a design sweep (codesign.sweeps, an
+    axis into the arm file): written by the pre-check under a content-keyed name (pipeline/
+    workflow/sweeps.py) into ``arms/`` of the build cache (``$AGRI_ARM_BUILD_CACHE``, else
+    results/_build: casadi_models.codegen.default_cache_dir, not imported here to keep this
+    reader free of CasADi), so they are found by name like the files of ARMS_DIR."""
+    env = os.environ.get("AGRI_ARM_BUILD_CACHE")
+    return (Path(env) if env else Path(__file__).resolve().parents[1] / "results" / "_build") / "arms"
 
 COLUMNS = ("type", "a", "alpha", "d", "theta", "lower", "upper")
 TOP_LEVEL = {
@@ -50,7 +57,7 @@ def arm_path(name_or_path: str | Path) -> Path:
     if p.suffix in (".yaml", ".yml", ".urdf") or p.exists():
         return p
     shipped = ARMS_DIR / f"{name_or_path}.yaml"
-    derived = DERIVED_ARMS_DIR / f"{name_or_path}.yaml"
+    derived = derived_arms_dir() / f"{name_or_path}.yaml"
     return derived if not shipped.exists() and derived.exists() else shipped
 
 

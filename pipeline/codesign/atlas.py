@@ -145,8 +145,8 @@ def plot_vs_axes(spec: Mapping[str, Any], table: pd.DataFrame, summaries: Mappin
     the other axes' values joined by a line; cases failing a check drawn as red crosses."""
     labels = [a["label"] for a in spec["axes"]]
     qcols = [c for c in table.columns if c.startswith("chosen.")]
-    fig, axes = plt.subplots(len(qcols), len(labels), figsize=(3.3 * len(labels), 2.2 * len(qcols)),
-                             squeeze=False)
+    fig, axes = plt.subplots(len(qcols), len(labels), figsize=(3.3 * len(labels), 1.9 * len(qcols)),
+                             squeeze=False, layout="constrained")
     for j, lab in enumerate(labels):
         others = [o for o in labels if o != lab]
         numeric = pd.api.types.is_numeric_dtype(table[lab])
@@ -155,9 +155,13 @@ def plot_vs_axes(spec: Mapping[str, Any], table: pd.DataFrame, summaries: Mappin
         groups = table.groupby(others, sort=False) if others else [((), table)]
         for i, q in enumerate(qcols):
             ax = axes[i, j]
-            for _, g in groups:
+            for key, g in groups:
                 g = g.sort_values(lab, key=lambda s: s.map(x_of))
-                ax.plot(g[lab].map(x_of), g[q], "o-", ms=4, lw=1, alpha=0.8)
+                key = key if isinstance(key, tuple) else (key,)
+                ax.plot(g[lab].map(x_of), g[q], "o-", ms=4, lw=1, alpha=0.8,
+                        label=", ".join(f"{o} {v}" for o, v in zip(others, key)) if i == 0 else None)
+            if i == 0 and others:
+                ax.legend(fontsize=7, title="other axes", title_fontsize=7)
             bad = table[table["n_failed"] > 0]
             ax.plot(bad[lab].map(x_of), bad[q], "x", color="r", ms=8, mew=1.5)
             if not numeric:
@@ -167,9 +171,8 @@ def plot_vs_axes(spec: Mapping[str, Any], table: pd.DataFrame, summaries: Mappin
             if j == 0:
                 ax.set_ylabel(f"{q[len('chosen.'):]}\n[{_unit(q[len('chosen.'):], summaries)}]", fontsize=8)
             ax.tick_params(labelsize=7)
-    fig.suptitle(f"sweep {spec['name']}: chosen design vs each axis ({len(table)} cases; red x: fails a check)",
+    fig.suptitle(f"sweep {spec['name']}: chosen design vs each axis\n({len(table)} cases; red x: fails a check)",
                  fontsize=9)
-    fig.tight_layout()
     save(fig, path)
 
 

@@ -3,7 +3,8 @@
 - every figure registered with ``figure()`` (listed in ``results/report/figures.json`` by
   the report_pdf rule) is in Snakemake's HTML report, and nothing else is;
 - the PDF has one section per study that ran, and every number of its paper-versus-ours
-  tables equals the one in ``results/<study>/summary.json``.
+  tables equals the one in ``results/<study>/summary.json``;
+- every design sweep's atlas table equals its cases' summaries (:mod:`pipeline.reporting.atlas`).
 
 Run after ``snakemake --report``:  ``python -m pipeline.reporting.check [results]``
 (exit 1 and one line per problem when a check fails).
@@ -18,6 +19,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any, Mapping
 
+from pipeline.reporting.atlas import check_run_atlases
 from pipeline.reporting.pdf import difference, load_summaries
 from pipeline.core.io import read_json
 
@@ -203,7 +205,8 @@ def check_reports(results: str | Path = "results", digits: int | None = None) ->
             + check_pdf_tables(rep / "report_pdf.html", summaries, digits)
             + check_pdf_text(rep / "report.pdf", manifest, summaries, digits)
             + check_figure_fonts(manifest)
-            + check_pdf_pages(rep / "report.pdf"))
+            + check_pdf_pages(rep / "report.pdf")
+            + check_run_atlases(results))  # each design sweep's atlas against its cases' summaries
 
 
 def main(argv: list[str] | None = None) -> int:

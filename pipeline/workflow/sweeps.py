@@ -11,11 +11,11 @@ reports treat it as a hand-written case:
 - its name is derived from its values only (``<sweep>__<label>_<value>__...``), and so are
   its random streams (the default ``seed_namespace`` is ``[codesign, <case name>]``): adding a
   value to an axis adds cases and changes none of the others;
-- a ``task.*`` axis gives the case a derived task file,
-  ``results/<run>/codesign/sweeps/<sweep>/inputs/<case>/task.yaml`` (the base file with the
-  overrides; relative table files re-pointed at the base file's folder); an ``arm.*`` axis a
-  derived arm file under a content-keyed name, ``results/_build/arms/<arm>_<hash>.yaml``
-  (:data:`casadi_models.arm_files.DERIVED_ARMS_DIR`, found by name like a shipped arm). Both are
+- a ``task.*`` axis gives the case a derived task file, ``results/_build/tasks/<task>_<hash>.yaml``
+  (the base file with the overrides; relative table files re-pointed at the base file's
+  folder); an ``arm.*`` axis a derived arm file, ``results/_build/arms/<arm>_<hash>.yaml``
+  (:func:`casadi_models.arm_files.derived_arms_dir`, found by name like a shipped arm). Both are
+  named by a hash of their content (results/_build is the content-keyed cache of every run) and
   validated in memory before they are written, and written only when their content changed,
   so an existing case's inputs keep their time stamps. The user's files are never changed;
 - the case's ``sweep`` field records the sweep, its values, the base files and the overrides
@@ -42,7 +42,7 @@ from typing import Any, Iterable, Mapping
 import jsonschema
 
 from casadi_models.arm import ArmFileError
-from casadi_models.arm_files import DERIVED_ARMS_DIR, arm_from_data, arm_path, available_arms
+from casadi_models.arm_files import derived_arms_dir, arm_from_data, arm_path, available_arms
 from pipeline.core.config import ROOT, SCHEMA, ConfigError, _registry, _with_defaults
 import yaml
 
@@ -50,6 +50,12 @@ from pipeline.core.yamlio import YamlFileError, load_yaml
 from pipeline.toolkit.sampling import rng_from
 from pipeline.toolkit.tasks import TaskFileError, resolve_task_path, task_from_data, validate_task
 
+
+
+def derived_tasks_dir() -> Path:
+    """Derived task files, content-keyed (one name, one content), beside the derived arm files
+    in the build cache (``$AGRI_ARM_BUILD_CACHE``, else results/_build)."""
+    return derived_arms_dir().parent / "tasks"
 SEP = "__"  # between the sweep name and each axis part of a case name
 _PATH = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[([0-9]+)\]")
 
@@ -294,7 +300,7 @@ def _base_files(base: Mapping[str, Any]) -> tuple[dict, dict]:
     return task_raw, arm_raw
 
 
-def _derive_task(raw: dict, task_file: str, overrides: list[tuple[Axis, Any]], out_path: str) -> dict:
+def _derive_task(raw: dict, task_file: str, overrides: list[tuple[Axis, Any]]) -> dict:
     """The derived task document: the base file's with the overrides; relative table files
     re-pointed from the derived file's folder to the base file's."""
     filled = validate_task(raw, task_file)
@@ -309,7 +315,7 @@ def _derive_task(raw: dict, task_file: str, overrides: list[tuple[Axis, Any]], o
     for s in doc.get("target_sets", []) or []:
         g = s.get("generator") if isinstance(s, dict) else None
         if isinstance(g, dict) and isinstance(g.get("file"), str) and not Path(g["file"]).is_absolute():
-            g["file"] = os.path.relpath(base_dir / g["file"], (ROOT / out_path).parent)
+            g["file"] = os.path.relpath(base_dir / g["file"], derived_tasks_dir())
     shown = ", ".join(f"{_show(a.path)} = {v!r}" for a, v in overrides)
     doc["notes"] = list(doc.get("notes") or []) + [f"Derived by a design sweep from {task_file}: {shown}."]
     return doc
@@ -366,10 +372,10 @@ def _build_case(s: Mapping[str, Any], axes: tuple[Axis, ...], values: Mapping[st
     except YamlFileError as exc:
         raise _CaseProblem(None, f"base file unreadable: {exc}") from None
     if task_over:
-        task_file = f"{results}/codesign/sweeps/{s['name']}/inputs/{name}/task.yaml"
         try:
-            task_doc = _derive_task(task_raw, case["task"], task_over, task_file)
-            task_from_data(task_doc, ROOT / task_file)
+            task_doc = _derive_task(task_raw, case["task"], task_over)
+            task_file = _shown(derived_tasks_dir() / f"{Path(case['task']).stem}_{_digest(task_doc, 8)}.yaml")
+            task_from_data(task_doc, resolve_task_path(task_file))
         except TaskFileError as exc:
             problem = str(exc).split(": ", 1)[1] if ": " in str(exc) else str(exc)  # without the derived path
             raise _CaseProblem(None, f"task file {case['task']} with this value is refused: {problem}") from None
@@ -379,7 +385,7 @@ def _build_case(s: Mapping[str, Any], axes: tuple[Axis, ...], values: Mapping[st
     if arm_over:
         try:
             arm_doc = _derive_arm(arm_raw, case["arm"], arm_over)
-            arm_from_data(arm_doc, DERIVED_ARMS_DIR / f"{arm_doc['name']}.yaml")
+            arm_from_data(arm_doc, derived_arms_dir() / f"{arm_doc['name']}.yaml")
         except ArmFileError as exc:
             raise _CaseProblem(None, f"arm file {_shown(arm_path(case['arm']))} with this value is refused: field "
                                      f"'{exc.field}': {exc.problem}") from None
@@ -492,15 +498,15 @@ def dump_yaml(doc: Any) -> str:
 HEADER = "# Written by the pre-check (pipeline/workflow/sweeps.py) for a design sweep: do not edit.\n"
 
 
-def write_inputs(sweeps: Iterable[Sweep], root: Path = ROOT, arms_dir: Path = DERIVED_ARMS_DIR) -> list[Path]:
+def write_inputs(sweeps: Iterable[Sweep]) -> list[Path]:
     """Write every derived task and arm file (only those whose content changed); return them."""
     written = []
     for s in sweeps:
         for c in s.cases:
-            if c.task_doc is not None and write_if_changed(root / c.task_file, HEADER + dump_yaml(c.task_doc)):
-                written.append(root / c.task_file)
+            if c.task_doc is not None and write_if_changed(resolve_task_path(c.task_file), HEADER + dump_yaml(c.task_doc)):
+                written.append(resolve_task_path(c.task_file))
             if c.arm_doc is not None:
-                p = arms_dir / f"{c.arm_doc['name']}.yaml"
+                p = derived_arms_dir() / f"{c.arm_doc['name']}.yaml"
                 if write_if_changed(p, HEADER + dump_yaml(c.arm_doc)):
                     written.append(p)
     return written
@@ -527,14 +533,14 @@ def check_cases(sweeps: Iterable[Sweep]) -> None:
                                  f"{msg}") from None
 
 
-def apply(config: dict, root: Path = ROOT) -> list[Sweep]:
+def apply(config: dict) -> list[Sweep]:
     """Expand the sweeps of a schema-valid ``config``, write their derived files, check their
     cases and append them to ``codesign.cases`` (a case already there, equal, is not added
     twice: the pre-check may run more than once on one config)."""
     sweeps = expand(config)
     if not sweeps:
         return sweeps
-    write_inputs(sweeps, root)
+    write_inputs(sweeps)
     check_cases(sweeps)
     cases = config["codesign"].setdefault("cases", [])
     have = {c["name"]: c for c in cases}
