@@ -304,6 +304,11 @@ def test_adding_a_value_plans_jobs_only_for_the_new_cases(workflow):
     """Mark every job of a 2-case sweep done (--touch), add a value: the dry run plans the new case's
     chain and the collecting jobs (atlas, FMU summary, reports), and no job of the two cases."""
     two = _sweep(axes=[{"field": "task.mount.base_xyz[2]", "label": "z", "values": [800, 1000]}])
+    r = _jobs(workflow, two, "-n")
+    for line in re.findall(r"^    output: (.*)$", r.stdout, re.M):  # every output, then touched in DAG order
+        for f in line.split(", "):
+            (workflow / f).parent.mkdir(parents=True, exist_ok=True)
+            (workflow / f).touch()
     r = _jobs(workflow, two, "--touch")
     assert r.returncode == 0, r.stderr[-3000:]
     r = _jobs(workflow, two, "-n")

@@ -51,6 +51,9 @@ if ! (cd "$work/slurm" && "$py" -m snakemake --profile profiles/slurm --max-thre
 fi
 jobs=$(grep -c "Job .* has been submitted with SLURM jobid" "$work/slurm/run.log" || true)
 echo "[slurm smoke] $jobs Slurm jobs in $(( $(date +%s) - start )) s; $(find "$work/slurm/results/logs/slurm" -name '*.log' | wc -l) Slurm job logs kept"
+# Design-sweep cases (names <sweep>__...) as Slurm jobs: their log paths hold the wildcards.
+sweep_jobs=$(grep "has been submitted with SLURM jobid" "$work/slurm/run.log" | grep -c "__" || true)
+echo "[slurm smoke] design-sweep case jobs submitted to Slurm: $sweep_jobs"
 # profiles/default asks 4 threads for ik_benchmark; on smaller nodes it must get $max.
 first=$(head -1 "$work/slurm/results/smoke/logs/ik/benchmark.log")
 echo "[slurm smoke] ik_benchmark: $first"
