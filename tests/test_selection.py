@@ -272,7 +272,10 @@ def test_smoke_config_plans_every_study_as_before(tmp_path):
     for summary in ("tomato_harvest_summary", "tomato_prune_summary", "apple_summary", "vine_summary",
                     "baselines_summary", "ik_benchmark", "fmu_summary", "report_pdf"):
         assert rules[summary] == 1, summary
-    assert sum(1 for r in rules if r.startswith("table_html_")) == 6
+    sweeps = cfg["codesign"]["sweeps"]
+    assert rules["codesign_sweep_atlas"] == len(sweeps)
+    # six tables of the studies, two per design sweep (its atlas and its trade-offs)
+    assert sum(1 for r in rules if r.startswith("table_html_")) == 6 + 2 * len(sweeps)
 
 
 # --- reports of a partial run, from a real Snakemake run ---------------------------------
