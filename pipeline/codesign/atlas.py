@@ -180,7 +180,6 @@ def plot_fronts(spec: Mapping[str, Any], fronts: Mapping[str, pd.DataFrame], sum
                 path: str | Path) -> None:
     """Every case's final front on its first two objectives, overlaid, the chosen design starred."""
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    first = next(iter(summaries.values()))["details"]
     objs = [h["quantity"][: -len(" of the chosen design")] for h in next(iter(summaries.values()))["headline"]
             if h["quantity"].endswith(" of the chosen design") and not h["quantity"].startswith("reachability")]
     a, b = (objs + objs)[:2] if objs else ("reachability", "reachability")
@@ -195,8 +194,9 @@ def plot_fronts(spec: Mapping[str, Any], fronts: Mapping[str, pd.DataFrame], sum
         ax.plot(ch.get(b), ch.get(a), "*", color=colour, ms=10, mec="k", mew=0.4)
     ax.set_xlabel(f"{b} [{_unit(b, summaries)}]", fontsize=8)
     ax.set_ylabel(f"{a} [{_unit(a, summaries)}]", fontsize=8)
-    ax.set_title(f"sweep {spec['name']}: fronts of {n} cases (stars: chosen designs; arm of the first: "
-                 f"{first['arm']})", fontsize=8)
+    arms = sorted({s["details"]["arm"] for s in summaries.values()})
+    ax.set_title(f"sweep {spec['name']}: fronts of {n} cases (stars: chosen designs; arms {', '.join(arms)})",
+                 fontsize=8)
     ax.legend(fontsize=7, ncol=2 if n > 6 else 1, loc="best")
     ax.tick_params(labelsize=7)
     save(fig, path)
