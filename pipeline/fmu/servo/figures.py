@@ -44,7 +44,9 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
                 err = np.abs(sim.q[:, i] - np.interp(sim.t, t, q[:, i]))
                 ax_e.semilogy(sim.t, np.maximum(err, 1e-12), color=cmap(i), lw=1, label=f"joint {i + 1}")
         verdict = "PASS" if r["passed"] else "FAIL"
-        ax.set_title(f"{check['study']} / {r['name']}: {verdict}")
+        # a design sweep's case names are long: the title on two lines keeps the figure's print width
+        ax.set_title(f"{check['study']} /\n{r['name']}: {verdict}" if len(check["study"]) + len(r["name"]) > 50
+                     else f"{check['study']} / {r['name']}: {verdict}")
         ax.set_xlabel("t [s]"); ax.set_ylabel(f"joint position [{unit}]")
         ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:60]}")
         ax_e.set_xlabel("t [s]"); ax_e.set_ylabel(f"error [{unit}]")
@@ -87,7 +89,7 @@ def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) ->
     if pts:
         set_equal_3d(ax, np.vstack(pts))
     ax.set_xlabel("x [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]")
-    ax.set_title(f"Tool paths, {check['study']} ({arm.name}); dots: pick points")
+    ax.set_title(f"Tool paths, {check['study']}\n({arm.name}); dots: pick points")
     ax.legend(fontsize=6, loc="upper left")
     save(fig, out)
 
