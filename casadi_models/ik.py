@@ -76,7 +76,7 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
-from .codegen import compile_library, default_cache_dir, load_library
+from .codegen import CACHE_ENV, compile_library, default_cache_dir, load_library
 from .ik_driver import C_SOURCE
 from .kinematics import Kinematics
 
@@ -361,7 +361,7 @@ def _arm_text(kin: Kinematics) -> str:
     return path.read_text() if path.exists() else repr(kin.arm)
 
 
-_ENGINES: dict[tuple[int, str, str], tuple[Kinematics, Engine]] = {}
+_ENGINES: dict[tuple, tuple[Kinematics, Engine]] = {}
 
 
 def _build_engine(kin: Kinematics, kind: str, cache_dir: str) -> Engine:
@@ -371,8 +371,9 @@ def _build_engine(kin: Kinematics, kind: str, cache_dir: str) -> Engine:
     dll = load_library(str(lib))
     fn = dll.ik_solve
     dp, i8, i32 = (np.ctypeslib.ndpointer(t, flags="C_CONTIGUOUS") for t in (np.float64, np.int8, np.int32))
-    fn.argtypes = [ctypes.c_long, dp, dp, dp, dp, dp, dp, dp, ctypes.c_uint64, ctypes.POINTER(_Opts),
-                   ctypes.c_int, dp, i8, dp, dp, i32, i32]
+    states = ctypes.c_void_p  # (N,) uint64 start states, or NULL
+    fn.argtypes = [ctypes.c_long, dp, ctypes.c_long, dp, dp, dp, ctypes.c_long, dp, dp, dp, ctypes.c_uint64,
+                   states, ctypes.POINTER(_Opts), ctypes.c_int, dp, i8, dp, dp, i32, i32]
     fn.restype = ctypes.c_int
     nf, nc = SIZES[kind]
     return Engine(kind, kin.n, nf, nc, kin.p.numel(), str(lib), fn)
@@ -382,8 +383,11 @@ def engine(kin: Kinematics, kind: str = "pose", cache_dir: str | os.PathLike | N
     """The compiled engine of ``kin`` for ``kind`` (compiled on first use, then cached on disk)."""
     if kind not in KINDS:
         raise ValueError(f"unknown IK target kind {kind!r}; allowed: {list(KINDS)}")
+    key = (id(kin), kind, cache_dir, os.environ.get(CACHE_ENV) if cache_dir is None else None)
+    hit = _ENGINES.get(key)
+    if hit is not None:
+        return hit[1]
     cache = str(Path(cache_dir) if cache_dir is not None else default_cache_dir())
-    key = (id(kin), kind, cache)
     if key not in _ENGINES:  # the Kinematics is kept with its engine, so its id stays unique
         _ENGINES[key] = (kin, _build_engine(kin, kind, cache))
     return _ENGINES[key][1]
@@ -437,8 +441,9 @@ def _seed_postures(kin: Kinematics, q0, N: int, lo: np.ndarray, hi: np.ndarray) 
     out = (Q < lo - 1e-12) | (Q > hi + 1e-12)
     if out.any():
         r, j = np.argwhere(out)[0]
+        a, b = (lo[r, j], hi[r, j]) if lo.ndim == 2 else (lo[j], hi[j])
         raise ValueError(f"IK q0[{r}, {j}] = {Q[r, j]:.6g} outside the joint limits "
-                         f"[{lo[j]:.6g}, {hi[j]:.6g}] of arm {kin.arm.name} joint {j + 1}")
+                         f"[{a:.6g}, {b:.6g}] of arm {kin.arm.name} joint {j + 1}")
     return np.clip(Q, lo, hi)
 
 
@@ -448,7 +453,15 @@ def _seed_free(kin: Kinematics, target: Target, Q: np.ndarray, p: np.ndarray, C:
     if slo.shape[1] == 0:
         return np.zeros((len(Q), 0))
     if isinstance(target, ConeTarget):
-        R = kin.fk(Q, p)[:, :3, :3]
+        if p.ndim == 2:  # one design per row: the forward kinematics per distinct design
+            U, inv = np.unique(p, axis=0, return_inverse=True)
+            inv = np.asarray(inv).reshape(-1)
+            R = np.empty((len(Q), 3, 3))
+            for u in range(len(U)):
+                rows = np.flatnonzero(inv == u)
+                R[rows] = kin.fk(Q[rows], U[u]).reshape(-1, 4, 4)[:, :3, :3]
+        else:
+            R = kin.fk(Q, p)[:, :3, :3]
         v = np.einsum("nij,nj->ni", R, C[:, 3:6])
         d, e1, e2 = C[:, 6:9], C[:, 9:12], C[:, 12:15]
         theta = np.arccos(np.clip(np.einsum("ni,ni->n", v, d), -1, 1))
@@ -487,17 +500,21 @@ def threads_for(requested: int, N: int) -> int:
     return max(1, min(want, N // MIN_TARGETS_PER_THREAD))
 
 
-def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOptions | None = None) -> IKResult:
-    """Solve a batch of IK targets for one arm and one design vector.
+def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOptions | None = None,
+             keys: np.ndarray | None = None) -> IKResult:
+    """Solve a batch of IK targets for one arm and one design vector (or one per target).
 
     Parameters
     ----------
     kin : Kinematics of the arm.
     T : (N, 4, 4) full-pose targets [m, base frame], or a target object (module docstring).
-    p : design vector (SI); None = ``arm.p0``.
+    p : design vector (SI); None = ``arm.p0``; or (N, n_p): one design per target (one call
+        for the targets of many candidate designs, each within its own joint limits).
     q0 : (n,) or (N, n) seed postures within the joint limits [rad or m]; None = mid-range.
-    seed : integer seed of the restart postures.
+    seed : integer seed of the restart postures, or (N,) one per target.
     options : :class:`IKOptions`.
+    keys : (N,) non-negative integers keying each target's restart stream in place of its row
+        index (default): with ``seed``, the same (seed, key) gives the same restarts in any batch.
 
     Returns
     -------
@@ -509,14 +526,23 @@ def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOpti
     """
     opts = options or IKOptions()
     target = _as_target(T)
-    pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
-    if not np.isfinite(pv).all():
-        raise ValueError(f"IK design vector p: non-finite values {pv.tolist()}")
-    if not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"IK seed: {seed!r}; must be a non-negative integer")
     C, slo, shi = target.pack()
     N = C.shape[0]
-    lo, hi = kin.arm.joint_limits(pv)
+    P = None if p is None else np.asarray(p, dtype=float)
+    if P is not None and P.ndim == 2:
+        if P.shape != (N, kin.p.numel()):
+            raise ValueError(f"IK design vectors p: shape {P.shape}, expected ({N}, {kin.p.numel()}) "
+                             f"(one per target) for arm {kin.arm.name}")
+        pv, lo, hi = _row_designs(kin, P)
+    else:
+        pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
+        lo, hi = kin.arm.joint_limits(pv)
+    if not np.isfinite(pv).all():
+        raise ValueError(f"IK design vector p: non-finite values {pv.tolist()[:8]}")
+    seeds = np.asarray(seed)
+    if not np.issubdtype(seeds.dtype, np.integer) or np.any(seeds < 0) or seeds.ndim > 1 or (
+            seeds.ndim == 1 and seeds.shape != (N,)):
+        raise ValueError(f"IK seed: {seed!r}; must be a non-negative integer (or one per target)")
     Q = _seed_postures(kin, q0, N, lo, hi)
     S = _seed_free(kin, target, Q, pv, C, slo, shi)
     eng = engine(kin, target.kind, opts.cache_dir)
@@ -528,12 +554,41 @@ def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOpti
     o = _Opts(opts.max_iter, opts.restarts, opts.tol_pos_m, opts.tol_rot_rad, opts.polish, opts.w_rot, opts.mu0)
     c64 = lambda a: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731
     pbuf = c64(pv) if pv.size else np.zeros(1)
-    eng.fn(N, pbuf, c64(C), c64(lo), c64(hi), c64(slo) if slo.size else np.zeros(1),
-           c64(shi) if shi.size else np.zeros(1), Z0, int(seed) & (2**64 - 1), ctypes.byref(o),
-           threads_for(opts.threads, N), Z, succ, pe, re, its, starts)
+    p_stride = eng.np_ if pv.ndim == 2 else 0
+    q_stride = eng.nq if lo.ndim == 2 else 0
+    states = None
+    if keys is not None or seeds.ndim == 1:
+        states = stream_states(seeds, np.arange(N) if keys is None else np.asarray(keys), N)
+    eng.fn(N, pbuf, p_stride, c64(C), c64(lo), c64(hi), q_stride, c64(slo) if slo.size else np.zeros(1),
+           c64(shi) if shi.size else np.zeros(1), Z0, int(seeds.reshape(-1)[0] if seeds.ndim else seeds) & (2**64 - 1),
+           None if states is None else states.ctypes.data_as(ctypes.c_void_p), ctypes.byref(o), threads_for(opts.threads, N), Z, succ, pe, re, its, starts)
     return IKResult(success=succ.astype(bool), q=Z[:, :eng.nq].copy(), pos_err_mm=pe * 1e3, rot_err_rad=re,
                     iterations=its.astype(int), starts=starts.astype(int), free=Z[:, eng.nq:].copy(),
                     free_names=tuple(target.free_names), kind=target.kind)
+
+
+def stream_states(seed, keys: np.ndarray, N: int) -> np.ndarray:
+    """(N,) start states of the driver's restart streams: seed ^ (0xD1B54A32D192ED03 (key + 1))
+    mod 2^64, per row (``seed`` an integer or (N,)); what the driver computes itself for
+    key = row index."""
+    k = np.asarray(keys)
+    if k.shape != (N,) or not np.issubdtype(k.dtype, np.integer) or np.any(k < 0):
+        raise ValueError(f"IK keys: expected ({N},) non-negative integers, got shape {k.shape}")
+    s = np.broadcast_to(np.asarray(seed).astype(np.uint64), (N,))
+    with np.errstate(over="ignore"):
+        mixed = np.uint64(0xD1B54A32D192ED03) * (k.astype(np.uint64) + np.uint64(1))
+    return np.ascontiguousarray(s ^ mixed, dtype=np.uint64)
+
+
+def _row_designs(kin: Kinematics, P: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per-row design vectors (N, n_p) and their joint limits (N, n) each, limits resolved once
+    per run of equal consecutive rows (a batch holds each design's targets together)."""
+    first = np.flatnonzero(np.concatenate([[True], np.any(P[1:] != P[:-1], axis=1)])) if len(P) else np.zeros(0, int)
+    lims = [kin.arm.joint_limits(P[k]) for k in first]
+    runs = np.diff(np.append(first, len(P)))
+    lo = np.repeat(np.array([a for a, _ in lims]).reshape(len(first), kin.n), runs, axis=0)
+    hi = np.repeat(np.array([b for _, b in lims]).reshape(len(first), kin.n), runs, axis=0)
+    return P, lo, hi
 
 
 def pose_errors(kin: Kinematics, q: np.ndarray, T: np.ndarray, p=None) -> tuple[np.ndarray, np.ndarray]:

@@ -11,8 +11,10 @@ is ``2 asin(|e_rot| / ROT_NORM)`` (sqrt(8) for a rotation-matrix residual, whose
 Frobenius norm is sqrt(8) sin(angle/2); 2 for a unit-vector residual).
 
 Each target is independent (OpenMP over the batch); its random restarts draw from a
-splitmix64 stream keyed by (seed, target index), so results do not depend on the
-number of threads.
+splitmix64 stream keyed by (seed, target index), or from the start state the caller gives
+per row, so results do not depend on the number of threads. Each row may have its own
+design vector and joint limits (``p_stride``, ``q_stride``: 0 for one shared design), so one
+call serves targets of many candidate designs.
 """
 
 C_SOURCE = r"""
@@ -181,9 +183,9 @@ static int lm_run(double *z, const double *lo, const double *hi, const double *p
   return pe <= o->tol_pos && re <= o->tol_rot;
 }
 
-int ik_solve(long n, const double *p, const double *C, const double *qlo, const double *qhi,
-             const double *slo, const double *shi, const double *Z0, uint64_t seed,
-             const ik_opts *o, int threads,
+int ik_solve(long n, const double *pp, long p_stride, const double *C, const double *qlo, const double *qhi,
+             long q_stride, const double *slo, const double *shi, const double *Z0, uint64_t seed,
+             const uint64_t *states, const ik_opts *o, int threads,
              double *Zout, int8_t *success, double *pos_err, double *rot_err,
              int32_t *iterations, int32_t *starts) {
 #ifdef _OPENMP
@@ -194,10 +196,10 @@ int ik_solve(long n, const double *p, const double *C, const double *qlo, const 
     casadi_int iw[SZ_IW > 0 ? SZ_IW : 1];
     double w[SZ_W > 0 ? SZ_W : 1];
     double lo[NZ], hi[NZ], z[NZ], zbest[NZ], e[NE], J[NE * NZ], ebest[NE];
-    for (int i = 0; i < NQ; ++i) { lo[i] = qlo[i]; hi[i] = qhi[i]; }
+    for (int i = 0; i < NQ; ++i) { lo[i] = qlo[k * q_stride + i]; hi[i] = qhi[k * q_stride + i]; }
     for (int i = 0; i < NF; ++i) { lo[NQ + i] = slo[k * NF + i]; hi[NQ + i] = shi[k * NF + i]; }
-    const double *c = C + k * NC;
-    uint64_t state = seed ^ (0xD1B54A32D192ED03ULL * (uint64_t)(k + 1));
+    const double *c = C + k * NC, *p = pp + k * p_stride;
+    uint64_t state = states ? states[k] : seed ^ (0xD1B54A32D192ED03ULL * (uint64_t)(k + 1));
     int it = 0, s = 0, ok = 0;
     double best = INFINITY, cost;
     for (s = 0; s <= o->restarts && !ok; ++s) {
