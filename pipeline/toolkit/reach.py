@@ -29,17 +29,27 @@ from __future__ import annotations
 import math
 import weakref
 from dataclasses import dataclass, replace
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Generator, Mapping, Sequence
 
 import numpy as np
 
-from casadi_models.ik import AxisFreeTarget, IKOptions, PackedTarget, solve_ik
+from casadi_models.ik import AxisFreeTarget, IKOptions, IKResult, PackedTarget, solve_ik
 from casadi_models.kinematics import Kinematics
 
 Y_AXIS = (0.0, 1.0, 0.0)
 
-# (targets (M, 4, 4), band [rad]) -> (M,) bool: False only where no solution exists in the band
+# (targets (M, 4, 4), band [rad]) -> (M,) bool: False only where no solution exists in the band.
+# A pre-filter may also have ``bands(T, bands) -> (B, M) bool``: every band in one call.
 Prefilter = Callable[[np.ndarray, float], np.ndarray]
+
+
+def prefilter_bands(prefilter: Prefilter, T: np.ndarray, bands: Sequence[float]) -> np.ndarray:
+    """(len(bands), M) bool: ``prefilter`` of targets ``T`` in each band, in one call where the
+    pre-filter has a ``bands`` method (the work that does not depend on the band done once)."""
+    many = getattr(prefilter, "bands", None)
+    if many is not None:
+        return many(T, bands)
+    return np.array([prefilter(T, b) for b in bands]).reshape(len(bands), len(T))
 
 
 @dataclass(frozen=True)
@@ -216,44 +226,62 @@ def _positions(kin: Kinematics, q: np.ndarray, p: np.ndarray) -> np.ndarray:
 Attempt = Callable[[np.ndarray, np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]
 
 
-def escalate(kin: Kinematics, p: np.ndarray, X: np.ndarray, attempt: Attempt, esc: Escalation, seed: int,
-             solved_X: np.ndarray, solved_q: np.ndarray, q_prev: np.ndarray | None = None,
-             budget: np.ndarray | None = None) -> np.ndarray:
-    """Extra starts for ``len(X)`` open targets at positions ``X`` [m] until each is solved or has
-    used ``esc.max_starts`` starts; returns the starts used per target. ``attempt`` solves a
-    subset from given starts (and records what it solves); ``solved_X``/``solved_q``: positions
-    and postures of the targets already solved (the neighbours); ``q_prev`` (len(X), n): the
-    previous design's postures of these targets (NaN where it has none); ``budget`` (len(X),)
-    per-target budgets (default ``esc.max_starts`` each)."""
+@dataclass(frozen=True)
+class Request:
+    """One engine call an escalation step asks for: open candidates ``loc``, their first starts
+    ``q0`` (k, n), ``restarts`` further seeded random starts each, restart ``seed``."""
+
+    loc: np.ndarray
+    q0: np.ndarray
+    restarts: int
+    seed: int
+
+
+def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalation, seed: int,
+                     solved_X: np.ndarray, solved_q: np.ndarray, q_prev: np.ndarray | None = None,
+                     budget: np.ndarray | None = None) -> Generator[list[Request], list[tuple[np.ndarray, np.ndarray]], np.ndarray]:
+    """The escalation of :func:`escalate` as a generator: it yields the engine calls of one step
+    (a list of :class:`Request`), is sent their outcomes ((ok, starts used) per request) and
+    returns the starts used per target. Driving the steps of many designs together
+    (:func:`drive`) puts their requests of one step into one engine call; each request's
+    outcome does not depend on the others, so every design gets what it gets alone."""
     n_open = len(X)
     used = np.zeros(n_open, int)
     open_ = np.ones(n_open, bool)
     lo, hi = kin.arm.joint_limits(p)
-    align = (lambda q, idx: align_to_targets(kin, p, q, X[idx])) if esc.align_base else (lambda q, idx: q)  # noqa: E731
-    rounds = 0
-
-    def run(idx: np.ndarray, q0: np.ndarray, restarts: int, turn: bool = True) -> None:
-        nonlocal rounds
-        rounds += 1
-        if idx.size == 0:
-            return
-        s = int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
-        ok, starts = attempt(idx, np.clip(align(q0, idx) if turn else q0, lo, hi), restarts, s)
-        used[idx] += starts
-        open_[idx[ok]] = False
-
     budget = np.full(n_open, esc.max_starts) if budget is None else np.asarray(budget, int)
     if esc.max_starts <= 0 or n_open == 0:
         return used
+    rounds = 0
+
+    def request(idx: np.ndarray, q0: np.ndarray, restarts: int, turn: bool = True) -> Request | None:
+        nonlocal rounds
+        rounds += 1
+        if idx.size == 0:
+            return None
+        s = int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
+        if turn and esc.align_base:
+            q0 = align_to_targets(kin, p, q0, X[idx])
+        return Request(idx, np.clip(q0, lo, hi), restarts, s)
+
+    def step(reqs: list[Request | None]):
+        reqs = [r for r in reqs if r is not None]
+        if not reqs:
+            return
+        outcomes = yield reqs
+        for r, (ok, starts) in zip(reqs, outcomes):
+            used[r.loc] += starts
+            open_[r.loc[ok]] = False
+
     if esc.neighbours and len(solved_X):
         d = np.linalg.norm(X[:, None, :] - solved_X[None, :, :], axis=2)
         near = np.argsort(d, axis=1)[:, :esc.neighbours]
         for k in range(near.shape[1]):
             idx = np.flatnonzero(open_ & (used < budget))
-            run(idx, solved_q[near[idx, k]], 0, turn=False)  # a neighbour's posture points near it already
+            yield from step([request(idx, solved_q[near[idx, k]], 0, turn=False)])  # a neighbour's posture points near it already
     if q_prev is not None:
         idx = np.flatnonzero(open_ & (used < budget) & np.isfinite(q_prev).all(axis=1))
-        run(idx, q_prev[idx], 0, turn=False)
+        yield from step([request(idx, q_prev[idx], 0, turn=False)])
     rng = np.random.default_rng([seed, 0xE5CA1A7E])
     r = esc.first_round
     while True:
@@ -264,10 +292,92 @@ def escalate(kin: Kinematics, p: np.ndarray, X: np.ndarray, attempt: Attempt, es
         # random restarts (k: the round's size or what is left of the target's budget)
         k = np.minimum(r, budget[idx] - used[idx])
         q0 = rng.uniform(lo, hi, (idx.size, kin.n))
-        for kk in np.unique(k):
-            run(idx[k == kk], q0[k == kk], int(kk) - 1)
+        yield from step([request(idx[k == kk], q0[k == kk], int(kk) - 1) for kk in np.unique(k)])
         r *= 2
     return used
+
+
+def drive(steps: Mapping[Any, Generator], execute: Callable[[Mapping[Any, list[Request]]], Mapping[Any, list]]) -> dict:
+    """Run escalation generators (:func:`escalation_steps`) together: each round, the requests of
+    every one go to ``execute`` ({key: requests} -> {key: outcomes}) at once. Returns
+    {key: starts used per target}."""
+    out, pending = {}, {}
+    for key, g in steps.items():
+        try:
+            pending[key] = next(g)
+        except StopIteration as stop:
+            out[key] = stop.value
+    while pending:
+        results, nxt = execute(pending), {}
+        for key in pending:
+            try:
+                nxt[key] = steps[key].send(results[key])
+            except StopIteration as stop:
+                out[key] = stop.value
+        pending = nxt
+    return out
+
+
+def escalate(kin: Kinematics, p: np.ndarray, X: np.ndarray, attempt: Attempt, esc: Escalation, seed: int,
+             solved_X: np.ndarray, solved_q: np.ndarray, q_prev: np.ndarray | None = None,
+             budget: np.ndarray | None = None) -> np.ndarray:
+    """Extra starts for ``len(X)`` open targets at positions ``X`` [m] until each is solved or has
+    used ``esc.max_starts`` starts; returns the starts used per target. ``attempt`` solves a
+    subset from given starts (and records what it solves); ``solved_X``/``solved_q``: positions
+    and postures of the targets already solved (the neighbours); ``q_prev`` (len(X), n): the
+    previous design's postures of these targets (NaN where it has none); ``budget`` (len(X),)
+    per-target budgets (default ``esc.max_starts`` each)."""
+    g = escalation_steps(kin, p, X, esc, seed, solved_X, solved_q, q_prev, budget)
+    return drive({0: g}, lambda pend: {0: [attempt(r.loc, r.q0, r.restarts, r.seed) for r in pend[0]]})[0]
+
+
+def solve_parts(kin: Kinematics, target_of: Callable[[np.ndarray], Any], parts: Sequence[tuple[np.ndarray, np.ndarray]],
+                q0: Sequence[np.ndarray | None], seeds: Sequence[int], options: IKOptions) -> list[IKResult]:
+    """One engine call for several designs' batches: ``parts`` (design vector, target rows),
+    ``q0`` each part's first starts (None: mid-range), ``seeds`` each part's restart seed;
+    ``target_of(rows)`` the target object of the concatenated rows. Each part's outcome equals
+    its own call ``solve_ik(kin, target_of(rows), p, q0, seed)`` (restart streams keyed by the
+    row's place in its part): the result, split per part."""
+    if len(parts) == 1:
+        (p, rows), = parts
+        return [solve_ik(kin, target_of(rows), p=p, q0=q0[0], seed=seeds[0], options=options)]
+    sizes = [len(rows) for _, rows in parts]
+    rows = np.concatenate([r for _, r in parts])
+    P = np.concatenate([np.broadcast_to(p, (len(r), len(p))) for p, r in parts])
+    Q0 = []
+    for (p, r), q in zip(parts, q0):
+        if q is None:
+            lo, hi = kin.arm.joint_limits(p)
+            q = np.broadcast_to((lo + hi) / 2, (len(r), kin.n))
+        Q0.append(q)
+    res = solve_ik(kin, target_of(rows), p=P, q0=np.concatenate(Q0), seed=np.repeat(np.asarray(seeds, np.int64), sizes),
+                   options=options, keys=np.concatenate([np.arange(k) for k in sizes]))
+    cut = np.cumsum([0, *sizes])
+    return [IKResult(res.success[a:b], res.q[a:b], res.pos_err_mm[a:b], res.rot_err_rad[a:b], res.iterations[a:b],
+                     res.starts[a:b], res.free[a:b], res.free_names, res.kind) for a, b in zip(cut[:-1], cut[1:])]
+
+
+def executor(kin: Kinematics, target_of: Callable[[np.ndarray], Any], design: Mapping[Any, np.ndarray],
+             cand: Mapping[Any, np.ndarray], options: IKOptions,
+             record: Callable[[Any, np.ndarray, IKResult], None]) -> Callable:
+    """The ``execute`` of :func:`drive` for escalation requests on target rows ``cand[key]`` of
+    design ``design[key]``: one engine call per distinct ``restarts`` over all keys;
+    ``record(key, rows, result)`` keeps what a request solved."""
+    def execute(pending: Mapping[Any, list[Request]]) -> dict:
+        out = {key: [None] * len(reqs) for key, reqs in pending.items()}
+        by_restarts: dict[int, list] = {}
+        for key, reqs in pending.items():
+            for i, r in enumerate(reqs):
+                by_restarts.setdefault(r.restarts, []).append((key, i, r))
+        for restarts, group in by_restarts.items():
+            parts = [(design[key], cand[key][r.loc]) for key, _, r in group]
+            results = solve_parts(kin, target_of, parts, [r.q0 for _, _, r in group], [r.seed for _, _, r in group],
+                                  replace(options, restarts=restarts))
+            for (key, i, r), (_, rows), res in zip(group, parts, results):
+                record(key, rows, res)
+                out[key][i] = (res.success, res.starts)
+        return out
+    return execute
 
 
 def banded_spec(c: Mapping[str, Any], threads: int = 0) -> PostureFree:
@@ -278,6 +388,20 @@ def banded_spec(c: Mapping[str, Any], threads: int = 0) -> PostureFree:
                      max_iter=int(c["max_iter"]), restarts=int(c["restarts"]), threads=threads)
     return PostureFree(Y_AXIS, tuple(math.radians(float(b)) for b in c["bands_deg"]),
                        math.radians(hi) - math.pi / 2, opts)
+
+
+@dataclass(frozen=True)
+class DesignRun:
+    """One design of a batched evaluation (:func:`posture_free_many`): design vector ``p`` (SI,
+    None: the arm file's), and per target (N,): ``prefilter``, first starts ``q0``, early-exit
+    ``hint``, the previous design's postures ``q_prev`` and ``gave_up`` (:func:`posture_free`)."""
+
+    p: np.ndarray | None = None
+    prefilter: Prefilter | None = None
+    q0: np.ndarray | None = None
+    hint: np.ndarray | None = None
+    q_prev: np.ndarray | None = None
+    gave_up: np.ndarray | None = None
 
 
 def posture_free(kin: Kinematics, T: np.ndarray, p: Sequence[float] | None, spec: PostureFree, seed: int,
@@ -300,34 +424,56 @@ def posture_free(kin: Kinematics, T: np.ndarray, p: Sequence[float] | None, spec
     design spent its whole budget on in vain (the warm start's early exit): these get the
     neighbour and previous-design starts only. The first pass is the same with or without it.
     """
-    pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
-    phi, Q = np.full(len(T), np.nan), np.full((len(T), kin.n), np.nan)
-    band_of = np.full(len(T), -1)
-    if q0 is not None:
-        lo, hi = kin.arm.joint_limits(pv)
-        q0 = np.clip(np.where(np.isfinite(q0), q0, (lo + hi) / 2), lo, hi)
-    todo = np.arange(len(T))
-    packs = _packed(T, spec) if hint is not None else None
-    for j, band in enumerate(spec.bands):
-        try_ = todo if prefilter is None else todo[prefilter(T[todo], band)]
-        if try_.size == 0:
+    run = DesignRun(None if p is None else kin.arm.design_vector(p), prefilter, q0, hint, q_prev, gave_up)
+    return posture_free_many(kin, T, [run], spec, seed, escalation)[0]
+
+
+def posture_free_many(kin: Kinematics, T: np.ndarray, runs: Sequence[DesignRun], spec: PostureFree, seed: int,
+                      escalation: Escalation | None = None) -> list[Reach]:
+    """:func:`posture_free` of several designs on the same targets, each band's batch of every
+    design in one engine call (each row within its own design's limits), and the escalation
+    steps of all designs together (:func:`drive`): each design's :class:`Reach` equals its own
+    :func:`posture_free` call, bit for bit; only the number of engine calls changes."""
+    D, N, n = len(runs), len(T), kin.n
+    P = [kin.arm.p0 if r.p is None else kin.arm.design_vector(r.p) for r in runs]
+    phi, Q, band_of = np.full((D, N), np.nan), np.full((D, N, n), np.nan), np.full((D, N), -1)
+    Q0 = []
+    for d, r in enumerate(runs):
+        if r.q0 is None:
+            Q0.append(None)
             continue
-        groups = [(try_, spec.options)]
-        if hint is not None:
-            cheap = (hint[try_] < 0) | (hint[try_] > j)
-            groups = [(try_[~cheap], spec.options), (try_[cheap], replace(spec.options, restarts=0))]
-        for idx, opts in groups:
-            if idx.size == 0:
+        lo, hi = kin.arm.joint_limits(P[d])
+        Q0.append(np.clip(np.where(np.isfinite(r.q0), r.q0, (lo + hi) / 2), lo, hi))
+    open_ = np.ones((D, N), bool)
+    packs = _packed(T, spec)
+    feasible = [None if r.prefilter is None else prefilter_bands(r.prefilter, T, spec.bands) for r in runs]
+    for j, band in enumerate(spec.bands):
+        groups: dict[bool, list[tuple[int, np.ndarray]]] = {False: [], True: []}  # cheap (no restarts) or not
+        for d, r in enumerate(runs):
+            try_ = np.flatnonzero(open_[d] if feasible[d] is None else open_[d] & feasible[d][j])
+            if try_.size == 0:
                 continue
-            target = AxisFreeTarget(T[idx], spec.axis, -band, band) if packs is None else packs[j].rows(idx)
-            res = solve_ik(kin, target, p=pv, q0=None if q0 is None else q0[idx], seed=seed, options=opts)
-            ok = res.success
-            phi[idx[ok]], Q[idx[ok]], band_of[idx[ok]] = res.free[ok, 0], res.q[ok], j
-            todo = np.setdiff1d(todo, idx[ok])
-    r = Reach(phi, Q, spec.acceptable, spec.unsolved_deviation, band_of)
+            if r.hint is None:
+                groups[False].append((d, try_))
+                continue
+            cheap = (r.hint[try_] < 0) | (r.hint[try_] > j)
+            groups[False].append((d, try_[~cheap]))
+            groups[True].append((d, try_[cheap]))
+        for cheap, parts in groups.items():
+            parts = [(d, idx) for d, idx in parts if idx.size]
+            if not parts:
+                continue
+            opts = replace(spec.options, restarts=0) if cheap else spec.options
+            results = solve_parts(kin, packs[j].rows, [(P[d], idx) for d, idx in parts],
+                                  [None if Q0[d] is None else Q0[d][idx] for d, idx in parts], [seed] * len(parts), opts)
+            for (d, idx), res in zip(parts, results):
+                ok = res.success
+                phi[d, idx[ok]], Q[d, idx[ok]], band_of[d, idx[ok]] = res.free[ok, 0], res.q[ok], j
+                open_[d, idx[ok]] = False
+    reaches = [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d]) for d in range(D)]
     if escalation is None:
-        return r
-    return _escalate_banded(kin, T, pv, spec, seed, prefilter, r, escalation, q_prev, gave_up)
+        return reaches
+    return _escalate_banded(kin, T, P, spec, seed, runs, reaches, escalation)
 
 
 def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
@@ -339,49 +485,52 @@ def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
     return b
 
 
-def _escalate_banded(kin: Kinematics, T: np.ndarray, pv: np.ndarray, spec: PostureFree, seed: int,
-                     prefilter: Prefilter | None, r: Reach, esc: Escalation, q_prev: np.ndarray | None,
-                     gave_up: np.ndarray | None = None) -> Reach:
-    phi, Q, band_of = r.phi.copy(), r.q.copy(), r.band.copy()
+def _escalate_banded(kin: Kinematics, T: np.ndarray, P: Sequence[np.ndarray], spec: PostureFree, seed: int,
+                     runs: Sequence[DesignRun], reaches: Sequence[Reach], esc: Escalation) -> list[Reach]:
     within = [j for j, b in enumerate(spec.bands) if b <= spec.acceptable + 1e-9] or [0]
-    excluded = beyond_reach(kin, T, pv)
-    if prefilter is not None:  # only the targets not reached can be excluded
-        miss = np.flatnonzero(~r.reachable & ~excluded)
-        if miss.size:
-            excluded[miss] = ~np.any([prefilter(T[miss], spec.bands[j]) for j in within], axis=0)
-    starts = np.zeros(len(T), int)
-    cand = np.flatnonzero(~r.reachable & ~excluded)
-    if cand.size:
-        opts = spec.options
+    top = within[-1]
+    b = spec.bands[top]
+    phi, Q, band_of = [r.phi.copy() for r in reaches], [r.q.copy() for r in reaches], [r.band.copy() for r in reaches]
+    gained = [np.zeros(len(T), bool) for _ in reaches]
+    excluded, starts, cand, steps = [], [np.zeros(len(T), int) for _ in reaches], {}, {}
+    for d, (run, r) in enumerate(zip(runs, reaches)):
+        ex = beyond_reach(kin, T, P[d])
+        if run.prefilter is not None:  # only the targets not reached can be excluded
+            miss = np.flatnonzero(~r.reachable & ~ex)
+            if miss.size:
+                ex[miss] = ~prefilter_bands(run.prefilter, T[miss], [spec.bands[j] for j in within]).any(axis=0)
+        excluded.append(ex)
+        c = np.flatnonzero(~r.reachable & ~ex)
+        if c.size:
+            ok = r.reachable
+            cand[d] = c
+            steps[d] = escalation_steps(kin, P[d], T[c, :3, 3], esc, seed, T[ok, :3, 3], Q[d][ok],
+                                        None if run.q_prev is None else run.q_prev[c],
+                                        budgets(esc, run.gave_up, len(T))[c])
 
-        opts, top = spec.options, within[-1]
-        b = spec.bands[top]
-        gained = np.zeros(len(T), bool)
+    def record(d: int, ids: np.ndarray, res: IKResult) -> None:
+        g = ids[res.success]
+        phi[d][g], Q[d][g], band_of[d][g], gained[d][g] = res.free[res.success, 0], res.q[res.success], top, True
 
-        def attempt(loc: np.ndarray, q0: np.ndarray, restarts: int, s: int) -> tuple[np.ndarray, np.ndarray]:
-            # the widest band within the acceptable bound decides reached or not
-            ids = cand[loc]
-            res = solve_ik(kin, AxisFreeTarget(T[ids], spec.axis, -b, b), p=pv, q0=q0, seed=s,
-                           options=replace(opts, restarts=restarts))
-            g = ids[res.success]
-            phi[g], Q[g], band_of[g], gained[g] = res.free[res.success, 0], res.q[res.success], top, True
-            return res.success, res.starts
-
-        ok = r.reachable
-        starts[cand] = escalate(kin, pv, T[cand, :3, 3], attempt, esc, seed, T[ok, :3, 3], Q[ok],
-                                None if q_prev is None else q_prev[cand], budgets(esc, gave_up, len(T))[cand])
-        # the narrower bands, from each new solution's posture (no restarts): its first band, as above
-        for j in within[:-1]:
-            g = np.flatnonzero(gained & (band_of > j))
-            if g.size == 0:
-                continue
-            bj = spec.bands[j]
-            res = solve_ik(kin, AxisFreeTarget(T[g], spec.axis, -bj, bj), p=pv, q0=Q[g], seed=seed,
-                           options=replace(opts, restarts=0))
+    # the widest band within the acceptable bound decides reached or not
+    target_of = lambda ids: AxisFreeTarget(T[ids], spec.axis, -b, b)  # noqa: E731
+    for d, used in drive(steps, executor(kin, target_of, dict(enumerate(P)), cand, spec.options, record)).items():
+        starts[d][cand[d]] = used
+    # the narrower bands, from each new solution's posture (no restarts): its first band, as above
+    for j in within[:-1]:
+        parts = [(d, np.flatnonzero(gained[d] & (band_of[d] > j))) for d in range(len(reaches))]
+        parts = [(d, g) for d, g in parts if g.size]
+        if not parts:
+            continue
+        bj = spec.bands[j]
+        results = solve_parts(kin, lambda ids: AxisFreeTarget(T[ids], spec.axis, -bj, bj), [(P[d], g) for d, g in parts],
+                              [Q[d][g] for d, g in parts], [seed] * len(parts), replace(spec.options, restarts=0))
+        for (d, g), res in zip(parts, results):
             h = g[res.success]
-            phi[h], Q[h], band_of[h] = res.free[res.success, 0], res.q[res.success], j
-            starts[g] += res.starts
-    return Reach(phi, Q, spec.acceptable, spec.unsolved_deviation, band_of, starts, excluded)
+            phi[d][h], Q[d][h], band_of[d][h] = res.free[res.success, 0], res.q[res.success], j
+            starts[d][g] += res.starts
+    return [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d], starts[d], excluded[d])
+            for d in range(len(reaches))]
 
 
 _PACKS: dict[int, tuple[weakref.ref, tuple, list[PackedTarget]]] = {}
@@ -430,20 +579,46 @@ def spherical_wrist_filter(shoulder_z: float, upper: float, fore: float, tool: f
         lo2, hi2 = max(rmin - margin, 0.0) ** 2, (rmax + margin) ** 2
         return np.any((r2 >= lo2) & (r2 <= hi2), axis=1) if rmin - margin > 0 else np.any(r2 <= hi2, axis=1)
 
-    def feasible_exact(T: np.ndarray, band: float) -> np.ndarray:
-        X, Z, O = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3] - [0.0, 0.0, shoulder_z]
-        ox, oz = np.einsum("ni,ni->n", O, X), np.einsum("ni,ni->n", O, Z)
-        R, psi = np.hypot(ox, oz), np.arctan2(ox, oz)  # proj(phi) = R cos(phi - psi)
-        ends = np.stack([R * np.cos(-band - psi), R * np.cos(band - psi)], axis=1)
-        pmax, pmin = ends.max(axis=1), ends.min(axis=1)
-        pmax = np.where(np.abs(psi) <= band, R, pmax)
-        pmin = np.where(np.abs(np.mod(psi, 2 * math.pi) - math.pi) <= band, -R, pmin)  # psi + pi in the band
-        c = np.einsum("ni,ni->n", O, O) + tool * tool
+    def feasible_exact_bands(T: np.ndarray, bands: Sequence[float]) -> np.ndarray:
+        # proj(phi) = O . (sin(phi) X + cos(phi) Z) = R cos(phi - psi), with O = P - shoulder_z e_z
+        PX, PZ, PP, Pz, Xz, Zz = _exact_parts(T)
+        ox, oz = PX - shoulder_z * Xz, PZ - shoulder_z * Zz
+        R, psi = np.hypot(ox, oz), np.arctan2(ox, oz)
+        c = PP - 2 * shoulder_z * Pz + shoulder_z * shoulder_z + tool * tool
+        b = np.asarray(bands, float)[:, None]
+        e1, e2 = R * np.cos(-b - psi), R * np.cos(b - psi)
+        pmax = np.where(np.abs(psi) <= b, R, np.maximum(e1, e2))
+        pmin = np.where(np.abs(np.mod(psi, 2 * math.pi) - math.pi) <= b, -R, np.minimum(e1, e2))  # psi + pi in the band
         r2lo, r2hi = c - 2 * tool * pmax, c - 2 * tool * pmin
         tol = 1e-9
         return (r2hi >= rmin * rmin - tol) & (r2lo <= rmax * rmax + tol)
 
+    def feasible_exact(T: np.ndarray, band: float) -> np.ndarray:
+        return feasible_exact_bands(T, [band])[0]
+
+    feasible_exact.bands = feasible_exact_bands
     return feasible_exact if exact else feasible
+
+
+_PARTS: dict[int, tuple[weakref.ref, tuple]] = {}
+
+
+def _exact_parts(T: np.ndarray) -> tuple:
+    """The design-independent dot products of the closed-form wrist pre-filter, per target
+    array (computed once for the arrays a design loop passes again and again)."""
+    hit = _PARTS.get(id(T))
+    if hit is not None and hit[0]() is T:
+        return hit[1]
+    X, Z, P = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3]
+    parts = (np.einsum("ni,ni->n", P, X), np.einsum("ni,ni->n", P, Z), np.einsum("ni,ni->n", P, P),
+             P[:, 2].copy(), X[:, 2].copy(), Z[:, 2].copy())
+    for k in [k for k, v in _PARTS.items() if v[0]() is None]:
+        del _PARTS[k]
+    try:
+        _PARTS[id(T)] = (weakref.ref(T), parts)
+    except TypeError:  # an array that cannot be weakly referenced: not cached
+        pass
+    return parts
 
 
 def elbow_limit(kin: Kinematics, p: np.ndarray, joint: int) -> float:

@@ -18,22 +18,22 @@ searched in widening ``search_bands``, :func:`pipeline.toolkit.reach.posture_fre
 from __future__ import annotations
 
 import copy
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import jsonschema
 import numpy as np
 import pandas as pd
 
-from casadi_models.ik import ConeTarget, IKOptions, PositionTarget, solve_ik
+from casadi_models.ik import ConeTarget, IKOptions, PositionTarget
 from casadi_models.kinematics import Kinematics
 from pipeline.core.yamlio import YamlFileError, load_yaml
 
 from .geometry import frame_from_approach
-from .reach import Escalation, PostureFree, Prefilter, Reach, beyond_reach, budgets, escalate, posture_free
+from .reach import (DesignRun, Escalation, PostureFree, Prefilter, Reach, beyond_reach, budgets, drive, escalation_steps,
+                    executor, posture_free_many, solve_parts)
 from .stems import StemSectors, poses, sample_task_space
 
 SCHEMA = Path(__file__).with_name("task.schema.yaml")
@@ -483,57 +483,75 @@ def evaluate_task(kin: Kinematics, st: SampledTask, p, seed: int, options: IKOpt
     only, :func:`pipeline.toolkit.reach.budgets`); the result then
     carries the starts used per target and the targets proven unreachable."""
     pv = kin.arm.p0 if p is None else kin.arm.design_vector(p)
-    N = len(st.T)
-    phi, Q, acc = np.full(N, np.nan), np.full((N, kin.n), np.nan), np.zeros(N)
-    band = np.full(N, -1)
-    starts, excluded = np.zeros(N, int), np.zeros(N, bool)
+    return evaluate_task_many(kin, st, [DesignRun(pv, prefilter, q0, hint, q_prev, gave_up)], seed, options,
+                              escalation)[0]
+
+
+def evaluate_task_many(kin: Kinematics, st: SampledTask, runs: Sequence[DesignRun], seed: int, options: IKOptions,
+                       escalation: Escalation | None = None) -> list[Reach]:
+    """:func:`evaluate_task` of several designs (:class:`pipeline.toolkit.reach.DesignRun`, per
+    target arrays over all of the task's targets), their engine calls shared
+    (:func:`pipeline.toolkit.reach.posture_free_many`): each design's Reach equals its own call."""
+    D, N = len(runs), len(st.T)
+    P = [kin.arm.p0 if r.p is None else kin.arm.design_vector(r.p) for r in runs]
+    phi, Q, acc = np.full((D, N), np.nan), np.full((D, N, kin.n), np.nan), np.zeros(N)
+    band = np.full((D, N), -1)
+    starts, excluded = np.zeros((D, N), int), np.zeros((D, N), bool)
     U = math.pi / 2
+    cut = lambda a, idx: None if a is None else a[idx]  # noqa: E731
     for i, s in enumerate(st.task.sets):
         idx, T = st.of_set(i)
-        q0i = None if q0 is None else q0[idx]
-        qpi = None if q_prev is None else q_prev[idx]
-        gui = None if gave_up is None else gave_up[idx]
+        sub = [DesignRun(P[d], r.prefilter, cut(r.q0, idx), cut(r.hint, idx), cut(r.q_prev, idx), cut(r.gave_up, idx))
+               for d, r in enumerate(runs)]
         if s.kind in ("axis_free", "pose"):
             spec = (PostureFree(s.spec["axis"], s.spec["bands"], s.spec["acceptable"], options, s.spec["unsolved_deviation"])
                     if s.kind == "axis_free" else PostureFree((0.0, 0.0, 1.0), (0.0,), 0.0, options))
             U = spec.unsolved_deviation
-            r = posture_free(kin, T, pv, spec, seed, prefilter=prefilter, q0=q0i,
-                             hint=None if hint is None else hint[idx], escalation=escalation, q_prev=qpi,
-                             gave_up=gui)
-            phi[idx], Q[idx], acc[idx], band[idx] = r.phi, r.q, spec.acceptable, r.band
-            if r.starts is not None:
-                starts[idx], excluded[idx] = r.starts, r.excluded
+            for d, r in enumerate(posture_free_many(kin, T, sub, spec, seed, escalation)):
+                phi[d, idx], Q[d, idx], band[d, idx] = r.phi, r.q, r.band
+                if r.starts is not None:
+                    starts[d, idx], excluded[d, idx] = r.starts, r.excluded
+            acc[idx] = spec.acceptable
             continue
-        if q0i is not None:
-            lo, hi = kin.arm.joint_limits(pv)
-            q0i = np.clip(np.where(np.isfinite(q0i), q0i, (lo + hi) / 2), lo, hi)
-        target = _point_target(s, T)
-        res = solve_ik(kin, target, p=pv, q0=q0i, seed=seed, options=options)
-        ok, q = res.success.copy(), np.where(res.success[:, None], res.q, np.nan)
+        q0s = []
+        for d, r in enumerate(sub):
+            q0i = r.q0
+            if q0i is not None:
+                lo, hi = kin.arm.joint_limits(P[d])
+                q0i = np.clip(np.where(np.isfinite(q0i), q0i, (lo + hi) / 2), lo, hi)
+            q0s.append(q0i)
+        rows = np.arange(len(T))
+        target_of = lambda ids, s=s, T=T: _point_target(s, T[ids])  # noqa: E731
+        results = solve_parts(kin, target_of, [(P[d], rows) for d in range(D)], q0s, [seed] * D, options)
+        ok = [res.success.copy() for res in results]
+        q = [np.where(res.success[:, None], res.q, np.nan) for res in results]
         if escalation is not None:
-            excluded[idx] = beyond_reach(kin, T, pv)
-            cand = np.flatnonzero(~ok & ~excluded[idx])
-            if cand.size:
-                def attempt(loc, q0a, restarts, sd, cand=cand, s=s, T=T):
-                    ids = cand[loc]
-                    res = solve_ik(kin, _point_target(s, T[ids]), p=pv, q0=q0a, seed=sd,
-                                   options=dataclasses.replace(options, restarts=restarts))
-                    g = ids[res.success]
-                    ok[g], q[g] = True, res.q[res.success]
-                    return res.success, res.starts
+            steps, cand = {}, {}
+            for d, r in enumerate(sub):
+                excluded[d, idx] = beyond_reach(kin, T, P[d])
+                c = np.flatnonzero(~ok[d] & ~excluded[d, idx])
+                if c.size:
+                    solved = np.flatnonzero(ok[d])
+                    cand[d] = c
+                    steps[d] = escalation_steps(kin, P[d], T[c, :3, 3], escalation, seed, T[solved, :3, 3], q[d][solved],
+                                                None if r.q_prev is None else r.q_prev[c],
+                                                budgets(escalation, r.gave_up, len(T))[c])
 
-                solved = np.flatnonzero(ok)
-                starts[idx[cand]] = escalate(kin, pv, T[cand, :3, 3], attempt, escalation, seed, T[solved, :3, 3],
-                                             q[solved], None if qpi is None else qpi[cand],
-                                             budgets(escalation, gui, len(T))[cand])
-        phi[idx] = np.where(ok, 0.0, np.nan)
-        Q[idx] = q
+            def record(d, ids, res):
+                g = ids[res.success]
+                ok[d][g], q[d][g] = True, res.q[res.success]
+
+            for d, used in drive(steps, executor(kin, target_of, dict(enumerate(P)), cand, options, record)).items():
+                starts[d, idx[cand[d]]] = used
+        for d in range(D):
+            phi[d, idx] = np.where(ok[d], 0.0, np.nan)
+            Q[d, idx] = q[d]
+            band[d, idx] = np.where(ok[d], 0, -1)
         acc[idx] = 0.0
-        band[idx] = np.where(ok, 0, -1)
     accept = acc if len(st.task.sets) > 1 else float(acc[0]) if N else 0.0
     if escalation is None:
-        return Reach(phi, Q, accept, U, band)
-    return Reach(phi, Q, accept, U, band, starts, excluded)
+        return [Reach(phi[d], Q[d], accept, U, band[d]) for d in range(D)]
+    return [Reach(phi[d], Q[d], accept, U, band[d], starts[d], excluded[d]) for d in range(D)]
 
 
 def _point_target(s: TargetSet, T: np.ndarray):
