@@ -49,6 +49,15 @@ properties:
             tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01, description: "position tolerance of a solved target [mm]"}
             tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001, description: "orientation tolerance of a solved target [deg]"}
             warm_start: {type: boolean, default: false, description: "start each design from the nearest evaluated design's postures"}
+            batch:
+              type: boolean
+              default: true
+              description: >
+                evaluate the designs of one NSGA-II generation together: one IK engine call per search band
+                and escalation step for all of them, each design within its own joint limits. Every design's
+                reach is what it would be alone from the same starts; warm starts then come from the designs
+                of earlier generations only (the first generation in chunks of 1, 1, 2, 4, ... designs), so
+                with warm_start the numbers differ slightly from batch false (one design after another)
             escalation:
               type: object
               additionalProperties: false

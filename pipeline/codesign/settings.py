@@ -31,6 +31,7 @@ class Reach:
     warm_start: bool
     prefilter: dict | None
     escalation: Escalation = Escalation()
+    batch: bool = True  # an NSGA-II generation's designs share engine calls (Evaluator.batch)
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,8 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         task_sizes=dict(c.get("task_sizes", {})),
         namespace=tuple(c.get("seed_namespace", [SECTION, c["name"]])),
         reach=Reach(int(r["restarts"]), int(r["max_iter"]), r["tol_pos_mm"] * 1e-3, float(r["tol_rot_deg"]),
-                    bool(r["warm_start"]), dict(pre) if pre else None, Escalation(**r.get("escalation", {}))),
+                    bool(r["warm_start"]), dict(pre) if pre else None, Escalation(**r.get("escalation", {})),
+                    bool(r.get("batch", True))),
         objectives=objs, constraints=cons,
         optimiser=NSGA2Settings(int(o["pop_size"]), int(o["n_gen"]), float(o["pc"]), float(o["pm"]),
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),

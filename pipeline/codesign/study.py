@@ -19,8 +19,8 @@ from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
 from pipeline.toolkit.optimisation import OptimisationResult, choose_weighted, dominates, run_nsga2, weakly_dominates
-from pipeline.toolkit.reach import Reach, elbow_limit, spherical_wrist_filter
-from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task, in_keep_out, load_task, resolve_task_path, sample_task
+from pipeline.toolkit.reach import DesignRun, Reach, elbow_limit, spherical_wrist_filter
+from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path, sample_task
 from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,
                                      build_manifest, inside_limits, limits_from_arm, segment_durations, torque_check,
                                      torque_report, torque_timing)
@@ -134,16 +134,23 @@ def evaluator(case: Case, kin: Kinematics, st: SampledTask, seed: int, threads: 
     s_ik, opts, pre = seed_from(seed, *case.namespace, "ik"), ik_options(case, threads), prefilter_for(case, kin, warm)
     esc = case.reach.escalation if case.reach.escalation.max_starts > 0 else None
 
-    def reach(p, q0, hint, near: Reach | None = None):
+    def run(p, q0, hint, near: Reach | None) -> DesignRun:
         q_prev = gave_up = None
         if near is not None and not warm:
             q_prev = near.q  # the cold first pass stays the design's own; escalation starts from the neighbour's
         if near is not None and warm and near.starts is not None:
             gave_up = ~near.reachable & ~near.excluded & (near.starts > 0)  # escalated there in vain
-        return evaluate_task(kin, st, p, s_ik, opts, pre(p) if pre else None, q0, hint, esc, q_prev, gave_up)
+        return DesignRun(kin.arm.design_vector(p), pre(p) if pre else None, q0, hint, q_prev, gave_up)
+
+    def reach(p, q0, hint, near: Reach | None = None) -> Reach:
+        return evaluate_task_many(kin, st, [run(p, q0, hint, near)], s_ik, opts, esc)[0]
+
+    def reach_many(ps, q0s, hints, nears) -> list[Reach]:
+        return evaluate_task_many(kin, st, [run(*a) for a in zip(ps, q0s, hints, nears)], s_ik, opts, esc)
 
     ms = None if limits is None else motion_set(case, kin, len(st.T), seed, limits)
-    return Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None)
+    return Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None,
+                     reach_many=reach_many if case.reach.batch else None)
 
 
 def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
@@ -185,7 +192,7 @@ def optimise_study(case: Case, seed: int, st: SampledTask, threads: int = 0,
     seeded = np.array(starts) * 1e3 if case.seed_designs else None
     res = run_nsga2(evaluate, arm.design_names, lower * 1e3, upper * 1e3, case.objectives, senses, case.optimiser,
                     seed_from(seed, *case.namespace, "nsga2"), [n for n, _ in case.constraints], case.weights,
-                    initial_mm=seeded)
+                    initial_mm=seeded, prefetch=ev.batch)
     front = res.front.sort_values(list(reversed(case.objectives))).reset_index(drop=True)
     res = dataclasses.replace(res, front=front)
     k = choose_weighted(front, case.objectives, senses, case.weights, case.objectives[0])

@@ -6,7 +6,7 @@ seeded. Design variables are in mm inside the optimiser, m everywhere else.
 """
 from __future__ import annotations
 
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 import pandas as pd
@@ -21,11 +21,12 @@ NAMES = ("sigma_deg", "L_mm")
 
 
 def run_nsga2(objectives: Objectives, lower_mm: np.ndarray, upper_mm: np.ndarray, opts: NSGA2,
-              seed: int) -> OptimisationResult:
+              seed: int, prefetch: Callable[[np.ndarray], Any] | None = None) -> OptimisationResult:
     """Seeded NSGA-II (:func:`pipeline.toolkit.optimisation.run_nsga2`) of min (sigma, L); the front
-    sorted by L."""
+    sorted by L. ``prefetch``: called with each generation's designs [m] first (batching)."""
     res = toolkit_nsga2(lambda d: (objectives(d), ()), DESIGN_NAMES, lower_mm, upper_mm, NAMES, ("min", "min"),
-                        NSGA2Settings(opts.pop_size, opts.n_gen, opts.pc, opts.pm, opts.eta_c, opts.eta_m), seed)
+                        NSGA2Settings(opts.pop_size, opts.n_gen, opts.pc, opts.pm, opts.eta_c, opts.eta_m), seed,
+                        prefetch=prefetch)
     front = res.front.sort_values(["L_mm", "sigma_deg"]).reset_index(drop=True)
     return OptimisationResult(front, res.evaluated, res.history, res.converged_at)
 

@@ -18,11 +18,14 @@ axis at 60-120 deg to the peduncle (Eq. 15).
 from __future__ import annotations
 
 import math
+from typing import Sequence
+
 import numpy as np
 
 from casadi_models.ik import IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics
-from pipeline.toolkit.reach import PostureFree, Reach, elbow_limit, posture_free, spherical_wrist_filter
+from pipeline.toolkit.reach import (DesignRun, PostureFree, Reach, elbow_limit, posture_free, posture_free_many,
+                                    spherical_wrist_filter)
 
 from .settings import Picking
 from .task_space import acceptable_poses
@@ -68,6 +71,18 @@ def evaluate_design(kin: Kinematics, T: np.ndarray, d: np.ndarray, pk: Picking, 
     d1, d3, d5, d7 = d
     pre = spherical_wrist_filter(d1, d3, d5, d7, elbow_limit(kin, p, ELBOW_JOINT))
     return posture_free(kin, T, p, posture_free_spec(pk, threads), seed, prefilter=pre)
+
+
+def evaluate_designs(kin: Kinematics, T: np.ndarray, ds: Sequence[np.ndarray], pk: Picking, seed: int,
+                     threads: int = 0) -> list[Reach]:
+    """:func:`evaluate_design` of several designs [m] at once: their batches share engine calls
+    (:func:`pipeline.toolkit.reach.posture_free_many`); each result equals its own call."""
+    runs = []
+    for d in ds:
+        p = kin.arm.design_vector(d)
+        d1, d3, d5, d7 = d
+        runs.append(DesignRun(p, spherical_wrist_filter(d1, d3, d5, d7, elbow_limit(kin, p, ELBOW_JOINT))))
+    return posture_free_many(kin, T, runs, posture_free_spec(pk, threads), seed)
 
 
 def discrete_angles(step: float, limit: float) -> np.ndarray:

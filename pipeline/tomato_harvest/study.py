@@ -14,7 +14,7 @@ from casadi_models import kinematics, load_arm
 from pipeline.toolkit.sampling import rng_from
 
 from .optimisation import OptimisationResult, choose, run_nsga2
-from .reachability import DesignEval, arm_length_mm, evaluate_design, evaluate_discrete, picking_angle_deg
+from .reachability import DesignEval, arm_length_mm, evaluate_design, evaluate_designs, evaluate_discrete, picking_angle_deg
 from .settings import DESIGN_NAMES, REGIONS, Settings, settings
 from .sigma import sigma_readings
 from .task_space import (candidate_mask, classify, grid_points, ideal_rotation, poses, sample_bunch,
@@ -85,10 +85,21 @@ def optimise_study(section: Mapping[str, Any], seed: int, table: pd.DataFrame,
     T, s_ik = poses(table), ik_seed(seed)
     lower, upper = load_arm(st.arm).design_bounds
 
-    def objectives(d: np.ndarray) -> tuple[float, float]:
-        return evaluate_design(kin, T, d, st.picking, s_ik, threads).sigma_deg, arm_length_mm(d)
+    cache: dict[tuple, float] = {}
 
-    res = run_nsga2(objectives, lower * 1e3, upper * 1e3, st.nsga2, int(rng_from(seed, STUDY, "nsga2").integers(2**31)))
+    def prefetch(X: np.ndarray) -> None:  # a generation's designs share engine calls (same numbers)
+        todo = [x for x in X if tuple(x) not in cache]
+        for x, r in zip(todo, evaluate_designs(kin, T, todo, st.picking, s_ik, threads)):
+            cache[tuple(x)] = r.sigma_deg
+
+    def objectives(d: np.ndarray) -> tuple[float, float]:
+        sigma = cache.pop(tuple(d), None)
+        if sigma is None:
+            sigma = evaluate_design(kin, T, d, st.picking, s_ik, threads).sigma_deg
+        return sigma, arm_length_mm(d)
+
+    res = run_nsga2(objectives, lower * 1e3, upper * 1e3, st.nsga2, int(rng_from(seed, STUDY, "nsga2").integers(2**31)),
+                    prefetch=prefetch)
     k = choose(res.front, st.choice)
     chosen = res.front.loc[k, [f"{n}_mm" for n in DESIGN_NAMES]].to_numpy(float) * 1e-3
     result = {

@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -132,6 +132,34 @@ class Evaluator:
     motion_set: MotionSet | None = None
     torque_cache: dict = field(default_factory=dict)
     previous_postures: bool = False
+    reach_many: Callable[..., list[Reach]] | None = None
+
+    def batch(self, ps: Sequence[np.ndarray]) -> list[Reach]:
+        """The reach of designs ``ps`` (SI), the new ones evaluated together through
+        ``reach_many(ps, q0s, hints, nears)`` (one engine call per band and escalation step for
+        all of them; without it one by one). Warm starts and the escalation's previous design
+        come from the designs evaluated before the chunk: the first chunks double in size
+        (1, 1, 2, 4, ... designs) while the archive is smaller than the batch, then a whole
+        batch (an NSGA-II generation) goes at once."""
+        P = [self.kin.arm.design_vector(p) for p in ps]
+        keys = [tuple(np.round(p, 12)) for p in P]
+        if self.reach_many is None:
+            return [self(p) for p in P]
+        todo = list({k: p for k, p in zip(keys, P) if k not in self.cache}.items())
+        nearby = self.warm_start or self.previous_postures
+        while todo:
+            size = max(1, len(self.archive)) if nearby else len(todo)
+            chunk, todo = todo[:size], todo[size:]
+            near = [self._nearest(p) if nearby else None for _, p in chunk]
+            warm = [n if self.warm_start else None for n in near]
+            rs = self.reach_many([p for _, p in chunk], [None if n is None else n.q for n in warm],
+                                 [None if n is None else n.band for n in warm],
+                                 near if self.previous_postures else [None] * len(chunk))
+            for (k, p), r in zip(chunk, rs):
+                self.cache[k] = r
+                if nearby:
+                    self.archive.append((p, r))
+        return [self.cache[k] for k in keys]
 
     def torques(self, p: np.ndarray) -> dict:
         """The design's :class:`MotionSet` numbers (cached per design)."""
@@ -166,7 +194,8 @@ class Evaluator:
             return None
         lo, hi = self.kin.arm.design_bounds
         scale = np.where(hi > lo, hi - lo, 1.0)
-        dist = [float(np.linalg.norm((p - a) / scale)) for a, _ in self.archive]
+        A = np.array([a for a, _ in self.archive])
+        dist = np.linalg.norm((p - A) / scale, axis=1)
         return self.archive[int(np.argmin(dist))][1]
 
 

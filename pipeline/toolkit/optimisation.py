@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -53,16 +53,20 @@ class NSGA2Settings:
 class DesignProblem(Problem):
     """min F(x) s.t. G(x) <= 0 over the box ``[lower_mm, upper_mm]``."""
 
-    def __init__(self, evaluate: Evaluate, lower_mm, upper_mm, senses: Sequence[str], n_constr: int):
+    def __init__(self, evaluate: Evaluate, lower_mm, upper_mm, senses: Sequence[str], n_constr: int,
+                 prefetch: Callable[[np.ndarray], Any] | None = None):
         super().__init__(n_var=len(lower_mm), n_obj=len(senses), n_ieq_constr=n_constr,
                          xl=np.asarray(lower_mm, float), xu=np.asarray(upper_mm, float))
         self.evaluate_design = evaluate
+        self.prefetch = prefetch  # called with a generation's designs (SI, (k, n_var)) before evaluate
         self.sign = np.array([1.0 if s == "min" else -1.0 for s in senses])
         self.evaluated: list[list[float]] = []  # [generation, x (mm)..., objectives (own sense)..., g...]
         self.batches = 0
 
     def _evaluate(self, X, out, *args, **kwargs):
         self.batches += 1
+        if self.prefetch is not None:
+            self.prefetch(np.asarray(X, float) * 1e-3)
         rows = [self.evaluate_design(x * 1e-3) for x in X]
         F = np.array([r[0] for r in rows], dtype=float)
         self.evaluated += [[self.batches, *x, *f, *g] for x, (f, g) in zip(X, [(r[0], r[1]) for r in rows])]
@@ -141,8 +145,13 @@ class OptimisationResult:
 
 def run_nsga2(evaluate: Evaluate, var_names: Sequence[str], lower_mm, upper_mm, objectives: Sequence[str],
               senses: Sequence[str], opts: NSGA2Settings, seed: int, constraints: Sequence[str] = (),
-              weights: Sequence[float] | None = None, initial_mm: np.ndarray | None = None) -> OptimisationResult:
+              weights: Sequence[float] | None = None, initial_mm: np.ndarray | None = None,
+              prefetch: Callable[[np.ndarray], Any] | None = None) -> OptimisationResult:
     """Seeded NSGA-II; the same seed and objectives give the same result.
+
+    ``prefetch``: called with each generation's designs (SI, (k, n_var)) before ``evaluate``
+    sees them one by one, e.g. :meth:`pipeline.toolkit.objectives.Evaluator.batch`, which
+    evaluates them together and caches the results.
 
     ``weights`` (per objective, for the convergence rule; default equal) weigh the objectives
     in their minimised form. ``initial_mm`` (k, n_var): designs [mm] that enter the initial
@@ -151,7 +160,7 @@ def run_nsga2(evaluate: Evaluate, var_names: Sequence[str], lower_mm, upper_mm, 
     """
     sampling = FloatRandomSampling() if initial_mm is None or len(initial_mm) == 0 else SeededSampling(initial_mm)
     algorithm = nsga2_algorithm(opts, sampling)
-    problem = DesignProblem(evaluate, lower_mm, upper_mm, senses, len(constraints))
+    problem = DesignProblem(evaluate, lower_mm, upper_mm, senses, len(constraints), prefetch)
     w = np.ones(len(objectives)) if weights is None else np.asarray(weights, float)
     progress = Progress(objectives, problem.sign, w, opts)
     res = minimize(problem, algorithm, ("n_gen", opts.n_gen), seed=int(seed), callback=progress, verbose=False)
