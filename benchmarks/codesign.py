@@ -1,15 +1,21 @@
-"""Design evaluations per second on tomato_harvest's 1600 posture-free targets (full config):
-today's cold evaluation (tomato_harvest's ``evaluate_design`` as on main before the co-design
-loop, :func:`today_evaluate`: every design from the mid-range posture, full restarts in every
-band, the sampled wrist pre-filter) and the same cold evaluation after the move (identical
-verdicts, faster pre-filter and packing) against the co-design loop's warm evaluation
-(:class:`pipeline.toolkit.objectives.Evaluator` with ``warm_start``: each design starts from
-the nearest evaluated design's postures and gives up early in the bands that design needed
-no solution in), on the same sequence of designs in one process; and that warm evaluation with
-and without the reach escalation of the targets the first pass misses (codesign reach.escalation,
-on by default; off is today's loop). The sequence is the one a
-seeded NSGA-II run (cold) visits. Prints both rates, their ratio and the agreement of the
-per-target verdicts (reached or not) and of sigma and reachability.
+"""Design evaluations per second on tomato_harvest's 1600 posture-free targets (full config).
+
+On the same sequence of designs (the one a seeded NSGA-II run visits, cold), in one process:
+
+* today's cold evaluation (tomato_harvest's ``evaluate_design`` before the co-design loop,
+  :func:`today_evaluate`: every design from the mid-range posture, full restarts in every band,
+  the sampled wrist pre-filter) and the same cold evaluation after the move (identical verdicts);
+* today's loop (:func:`today_loop`, a frozen copy of the co-design loop's first pass as it was
+  before the reach escalation and generation batching: each design warm-started from the
+  nearest evaluated design's postures with the early exit, one design after another, one
+  engine call per band and restart group);
+* the loop's default (codesign ``reach.escalation`` and ``reach.batch`` on): the targets a
+  first pass misses get more starts (max_starts of the case), and each NSGA-II generation's
+  designs share engine calls (:meth:`pipeline.toolkit.objectives.Evaluator.batch`), warm starts
+  from earlier generations; and the same one design after another (batch off).
+
+Prints each rate, its ratio to today's loop, and the agreement of the per-target verdicts
+(reached or not) against the cold solve beside the IK's own noise floor.
 
     .venv/bin/python benchmarks/codesign.py                     # pop 40 x 4 generations
     .venv/bin/python benchmarks/codesign.py --pop 20 --gens 3
@@ -19,6 +25,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -26,14 +33,17 @@ from casadi_models import kinematics
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.settings import section_with_defaults
 from pipeline.codesign.study import evaluator, task_study
+from pipeline.codesign.study import ik_options as codesign_ik_options
 from pipeline.workflow.precheck import load_config
 from pipeline.toolkit.optimisation import NSGA2Settings, run_nsga2
 from pipeline.tomato_harvest.settings import settings as tomato_settings
 from pipeline.tomato_harvest.study import ik_seed, task_space_study
 from pipeline.tomato_harvest.reachability import arm_length_mm, evaluate_design
-from pipeline.toolkit.reach import Reach
+from pipeline.toolkit.objectives import Evaluator
+from pipeline.toolkit.reach import PostureFree, Reach, elbow_limit
+from pipeline.toolkit.sampling import seed_from
 from pipeline.toolkit.stems import poses
-from casadi_models.ik import AxisFreeTarget, solve_ik
+from casadi_models.ik import AxisFreeTarget, PackedTarget, solve_ik
 from pipeline.tomato_harvest.reachability import ik_options
 
 
@@ -69,11 +79,67 @@ def today_evaluate(kin, T, d, pk, seed, threads):
     return Reach(eps, Q, pk.half_width)
 
 
+def today_exact_filter(shoulder_z, upper, fore, tool, elbow_limit):
+    """The closed-form wrist pre-filter of the loop before batching (one band per call)."""
+    rmax = upper + fore
+    rmin = math.sqrt(max(upper * upper + fore * fore + 2 * upper * fore * math.cos(min(elbow_limit, math.pi)), 0.0))
+
+    def feasible_exact(T, band):
+        X, Z, O = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3] - [0.0, 0.0, shoulder_z]
+        ox, oz = np.einsum("ni,ni->n", O, X), np.einsum("ni,ni->n", O, Z)
+        R, psi = np.hypot(ox, oz), np.arctan2(ox, oz)
+        ends = np.stack([R * np.cos(-band - psi), R * np.cos(band - psi)], axis=1)
+        pmax, pmin = ends.max(axis=1), ends.min(axis=1)
+        pmax = np.where(np.abs(psi) <= band, R, pmax)
+        pmin = np.where(np.abs(np.mod(psi, 2 * math.pi) - math.pi) <= band, -R, pmin)
+        c = np.einsum("ni,ni->n", O, O) + tool * tool
+        r2lo, r2hi = c - 2 * tool * pmax, c - 2 * tool * pmin
+        return (r2hi >= rmin * rmin - 1e-9) & (r2lo <= rmax * rmax + 1e-9)
+    return feasible_exact
+
+
+def today_loop(kin, T, spec, seed, names, pre):
+    """The co-design loop's evaluator before the reach escalation and batching (frozen copy of
+    its first pass: pipeline.toolkit.reach.posture_free at v0.3), warm starts on."""
+    packs = [PackedTarget.of(AxisFreeTarget(T, spec.axis, -b, b)) for b in spec.bands]
+
+    def reach(p, q0, hint):
+        v = lambda k: float(p[names.index(pre[k])])  # noqa: E731
+        prefilter = today_exact_filter(v("shoulder"), v("upper"), v("fore"), v("tool"),
+                                       elbow_limit(kin, p, pre["elbow_joint"]))
+        phi, Q = np.full(len(T), np.nan), np.full((len(T), kin.n), np.nan)
+        band_of = np.full(len(T), -1)
+        if q0 is not None:
+            lo, hi = kin.arm.joint_limits(p)
+            q0 = np.clip(np.where(np.isfinite(q0), q0, (lo + hi) / 2), lo, hi)
+        todo = np.arange(len(T))
+        for j, band in enumerate(spec.bands):
+            try_ = todo[prefilter(T[todo], band)]
+            if try_.size == 0:
+                continue
+            groups = [(try_, spec.options)]
+            if hint is not None:
+                cheap = (hint[try_] < 0) | (hint[try_] > j)
+                groups = [(try_[~cheap], spec.options), (try_[cheap], replace(spec.options, restarts=0))]
+            for idx, opts in groups:
+                if idx.size == 0:
+                    continue
+                target = AxisFreeTarget(T[idx], spec.axis, -band, band) if hint is None else packs[j].rows(idx)
+                res = solve_ik(kin, target, p=p, q0=None if q0 is None else q0[idx], seed=seed, options=opts)
+                ok = res.success
+                phi[idx[ok]], Q[idx[ok]], band_of[idx[ok]] = res.free[ok, 0], res.q[ok], j
+                todo = np.setdiff1d(todo, idx[ok])
+        return Reach(phi, Q, spec.acceptable, spec.unsolved_deviation, band_of)
+    return Evaluator(kin, reach, warm_start=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pop", type=int, default=40, help="NSGA-II population of the design sequence")
     ap.add_argument("--gens", type=int, default=4, help="generations of the design sequence")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--max-starts", type=int, default=None,
+                    help="escalation budget of extra IK starts per target (default: the case's)")
     args = ap.parse_args()
     cfg = load_config("config/config.yaml")
     seed, sec = cfg["seed"], cfg["tomato_harvest"]
@@ -97,57 +163,73 @@ def main() -> None:
         return [ev.sigma_deg, arm_length_mm(d)], []
 
     evaluate_design(kin, T, kin.arm.p0, st.picking, s_ik, args.threads)  # load the compiled engine first
+    generations: list[int] = []  # designs per NSGA-II batch, in order
     run_nsga2(f, kin.arm.design_names, lo * 1e3, hi * 1e3, ["sigma", "L"], ["min", "min"],
-              NSGA2Settings(args.pop, args.gens), seed)
+              NSGA2Settings(args.pop, args.gens), seed, prefetch=lambda X: generations.append(len(X)))
     n = len(cold)
     t0 = time.perf_counter()
     moved = [evaluate_design(kin, T, d, st.picking, s_ik, args.threads) for d, _ in cold]
     t_moved = time.perf_counter() - t0
     identical = all(np.array_equal(a.phi, b.phi, equal_nan=True) for (_, a), b in zip(cold, moved))
+    designs = [d for d, _ in cold]
+    cut = np.cumsum([0, *generations])
+    batches = [designs[a:b] for a, b in zip(cut[:-1], cut[1:])]
 
     # the co-design loop's evaluation of the same designs (the tomato_harvest case, warm starts on)
     c = next(c for c in cfg["codesign"]["cases"] if c["name"] == "tomato_harvest")
     c = dict(c, reach=dict(c["reach"], warm_start=True))
+    if args.max_starts is not None:
+        c["reach"]["escalation"] = dict(c["reach"].get("escalation", {}), max_starts=args.max_starts)
     case = case_settings(section_with_defaults({"cases": [c]})["cases"][0], 0)
     sampled, _ = task_study(case, seed)
     assert np.array_equal(sampled.T, T)
-    # today's loop settings: no escalation of the targets the first pass misses
-    flat = case_settings(section_with_defaults({"cases": [dict(c, reach=dict(c["reach"], escalation={"max_starts": 0}))]})[
-        "cases"][0], 0)
-    ev_flat = evaluator(flat, kin, sampled, seed, args.threads)
-    t0 = time.perf_counter()
-    old = [ev_flat(d) for d, _ in cold]
-    t_old = time.perf_counter() - t0
-    warm = evaluator(case, kin, sampled, seed, args.threads)
-    t0 = time.perf_counter()
-    new = [warm(d) for d, _ in cold]
-    t_new = time.perf_counter() - t0
+    spec = PostureFree(*(lambda s: (s.spec["axis"], s.spec["bands"], s.spec["acceptable"]))(sampled.task.sets[0]),
+                       codesign_ik_options(case, args.threads), sampled.task.sets[0].spec["unsolved_deviation"])
+    s_loop = seed_from(seed, *case.namespace, "ik")
+
+    def timed(ev, batched: bool):
+        t0 = time.perf_counter()
+        out = [r for b in batches for r in ev.batch(b)] if batched else [ev(d) for d in designs]
+        return out, time.perf_counter() - t0
+
+    old, t_old = timed(today_loop(kin, T, spec, s_loop, kin.arm.design_names, case.reach.prefilter), False)
+    flat = case_settings(section_with_defaults({"cases": [dict(c, reach=dict(c["reach"], escalation={"max_starts": 0},
+                                                                            batch=False))]})["cases"][0], 0)
+    flat_r, t_flat = timed(evaluator(flat, kin, sampled, seed, args.threads), False)
+    same_flat = all(np.array_equal(a.phi, b.phi, equal_nan=True) for a, b in zip(old, flat_r))
+    seq, t_seq = timed(evaluator(case, kin, sampled, seed, args.threads), False)
+    new, t_new = timed(evaluator(case, kin, sampled, seed, args.threads), True)
 
     # the IK's own noise floor: today's cold evaluation with another restart seed, every 4th design
     other = [(a, today_evaluate(kin, T, d, st.picking, s_ik + 1, args.threads)) for d, a in cold[::4]]
     floor = np.mean([np.mean(a.reachable == b.reachable) for a, b in other])
     floor_reach = max(abs(a.reachability - b.reachability) for a, b in other)
-    agree = np.mean([np.mean(a.reachable == b.reachable) for (_, a), b in zip(cold, new)])
-    same = np.mean([np.array_equal(a.reachable, b.reachable) for (_, a), b in zip(cold, new)])
-    d_reach = max(abs(a.reachability - b.reachability) for (_, a), b in zip(cold, new))
-    d_sigma = max(abs(a.sigma_deg - b.sigma_deg) for (_, a), b in zip(cold, new))
-    print(f"designs evaluated: {n} (NSGA-II pop {args.pop} x {args.gens} generations, seed {seed})")
+    print(f"designs evaluated: {n} (NSGA-II pop {args.pop} x {args.gens} generations, seed {seed}; "
+          f"batches of {generations})")
     print(f"cold, today's evaluate_design:  {n / t_cold:8.1f} designs/s  ({t_cold:.2f} s)")
     print(f"cold, after the move:           {n / t_moved:8.1f} designs/s  ({t_moved:.2f} s); "
           f"same free angles as today: {identical}")
-    print(f"warm + early exit, no escalation (today's loop): {n / t_old:8.1f} designs/s  ({t_old:.2f} s)")
-    print(f"warm + early exit + escalation (codesign default, max_starts "
-          f"{case.reach.escalation.max_starts}): {n / t_new:8.1f} designs/s  ({t_new:.2f} s); "
-          f"ratio to today's loop {t_old / t_new:.2f}x")
-    esc_starts = np.mean([r.starts.sum() for r in new])
-    gained = np.mean([b.reachability - a.reachability for a, b in zip(old, new)])
-    print(f"escalation: {esc_starts:.0f} extra IK starts per design on average; reachability "
-          f"{100 * gained:+.3f} %-points on average; unsettled targets per design at the budget: "
-          f"mean {np.mean([r.unsettled for r in new]):.1f}, max {max(r.unsettled for r in new)}")
-    print(f"speed-up against today: {t_cold / t_new:.2f}x (cold after the move: {t_cold / t_moved:.2f}x)")
-    print(f"verdict agreement (reached or not, per target): {100 * agree:.3f} %; designs with identical "
-          f"verdicts: {100 * same:.1f} %; largest |reachability difference| {100 * d_reach:.3f} %-points; "
-          f"largest |sigma difference| {d_sigma:.4f} deg")
+    print(f"today's loop (warm + early exit, no escalation, one by one): {n / t_old:8.1f} designs/s  ({t_old:.2f} s)")
+    print(f"  the same settings on today's code: {n / t_flat:8.1f} designs/s ({t_old / t_flat:.2f}x); "
+          f"identical free angles: {same_flat}")
+    esc = case.reach.escalation.max_starts
+    for label, rs, t in ((f"escalation (max_starts {esc}), one by one", seq, t_seq),
+                         (f"escalation (max_starts {esc}) + generation batches (codesign default)", new, t_new)):
+        agree = np.mean([np.mean(a.reachable == b.reachable) for (_, a), b in zip(cold, rs)])
+        same = np.mean([np.array_equal(a.reachable, b.reachable) for (_, a), b in zip(cold, rs)])
+        d_reach = max(abs(a.reachability - b.reachability) for (_, a), b in zip(cold, rs))
+        d_sigma = max(abs(a.sigma_deg - b.sigma_deg) for (_, a), b in zip(cold, rs))
+        print(f"{label}: {n / t:8.1f} designs/s  ({t:.2f} s); ratio to today's loop {t_old / t:.2f}x; "
+              f"against today's cold solve {t_cold / t:.2f}x")
+        print(f"    verdict agreement with the cold solve (reached or not, per target): {100 * agree:.3f} %; "
+              f"designs with identical verdicts: {100 * same:.1f} %; largest |reachability difference| "
+              f"{100 * d_reach:.3f} %-points; largest |sigma difference| {d_sigma:.4f} deg")
+        print(f"    escalation: {np.mean([r.starts.sum() for r in rs]):.0f} extra IK starts per design on average; "
+              f"reachability {100 * np.mean([b.reachability - a.reachability for a, b in zip(old, rs)]):+.3f} "
+              f"%-points against today's loop; unsettled targets per design at the budget: mean "
+              f"{np.mean([r.unsettled for r in rs]):.1f}, max {max(r.unsettled for r in rs)}")
+    agree_old = np.mean([np.mean(a.reachable == b.reachable) for (_, a), b in zip(cold, old)])
+    print(f"today's loop: verdict agreement with the cold solve {100 * agree_old:.3f} %")
     print(f"noise floor (today's cold solve, restart seed + 1, {len(other)} designs): verdict agreement "
           f"{100 * floor:.3f} %, largest |reachability difference| {100 * floor_reach:.3f} %-points")
 
