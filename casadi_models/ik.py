@@ -489,15 +489,18 @@ def env_threads() -> int | None:
     return int(first)
 
 
-def threads_for(requested: int, N: int) -> int:
-    """OpenMP threads used for a batch of N targets when ``requested`` are asked for.
+def threads_for(requested: int, N: int, starts: int = 1) -> int:
+    """OpenMP threads used for a batch of N targets of up to ``starts`` starts each when
+    ``requested`` are asked for: one per MIN_TARGETS_PER_THREAD target starts (a batch of few
+    targets with many restarts each, e.g. the reach escalation's random rounds, is as much
+    work as a large batch of single starts).
 
     ``requested`` = 0 means ``$OMP_NUM_THREADS`` if set (see `env_threads`), else all
     cores this process may run on.
     """
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     want = requested or env_threads() or cores
-    return max(1, min(want, N // MIN_TARGETS_PER_THREAD))
+    return max(1, min(want, N * max(1, starts) // MIN_TARGETS_PER_THREAD, N))
 
 
 def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOptions | None = None,
@@ -561,7 +564,7 @@ def solve_ik(kin: Kinematics, T, p=None, q0=None, seed: int = 0, options: IKOpti
         states = stream_states(seeds, np.arange(N) if keys is None else np.asarray(keys), N)
     eng.fn(N, pbuf, p_stride, c64(C), c64(lo), c64(hi), q_stride, c64(slo) if slo.size else np.zeros(1),
            c64(shi) if shi.size else np.zeros(1), Z0, int(seeds.reshape(-1)[0] if seeds.ndim else seeds) & (2**64 - 1),
-           None if states is None else states.ctypes.data_as(ctypes.c_void_p), ctypes.byref(o), threads_for(opts.threads, N), Z, succ, pe, re, its, starts)
+           None if states is None else states.ctypes.data_as(ctypes.c_void_p), ctypes.byref(o), threads_for(opts.threads, N, 1 + opts.restarts), Z, succ, pe, re, its, starts)
     return IKResult(success=succ.astype(bool), q=Z[:, :eng.nq].copy(), pos_err_mm=pe * 1e3, rot_err_rad=re,
                     iterations=its.astype(int), starts=starts.astype(int), free=Z[:, eng.nq:].copy(),
                     free_names=tuple(target.free_names), kind=target.kind)

@@ -190,7 +190,10 @@ int ik_solve(long n, const double *pp, long p_stride, const double *C, const dou
              int32_t *iterations, int32_t *starts) {
 #ifdef _OPENMP
   if (threads <= 0) threads = omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+  /* chunks of 16 rows, fewer for a small batch so that every thread gets some of it */
+  long chunk = n / (4L * threads);
+  chunk = chunk < 1 ? 1 : (chunk > 16 ? 16 : chunk);
+#pragma omp parallel for schedule(dynamic, chunk) num_threads(threads)
 #endif
   for (long k = 0; k < n; ++k) {
     casadi_int iw[SZ_IW > 0 ? SZ_IW : 1];
