@@ -493,6 +493,26 @@ REFUSED += [
         "field 'fmu_check.dynamics.arms[2]'", "no motors", AFILE),
 ]
 
+def explicit(approaches):
+    """The sweet-pepper task's first set as explicit points with the given approaches."""
+    def fn(d):
+        d["target_sets"][0]["generator"] = {"kind": "explicit", "points": [[0, 600, 500], [100, 650, 700]],
+                                            "approaches": approaches}
+    edit = task(fn)
+
+    def both_(cfg, tmp):
+        edit(cfg, tmp)
+        cfg["codesign"]["cases"][1].pop("task_sizes", None)  # sized for the plant row, not for listed points
+    return both_
+
+
+REFUSED += [
+    case("explicit-approach-zero", explicit([[0, 1, 0], [0, 0, 0]]), TFILE,
+         "'target_sets[0].generator.approaches[1]'", "zero vector"),
+    case("explicit-approach-count", explicit([[0, 1, 0], [0, 1, 0], [1, 0, 0]]), TFILE,
+         "'target_sets[0].generator.approaches'", "3 directions for 2 points"),
+]
+
 ACCEPTED = [
     ok("run_name-dash-underscore", top(run_name="pepper-trial_2"), "one folder name of letters, digits, - and _"),
     ok("run_name-64", top(run_name="r" * 64), "64 characters is the stated limit"),
@@ -503,6 +523,7 @@ ACCEPTED = [
        "a set and counts the task file has"),
     ok("table-extra-columns", task(base="table", csv="x,y,z,label\n0,600,500,a\n100,650,700,b\n"),
        "columns beyond x, y, z, ax, ay, az are ignored (a label column is allowed)"),
+    ok("explicit-one-approach-for-all", explicit([[0, 2, 0]]), "one direction for every point, any length"),
     ok("table-with-approaches", task(base="table", csv="x,y,z,ax,ay,az\n0,600,500,0,1,0\n100,650,700,0,1,0.2\n"),
        "approach columns given together and non-zero"),
     ok("table-in-metres", task(lambda d: d["units"].update(length="m"), base="table",

@@ -49,8 +49,10 @@ def figure(path, caption, category, subcategory, **labels):
 
 
 def arm_file_relpath(name):
-    """The arm YAML of a shipped arm name, relative to the workflow root."""
-    return str(Path(arm_path(name)).resolve().relative_to(Path(workflow.basedir).resolve()))
+    """The arm YAML of an arm name or path: relative to the workflow root where it lies inside
+    it, else absolute (an arm file of the user's own elsewhere)."""
+    path, root = Path(arm_path(name)).resolve(), Path(workflow.basedir).resolve()
+    return str(path.relative_to(root)) if path.is_relative_to(root) else str(path)
 
 
 # Inputs of the collecting rules, evaluated when the DAG is built (after every rule file).

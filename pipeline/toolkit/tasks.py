@@ -343,6 +343,17 @@ def _generator(g: dict, L: float, ang, path, where: str) -> dict:
             out[k] = tuple(ang(a) for a in v)
         elif k == "min_angle_to_stem":
             out[k] = ang(v)
+        elif k == "approaches":
+            A = np.atleast_2d(np.array(v, float))
+            n = len(g.get("points", []))
+            if len(A) not in (1, n):
+                raise TaskFileError(path, f"{where}.approaches", f"{len(A)} directions for {n} points; "
+                                    f"allowed: one for all points or one per point ({n})")
+            zero = np.flatnonzero(np.linalg.norm(A, axis=1) < 1e-12)
+            if zero.size:
+                raise TaskFileError(path, f"{where}.approaches[{int(zero[0])}]", "the zero vector; allowed: a "
+                                    "non-zero direction")
+            out[k] = A
         elif k == "file":
             f = Path(v)
             f = f if f.is_absolute() else (Path(path).parent / f)
