@@ -345,3 +345,14 @@ def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
     assert "answer of ik" in overview and "stale" not in overview and "baselines" not in overview
     assert html_report_files(out / "report" / "report.html") == {"results/part/ik/plot.png"}
     assert check_reports(out) == []
+
+
+def test_arm_file_outside_the_repository_plans_with_its_absolute_path(tmp_path):
+    """An arm file of the user's own elsewhere (an absolute path): the URDF and FMU jobs read it
+    where it is (rule inputs outside the workflow root stay absolute)."""
+    mine = tmp_path / "arms" / "mushroom5.yaml"
+    mine.parent.mkdir()
+    mine.write_text((ROOT / ARM).read_text())
+    jobs = dry_run(tmp_path, user_config(case(arm=str(mine))))
+    rules = Counter(j["rule"] for j in jobs)
+    assert rules["codesign_urdf"] == rules["fmu_check"] == rules["fmu_build"] == 1
