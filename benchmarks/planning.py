@@ -15,7 +15,7 @@ import logging
 import numpy as np
 
 from pipeline.workflow.precheck import load_config
-from pipeline.vine_prune.native import PLANNERS
+from pipeline.toolkit.ompl_native import PLANNERS
 from pipeline.vine_prune.ompl_python import available_planners, plan_python
 from pipeline.vine_prune.planning import build_world, home_posture, plan, query_seed, select_queries
 

@@ -346,7 +346,7 @@ vine_prune:
     attempts: 8                # cut-pose solutions tried per point before it counts as failed
   planning:
     # Section 10-11, Tests 1-2 (Figs. 14-16) with the paper's eight planners in OMPL's C++
-    # (system libompl, pipeline/vine_prune/native.py); each query seeded from `seed`.
+    # (system libompl, pipeline/toolkit/ompl_native.py); each query seeded from `seed`.
     planners: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL]
     cut_points:                # paper: 7 left, 4 right (Fig. 12 not in the text; split assumed)
       left: {trunk: 2, head: 3, cane: 2}

@@ -46,7 +46,7 @@ def test_compiled_companion_source_is_part_of_its_module(tmp_path):
     (tmp_path / "pipeline/study/helper.cpp").write_text("int f() { return 1; }\n")
     names = {str(p.relative_to(tmp_path)) for p in module_closure(script, tmp_path)}
     assert "pipeline/study/helper.cpp" in names and digest(script, tmp_path) != before
-    assert ROOT / "pipeline/vine_prune/native.cpp" in module_closure(ROOT / "pipeline/scripts/vine_prune_planning.py")
+    assert ROOT / "pipeline/toolkit/ompl_native.cpp" in module_closure(ROOT / "pipeline/scripts/vine_prune_planning.py")
 
 
 def test_every_rule_script_of_the_workflow_has_a_digest():

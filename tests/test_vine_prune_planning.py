@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline.vine_prune.collision import clearances, segment_distance
-from pipeline.vine_prune.native import PLANNERS, native_clearances
+from pipeline.toolkit.collision import clearances, segment_distance
+from pipeline.toolkit.ompl_native import PLANNERS, native_clearances
 from pipeline.vine_prune.planning import build_world, plan
 from pipeline.vine_prune.settings import section_with_defaults
 
@@ -131,7 +131,7 @@ def blocked(world, free_and_bad):
 
 @pytest.mark.parametrize("planner", list(PLANNERS))
 def test_each_planner_fails_an_impossible_query_within_its_budget(world, blocked, planner):
-    from pipeline.vine_prune.native import plan_native
+    from pipeline.toolkit.ompl_native import plan_native
     a, b, lo, hi = blocked
     small = {**BUDGET, "max_checks": 3000, "max_samples": 1000}
     r = plan_native(world.native(), planner, lo, hi, a, b, small, seed=11)

@@ -5,7 +5,7 @@ Snakemake reruns a job when its script file changes, but the logic lives in the
 Snakefile gives every script rule a ``source_digest`` param computed here, so that a
 change to any project module the script imports (directly or through other project
 modules) reruns the job, and a change elsewhere does not. A module's compiled companion
-(``<module>.c``, ``.cpp`` or ``.h`` beside ``<module>.py``, e.g. ``vine_prune/native.cpp``)
+(``<module>.c``, ``.cpp`` or ``.h`` beside ``<module>.py``, e.g. ``toolkit/ompl_native.cpp``)
 counts as part of the module.
 """
 from __future__ import annotations

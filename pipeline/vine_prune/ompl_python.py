@@ -1,6 +1,6 @@
 """The Python-callback baseline: OMPL 2.0.1 from PyPI, one Python call per validity check.
 
-This was the study's planner route before the native one (:mod:`pipeline.vine_prune.native`);
+This was the study's planner route before the native one (:mod:`pipeline.toolkit.ompl_native`);
 ``benchmarks/planning.py`` keeps it to measure what the native route gains on the same queries.
 The wheel binds only five of the paper's eight planners (no LazyRRT, EST, SBL).
 """
@@ -12,7 +12,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .native import PLANNERS
+from pipeline.toolkit.ompl_native import PLANNERS
 
 
 def available_planners(names) -> dict[str, bool]:
@@ -42,7 +42,7 @@ def plan_python(clearance, self_collision: bool, planner: str, lo: np.ndarray, h
                 q_start: np.ndarray, q_goal: np.ndarray, c: Mapping[str, Any], seed: int) -> dict:
     """One query with the wheel's planner (paper name) and the CasADi ``clearance`` called from Python.
 
-    Same settings as :func:`pipeline.vine_prune.native.plan_native` (``resolution_rad``,
+    Same settings as :func:`pipeline.toolkit.ompl_native.plan_native` (``resolution_rad``,
     ``max_checks``, ``time_limit_s``, the RNG seeded before the query). Returns success,
     ``time_s``, ``checks``, ``terminated_by`` and the path ``Q`` (k, n) [rad].
     """

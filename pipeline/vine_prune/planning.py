@@ -1,10 +1,11 @@
 """Comparison of single-query sampling-based path planners for Prubot (Molaei & Ghatrehsamani
 2022, Section 10-11, Figs. 14-16), with OMPL's own implementations of all eight, in C++
-(:mod:`pipeline.vine_prune.native`).
+(:mod:`pipeline.toolkit.ompl_native`).
 
 Phase 1 of the pruning motion (start posture -> pre-pruning posture 10 cm before a cut-point
-with the shears' approach) is planned in joint space with the collision model of
-:mod:`pipeline.vine_prune.collision`. Test 1: the cut-points of one side are planned one
+with the shears' approach) is planned in joint space with the toolkit's collision model
+(:mod:`pipeline.toolkit.collision`) of the vine row (:mod:`pipeline.vine_prune.collision`).
+Test 1: the cut-points of one side are planned one
 after the other, each from the previous pre-pruning posture; a run succeeds only if every
 segment does. Test 2: every cut-point once from the same start out of the canopy.
 
@@ -45,9 +46,11 @@ from casadi_models.ik import ConeTarget, IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics, kinematics
 from pipeline.toolkit.sampling import rng_from, sample_joints
 
-from .collision import RobotModel, Scene, clearance_function, is_free, robot_model, vine_scene
+from pipeline.toolkit.collision import RobotModel, Scene, clearance_function, is_free
+from pipeline.toolkit.ompl_native import PLANNERS, NativeCheck, native_check, ompl_version, path_length, plan_native
+
+from .collision import prubot_model, vine_scene
 from .evaluation import base_pose, cut_points, to_base
-from .native import PLANNERS, NativeCheck, native_check, ompl_version, path_length, plan_native
 
 log = logging.getLogger("pipeline.vine_prune")
 KINDS = ("trunk", "head", "cane")
@@ -87,8 +90,8 @@ def build_world(section: Mapping[str, Any]) -> World:
     Tb = base_pose(e["R_m"], e["shoulder_height_m"], l1)
     scene_c = {**c["scene"], "trunk_radius_m": e["trunk_radius_m"]}
     scene = vine_scene(scene_c, ts["A_m"], ts["B_m"], e["R_m"] + l1, kept_canes(ts["A_m"], ts["B_m"], c["kept_cane_lean_deg"]))
-    robot = robot_model(kin, Tb, e["link_radius_m"], c["tool_radius_m"])
-    return World(kin, Tb, robot, scene, clearance_function(robot, scene), c["self_collision"])
+    robot = prubot_model(kin, Tb, e["link_radius_m"], c["tool_radius_m"])
+    return World(kin, Tb, robot, scene, clearance_function(robot, scene, "vine_clearance"), c["self_collision"])
 
 
 def pre_cut_postures(world: World, X: np.ndarray, cone_deg: float, distance: float, attempts: int,

@@ -1,8 +1,9 @@
-// Native OMPL planning (companion of native.py) for the vine_prune planner comparison (Molaei & Ghatrehsamani 2022,
-// Section 10-11). Built once per machine by pipeline/vine_prune/native.py with g++ against
-// Debian's libompl-dev and loaded with ctypes; the state validity check is a C function
-// pointer (the CasADi-generated capsule clearance of pipeline/vine_prune/collision.py, one
-// shared library per world), so no Python runs while a planner searches.
+// Native OMPL planning (companion of ompl_native.py): the planners of vine_prune's comparison
+// (Molaei & Ghatrehsamani 2022, Section 10-11) and every study's planned motions. Built once per
+// machine by pipeline/toolkit/ompl_native.py with g++ against Debian's libompl-dev and loaded with
+// ctypes; the state validity check is a C function pointer (the CasADi-generated capsule
+// clearance of pipeline/toolkit/collision.py, one shared library per scene), so no Python runs
+// while a planner searches.
 //
 // C API (every array row-major float64):
 //   vp_plan(...)       one query with one planner; returns 0, or a negative error code
@@ -101,7 +102,7 @@ class CountingSampler : public ob::StateSampler {
 };
 
 ob::PlannerPtr make_planner(int id, const ob::SpaceInformationPtr &si) {
-    switch (id) {  // order of PLANNERS in native.py
+    switch (id) {  // order of PLANNERS in ompl_native.py
         case 0: return std::make_shared<og::RRT>(si);
         case 1: return std::make_shared<og::LazyRRT>(si);
         case 2: return std::make_shared<og::RRTConnect>(si);

@@ -1,14 +1,15 @@
-"""Native OMPL planning: all eight of the paper's planners without a Python call per state.
+"""Native OMPL planning: eight single-query planners without a Python call per state.
 
 Two shared libraries, compiled once and cached in ``results/_build`` (see
 :mod:`casadi_models.codegen`):
 
-* ``vine_ompl/<key>/lib.so``: ``native.cpp`` built with g++ against the system OMPL
+* ``ompl_driver/<key>/lib.so``: ``ompl_native.cpp`` built with g++ against the system OMPL
   (Debian bookworm's ``libompl-dev`` 1.5.2, installed by ``bin/system-deps``), which has all
-  eight planners (the PyPI wheel binds five). One build per machine and OMPL version.
-* ``vine_clearance/<key>/lib.so``: the CasADi-generated C of the world's clearance Function
-  (:func:`pipeline.vine_prune.collision.clearance_function`, the capsule model with the scene
-  and design as constants), one per world. Its function pointer is the planners' validity
+  eight planners of vine_prune's comparison (the PyPI wheel binds five). One build per machine
+  and OMPL version.
+* ``clearance/<key>/lib.so``: the CasADi-generated C of a scene's clearance Function
+  (:func:`pipeline.toolkit.collision.clearance_function`, the capsule model with the scene
+  and design as constants), one per scene and design. Its function pointer is the planners' validity
   check, so the C++ model is the Python model's exact expression graph, not a second
   hand-written copy; the tests check it against the independent numpy implementation.
 
@@ -30,7 +31,7 @@ import numpy as np
 
 from casadi_models.codegen import compile_library, default_cache_dir, load_library
 
-DRIVER = Path(__file__).with_name("native.cpp")
+DRIVER = Path(__file__).with_name("ompl_native.cpp")
 # paper name -> OMPL class; the order is the driver's planner id
 PLANNERS = {"RRT": "RRT", "LazyRRT": "LazyRRT", "RRTConnect": "RRTConnect", "KPIECE": "KPIECE1",
             "BKPIECE": "BKPIECE1", "LBKPIECE": "LBKPIECE1", "EST": "EST", "SBL": "SBL"}
@@ -53,7 +54,7 @@ def _driver(cache_dir: str) -> ctypes.CDLL:
     inc = ompl_include_dir()
     lib_ompl = sorted(glob.glob("/usr/lib/*/libompl.so.*") + glob.glob("/usr/lib/libompl.so.*"))
     flags = (*CXXFLAGS, f"-I{inc}", "-I/usr/include/eigen3")
-    lib = compile_library({"native.cpp": DRIVER.read_text()}, "native.cpp", group="vine_ompl",
+    lib = compile_library({"ompl_native.cpp": DRIVER.read_text()}, "ompl_native.cpp", group="ompl_driver",
                           cache_dir=cache_dir, flags=flags, compiler="g++", libs=("-lompl",),
                           extra_key=(str(inc), *(os.path.realpath(p) for p in lib_ompl)))
     dll = load_library(str(lib))
@@ -100,7 +101,7 @@ def native_check(clearance, cache_dir: str | os.PathLike | None = None) -> Nativ
     if key not in _CHECKS:
         cg = ca.CodeGenerator("clearance.c", {"with_header": False})
         cg.add(clearance)
-        lib = compile_library({"clearance.c": cg.dump()}, "clearance.c", group="vine_clearance", cache_dir=cache,
+        lib = compile_library({"clearance.c": cg.dump()}, "clearance.c", group="clearance", cache_dir=cache,
                               flags=("-O2", "-fPIC", "-shared", "-fno-math-errno"))
         dll = load_library(str(lib))
         fn = ctypes.cast(getattr(dll, clearance.name()), ctypes.c_void_p).value
