@@ -8,7 +8,7 @@ candidate designs. Readers of arm files (YAML, URDF, views) live in
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -62,6 +62,36 @@ class DesignVariable:
 
 
 @dataclass(frozen=True)
+class Collision:
+    """Capsule radii of an arm's bodies [m] (``collision`` block of an arm file, or derived).
+
+    ``radii[j-1]``: the body moved by joint j (the capsules between successive distinct frame
+    origins ending at joint frame j); the end effector is its own capsule of radius
+    ``end_effector_radius`` from the tool point back along the tool z by
+    ``end_effector_length`` (0: a sphere at the tool point), its first ``end_effector_tip``
+    (the blades or fingers that must touch the target) left out; a flange-to-tool-point segment
+    (tool d) has the end effector's radius. ``ignore_pairs``: body pairs (names ``link<j>``,
+    ``end_effector``) never checked against each other; ``source``: ``collision block``,
+    ``construction tubes`` or ``default``."""
+
+    radii: tuple[float, ...]
+    end_effector_radius: float
+    end_effector_length: float
+    self_collision: bool = True
+    end_effector_tip: float = 0.0  # [m] of the capsule's end kept short of the tool point (blades, fingers)
+    ignore_pairs: tuple[tuple[str, str], ...] = ()
+    source: str = "collision block"
+
+    def section(self, n: int) -> "Collision":
+        return replace(self, radii=self.radii[:n]) if n < len(self.radii) else self
+
+
+# stated default radii [m] of an arm file with neither a collision block nor construction tubes
+DEFAULT_LINK_RADIUS_M = 0.04
+DEFAULT_END_EFFECTOR_RADIUS_M = 0.03
+
+
+@dataclass(frozen=True)
 class Arm:
     """A validated arm model (all numbers SI)."""
 
@@ -78,12 +108,30 @@ class Arm:
     notes: tuple[str, ...] = field(default_factory=tuple)
     dynamics: Any = None  # inertia.Dynamics, or None for a kinematics-only arm
     origins: tuple = ()  # convention "general" (URDF): urdf.JointOrigin per joint, then the tool's
+    collision: Collision | None = None  # None: derived (:meth:`collision_model`)
 
     def __post_init__(self):
         # A section of an arm (a view file, a baseline's positioning section) keeps the inertial
         # data of its first n joints only (inertia.section).
         if self.dynamics is not None:
             object.__setattr__(self, "dynamics", self.dynamics.section(len(self.joints)))
+        if self.collision is not None:
+            object.__setattr__(self, "collision", self.collision.section(len(self.joints)))
+
+    def collision_model(self) -> Collision:
+        """The arm's capsule radii: its ``collision`` block; else derived from the construction
+        model's tube (radius outer_diameter / 2 for every body and the end effector, the
+        end effector's length the file's ``end_effector_length``); else the stated defaults
+        :data:`DEFAULT_LINK_RADIUS_M` and :data:`DEFAULT_END_EFFECTOR_RADIUS_M`."""
+        if self.collision is not None:
+            return self.collision
+        ee_len = float(self.end_effector_length or 0.0)
+        c = getattr(self.dynamics, "construction", None)
+        if c is not None:
+            r = float(c.outer_diameter) / 2
+            return Collision(tuple([r] * self.n), r, ee_len, source="construction tubes")
+        return Collision(tuple([DEFAULT_LINK_RADIUS_M] * self.n), DEFAULT_END_EFFECTOR_RADIUS_M, ee_len,
+                         source="default")
 
     @property
     def n(self) -> int:

@@ -14,8 +14,8 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from . import inertia
-from .arm import (ANGLE_UNITS, CONVENTIONS, JOINT_TYPES, LENGTH_UNITS, Arm, ArmFileError, DesignVariable, Joint,
-                  implied_reach)
+from .arm import (ANGLE_UNITS, CONVENTIONS, JOINT_TYPES, LENGTH_UNITS, Arm, ArmFileError, Collision, DesignVariable,
+                  Joint, implied_reach)
 from .urdf import load_urdf_arm
 from .views import parse_view
 from .yamlio import YamlFileError, load_yaml
@@ -25,8 +25,11 @@ ARMS_DIR = Path(__file__).resolve().parent / "arms"
 COLUMNS = ("type", "a", "alpha", "d", "theta", "lower", "upper")
 TOP_LEVEL = {
     "name", "description", "source", "convention", "units", "columns", "joints",
-    "design_variables", "mount", "tool", "end_effector_length", "notes", "dynamics",
+    "design_variables", "mount", "tool", "end_effector_length", "notes", "dynamics", "collision",
 }
+COLLISION_FIELDS = {"link_radius", "link_radii", "end_effector", "self_collision", "ignore_pairs", "source"}
+# plausible capsule radii [m]: a 2 mm wire gripper to a 0.5 m boom
+RADIUS_BOUNDS_M = (0.002, 0.5)
 REQUIRED = ("name", "convention", "units", "columns", "joints")
 
 # Plausibility of the units (a table in mm declared as m, degrees declared as rad). The
@@ -127,6 +130,8 @@ def parse_arm(data: Any, path: Path | str = "<arm>") -> Arm:
     _check_limits(arm, path)
     _check_angles(data, angle_scale, path)
     _check_reach(arm, data["units"]["length"], path)
+    if data.get("collision") is not None:
+        arm = replace(arm, collision=parse_collision(data["collision"], arm, length_scale, data["units"]["length"], path))
     if data.get("dynamics") is not None:
         dyn = inertia.parse_dynamics(data["dynamics"], arm.joint_types, length_scale, angle_scale, path)
         arm = replace(arm, dynamics=dyn)
@@ -276,3 +281,59 @@ def _check_angles(data: Mapping, angle_scale: float, path) -> None:
             raise ArmFileError(path, f"joints[{i}].{col}",
                                f"{value:g} {unit} is more than one turn; allowed |angle| <= "
                                f"{MAX_ANGLE_RAD / angle_scale:.6g} {unit}{hint}")
+
+
+def parse_collision(block: Any, arm: Arm, ls: float, unit: str, path) -> Collision:
+    """The ``collision`` block: ``link_radius`` (every body) and/or ``link_radii`` (one per joint),
+    ``end_effector: {radius[, length]}``, ``self_collision`` (default true), ``ignore_pairs``
+    (body name pairs); lengths in the file's ``units.length``."""
+    where = "collision"
+    if not isinstance(block, dict):
+        raise ArmFileError(path, where, "must be a mapping {link_radius | link_radii, end_effector, ...}")
+    extra = sorted(set(block) - COLLISION_FIELDS)
+    if extra:
+        raise ArmFileError(path, f"{where}.{extra[0]}", f"unknown field; allowed: {sorted(COLLISION_FIELDS)}")
+    lo, hi = (b / ls for b in RADIUS_BOUNDS_M)
+
+    def radius(v, f: str) -> float:
+        x = _number(v, path, f)
+        if not lo <= x <= hi:
+            raise ArmFileError(path, f, f"got {x:g} {unit}; allowed: {lo:g} to {hi:g} {unit} (RADIUS_BOUNDS_M)")
+        return x * ls
+
+    if "link_radius" not in block and "link_radii" not in block:
+        raise ArmFileError(path, f"{where}.link_radius", "missing; give link_radius (every body) or link_radii "
+                           f"(one per joint, {arm.n} values)")
+    radii = [radius(block["link_radius"], f"{where}.link_radius")] * arm.n if "link_radius" in block else None
+    if "link_radii" in block:
+        rr = block["link_radii"]
+        if not isinstance(rr, list) or len(rr) != arm.n:
+            got = len(rr) if isinstance(rr, list) else type(rr).__name__
+            raise ArmFileError(path, f"{where}.link_radii", f"got {got} entries; allowed: one radius per joint ({arm.n})")
+        radii = [radius(v, f"{where}.link_radii[{i}]") for i, v in enumerate(rr)]
+    ee = block.get("end_effector")
+    if not isinstance(ee, dict) or "radius" not in ee:
+        raise ArmFileError(path, f"{where}.end_effector", "missing or not a mapping; allowed: {radius[, length]} "
+                           f"in {unit} (the end effector's own capsule)")
+    bad = sorted(set(ee) - {"radius", "length", "tip"})
+    if bad:
+        raise ArmFileError(path, f"{where}.end_effector.{bad[0]}", "unknown field; allowed: radius, length, tip")
+    r_ee = radius(ee["radius"], f"{where}.end_effector.radius")
+    default_len = (arm.end_effector_length or 0.0) / ls
+    length = _number(ee.get("length", default_len), path, f"{where}.end_effector.length")
+    if not 0 <= length * ls <= 2.0:
+        raise ArmFileError(path, f"{where}.end_effector.length", f"got {length:g} {unit}; allowed: 0 to {2.0 / ls:g} {unit}")
+    tip = _number(ee.get("tip", 0), path, f"{where}.end_effector.tip")
+    if not 0 <= tip <= length:
+        raise ArmFileError(path, f"{where}.end_effector.tip", f"got {tip:g} {unit}; allowed: 0 to the length {length:g} {unit}")
+    own = block.get("self_collision", True)
+    if not isinstance(own, bool):
+        raise ArmFileError(path, f"{where}.self_collision", f"got {own!r}; allowed: true or false")
+    names = {f"link{j}" for j in range(1, arm.n + 1)} | {"end_effector"}
+    pairs = []
+    for k, pr in enumerate(block.get("ignore_pairs", []) or []):
+        if not isinstance(pr, list) or len(pr) != 2 or not all(x in names for x in pr):
+            raise ArmFileError(path, f"{where}.ignore_pairs[{k}]", f"got {pr!r}; allowed: two of {sorted(names)}")
+        pairs.append((str(pr[0]), str(pr[1])))
+    return Collision(tuple(radii), r_ee, length * ls, self_collision=own, end_effector_tip=tip * ls,
+                     ignore_pairs=tuple(pairs), source=str(block.get("source", "collision block")))

@@ -41,6 +41,12 @@ def test_units_converted_once():
     (lambda d: d["design_variables"]["d1"].update(lower=700), "design_variables.d1.lower", "must be < upper"),
     (lambda d: d.update(colour="red"), "colour", "unknown field"),
     (lambda d: d["joints"][0].__setitem__(4, "d3"), "joints[0].theta", "angle"),
+    (lambda d: d["collision"].update(link_radius=900), "collision.link_radius", "2 to 500 mm"),
+    (lambda d: d["collision"].update(link_radii=[40, 40]), "collision.link_radii", "one radius per joint (7)"),
+    (lambda d: d["collision"]["end_effector"].update(tip=300), "collision.end_effector.tip", "0 to the length"),
+    (lambda d: d["collision"].pop("end_effector"), "collision.end_effector", "radius"),
+    (lambda d: d["collision"].update(ignore_pairs=[["link1", "elbow"]]), "collision.ignore_pairs[0]", "two of"),
+    (lambda d: d["collision"].update(colour="red"), "collision.colour", "unknown field"),
 ])
 def test_broken_arm_file_names_field(arm_yaml, write_yaml, mutate, fieldname, allowed):
     data = arm_yaml("tomato7")
@@ -117,3 +123,14 @@ def test_arm_file_yaml_errors_name_file_and_line(tmp_path, text, problem):
     with pytest.raises(ArmFileError) as info:
         load_arm(p)
     assert str(p) in str(info.value) and problem in str(info.value), str(info.value)
+
+
+def test_collision_radii_from_block_construction_or_default():
+    from casadi_models.arm import DEFAULT_LINK_RADIUS_M
+    t = load_arm("tomato7").collision_model()
+    assert t.source.startswith("assumption") and t.radii == (0.04,) * 7
+    assert (t.end_effector_radius, t.end_effector_length, t.end_effector_tip) == pytest.approx((0.03, 0.175, 0.05))
+    a = load_arm("apple6").collision_model()   # no block: the 80 mm construction tubes
+    assert a.source == "construction tubes" and a.radii == (0.04,) * 6
+    u = load_arm("ur5e").collision_model()     # published inertials, no tubes: the stated default
+    assert u.source == "default" and u.radii == (DEFAULT_LINK_RADIUS_M,) * 6

@@ -67,6 +67,18 @@ def _case(tmp_path, **over):
      "target_sets[1].target.bounds", "symmetric"),
     (lambda d: d.pop("source"), "source", ""),
     (lambda d: d["target_sets"][0].update(colour="red"), "target_sets[0].colour", "known fields"),
+    (lambda d: d.update(obstacles=[{"name": "s", "kind": "plant_stems", "set": "box", "radius": 5}]),
+     "obstacles[0].set", "plant_row or stem_sectors"),
+    (lambda d: d.update(obstacles=[{"name": "g", "kind": "half_space", "normal": [0, 0, 0], "offset": 0}]),
+     "obstacles[0].normal", "non-zero"),
+    (lambda d: d.update(obstacles=[{"name": "c", "kind": "cylinder", "radius": 5, "centre": [0, 0], "z": [0, 1],
+                                    "a": [0, 0, 0], "b": [0, 0, 1]}]), "obstacles[0]", "not both"),
+    (lambda d: d.update(obstacles=[{"name": "wall", "kind": "sphere", "centre": [0, 0, 0], "radius": 5}]),
+     "keep_out", "unique names"),
+    (lambda d: d.update(obstacles=[{"name": "b", "kind": "box", "centre": [0, 0, 0], "size": [1, 0, 1]}]),
+     "obstacles[0].size[1]", "> 0"),
+    (lambda d: d.update(obstacles=[{"name": "b", "kind": "sphere", "centre": [0, 0, 0], "radius": 5, "margin": -1}]),
+     "obstacles[0].margin", ">= 0"),
 ])
 def test_task_file_errors_name_file_field_and_range(tmp_path, patch, field, allowed):
     d = copy.deepcopy(TINY_TASK)

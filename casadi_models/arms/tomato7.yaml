@@ -27,6 +27,13 @@ mount:
 # d7 already contains the 175 mm peduncle-cutting end-effector (Eq. 14: d7 > 100 + 175),
 # so the tool frame is frame 7 itself.
 end_effector_length: 175
+# Capsule bodies for collision checks (assumption; the paper models no collisions): the 80 mm
+# construction tubes, the 175 mm end effector a 30 mm radius capsule whose first 50 mm (the
+# cutting blades that must reach the peduncle beside the main stem) is not a body.
+collision:
+  link_radius: 40
+  end_effector: {radius: 30, length: 175, tip: 50}
+  source: "assumption: 80 mm tubes (dynamics.construction), 60 mm end effector, 50 mm blades"
 notes:
   - "The initial d7 = 400.3 mm lies outside the Eq. 14 bound 275..300 mm; the value is kept as published (a starting design, not a feasible one)."
 # Inertial data: the paper states none. A stated construction model (assumption), evaluated

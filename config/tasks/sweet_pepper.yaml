@@ -31,5 +31,9 @@ target_sets:
 keep_out:
   - {name: row_canopy, kind: box, x: [-700, 700], y: [450, 700], z: [0, 2500]}   # behind the stems (assumption)
   - {name: heating_pipes, kind: box, x: [-2000, 2000], y: [-100, 800], z: [0, 150]}
+obstacles:
+  - {name: stems, kind: plant_stems, set: fruits, radius: 7, z: [0, 2000], margin: 10}   # 14 mm stems (assumption)
+  - {name: floor, kind: half_space, normal: [0, 0, 1], offset: 0, margin: 20}
 notes:
+  - "Obstacles: the keep-out boxes, each plant's stem as a 14 mm capsule with a 10 mm margin, the floor (assumptions)."
   - "Values marked assumption are ours (typical high-wire greenhouse values, not taken from the source)."

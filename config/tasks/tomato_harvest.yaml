@@ -36,5 +36,9 @@ target_sets:
     pre_approach: 50       # assumption: the paper states no approach distance
 keep_out:
   - {name: plant_row, kind: box, x: [-400, 400], y: [720, 900], z: [0, 1500]}   # assumption: stems behind the workspace
+obstacles:
+  # each bunch model's main stem through its crossing point A (the models are independent plants)
+  - {name: main_stem, kind: plant_stems, set: peduncles, radius: 6, length: 150, margin: 5}
 notes:
+  - "Obstacles (assumptions): the keep-out box, each model's 12 mm main stem 150 mm either side of A, 5 mm margin."
   - "The keep-out box and the 50 mm pre-approach are our assumptions (the paper plans no motions)."

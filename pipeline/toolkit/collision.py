@@ -160,7 +160,12 @@ def link_segments(kin: Kinematics, p=None, tol: float = 1e-9, postures: Sequence
 @dataclass(frozen=True)
 class RobotModel:
     """Capsule bodies of an arm: frame pairs, radii, pairs checked for self-collision, and the
-    (body, obstacle name) pairs never checked (e.g. the first link and the wall it is fixed to)."""
+    (body, obstacle name) pairs never checked (e.g. the first link and the wall it is fixed to).
+
+    Body k runs from the origin of frame ``segments[k][0]`` moved by ``offsets[k][0]`` [m] along
+    that frame's z axis to the origin of frame ``segments[k][1]`` moved by ``offsets[k][1]`` along
+    its z (offsets default 0: the frame origins; the end effector runs from the tool point back
+    along the tool z)."""
 
     kin: Kinematics
     T_base: np.ndarray                 # (4, 4) scene pose of the base
@@ -169,16 +174,26 @@ class RobotModel:
     self_pairs: tuple[tuple[int, int], ...]  # non-adjacent link pairs
     exempt: tuple[tuple[int, str], ...] = ()
     body_names: tuple[str, ...] = ()
+    offsets: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self):
         if not self.body_names:
             object.__setattr__(self, "body_names", tuple(body_names(self.kin, self.segments)))
+        if not self.offsets:
+            object.__setattr__(self, "offsets", tuple((0.0, 0.0) for _ in self.segments))
 
     def capsules(self, Q: np.ndarray, p=None) -> tuple[np.ndarray, np.ndarray]:
         """Link segment ends (N, L, 3) each [m, scene] of postures Q (N, n)."""
-        O = self.kin.frames(np.atleast_2d(Q), p)[:, :, :3, 3] @ self.T_base[:3, :3].T + self.T_base[:3, 3]
+        F = self.kin.frames(np.atleast_2d(Q), p)
+        O = F[:, :, :3, 3] @ self.T_base[:3, :3].T + self.T_base[:3, 3]
         i, j = np.array(self.segments).T
-        return O[:, i], O[:, j]
+        a, b = O[:, i], O[:, j]
+        off = np.array(self.offsets, float)
+        if np.any(off != 0):
+            Z = F[:, :, :3, 2] @ self.T_base[:3, :3].T
+            a = a + off[None, :, 0, None] * Z[:, i]
+            b = b + off[None, :, 1, None] * Z[:, j]
+        return a, b
 
     def exempt_mask(self, scene: Scene) -> np.ndarray:
         """(L, O) True where a body-obstacle pair is not checked (obstacle order of ``scene.names``)."""
@@ -189,7 +204,8 @@ class RobotModel:
 
 
 def body_names(kin: Kinematics, segments) -> list[str]:
-    """``link<j>`` for a segment ending at joint frame j, ``end_effector`` for the one ending at the tool."""
+    """``link<j>`` for a segment ending at joint frame j, ``end_effector`` for the one ending at the tool
+    (vine_prune's Prubot: its pruning end-effector)."""
     tool = kin.n + 1
     return ["end_effector" if j == tool else f"link{j}" for _, j in segments]
 
@@ -203,6 +219,43 @@ def robot_model(kin: Kinematics, T_base: np.ndarray, radii, exempt: Sequence[tup
     pairs = tuple((i, j) for i in range(len(seg)) for j in range(i + 2, len(seg))) if self_pairs is None \
         else tuple(self_pairs)
     return RobotModel(kin, np.asarray(T_base, float), tuple(seg), r, pairs, tuple(exempt))
+
+
+def arm_robot_model(kin: Kinematics, T_base: np.ndarray | None = None, exempt: Sequence[tuple[int, str]] = ()
+                    ) -> RobotModel:
+    """The capsule model of an arm file (:meth:`casadi_models.arm.Arm.collision_model`).
+
+    Bodies: the segments between successive frame origins distinct at the zero posture or at
+    the joints' upper limits (a prismatic stroke), the one ending at joint frame j with
+    ``radii[j-1]`` (ending at the tool frame, ``flange``: the end effector's radius), then the
+    end effector's own capsule (``link<j>`` ..., ``end_effector``). Self-collision pairs: every
+    pair of bodies not adjacent in that list, less the file's ``ignore_pairs`` and the pairs
+    that already touch at the zero posture clipped into the limits (structural contacts, as
+    MoveIt's setup assistant disables pairs in collision at the default pose); none if the
+    file says ``self_collision: false``."""
+    arm = kin.arm
+    c = arm.collision_model()
+    lo, hi = arm.joint_limits()
+    seg = link_segments(kin, postures=[hi, lo])
+    n = kin.n
+    names = [f"link{j}" if j <= n else "flange" for _, j in seg] + ["end_effector"]
+    radii = [c.radii[j - 1] if j <= n else c.end_effector_radius for _, j in seg] + [c.end_effector_radius]
+    segments = seg + [(n + 1, n + 1)]
+    offsets = [(0.0, 0.0)] * len(seg) + [(-c.end_effector_length, -c.end_effector_tip)]
+    Tb = np.eye(4) if T_base is None else np.asarray(T_base, float)
+    model = RobotModel(kin, Tb, tuple(segments), np.array(radii, float), (), tuple(exempt), tuple(names), tuple(offsets))
+    if not c.self_collision:
+        return model
+    ignore = {frozenset(pr) for pr in c.ignore_pairs}
+    cand = [(i, j) for i in range(len(segments)) for j in range(i + 2, len(segments))
+            if frozenset((names[i], names[j])) not in ignore and names[i] != names[j]]
+    if not cand:
+        return model
+    trial = RobotModel(kin, Tb, tuple(segments), model.radii, tuple(cand), (), tuple(names), tuple(offsets))
+    home = np.clip(np.zeros(n), lo, hi)
+    d = self_clearances(trial, home[None])[0]
+    pairs = tuple(pr for pr, x in zip(cand, d) if x > 0)
+    return RobotModel(kin, Tb, tuple(segments), model.radii, pairs, tuple(exempt), tuple(names), tuple(offsets))
 
 
 # ----------------------------------------------------------------------------- distances (numpy)
@@ -225,6 +278,11 @@ def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray, b2: np.ndar
     # t outside [0, 1]: clamp it and recompute s for the clamped t
     s = np.where(t < 0, np.clip(-c / np.maximum(a, EPS), 0, 1), np.where(t > 1, np.clip((bb - c) / np.maximum(a, EPS), 0, 1), s))
     t = np.clip(t, 0, 1)
+    # degenerate segments (a point: a sphere body, a prismatic link at zero stroke), Ericson's special cases
+    s = np.where(e <= EPS, np.clip(-c / np.maximum(a, EPS), 0, 1), s)
+    t = np.where(e <= EPS, 0.0, t)
+    s = np.where(a <= EPS, 0.0, s)
+    t = np.where(a <= EPS, np.clip(f / np.maximum(e, EPS), 0, 1), t)
     return np.linalg.norm(a1 + s[..., None] * d1 - (a2 + t[..., None] * d2), axis=-1)
 
 
@@ -344,7 +402,7 @@ def _point_segment_sx(P, a, b):
     return ca.norm_2(P - (a + t * d))
 
 
-def _segment_sx(a1, b1, a2, b2):
+def _segment_sx(a1, b1, a2, b2, degenerate: bool = True):
     """CasADi form of :func:`segment_distance` (same clamping; the guards change no value of a
     non-degenerate pair)."""
     import casadi as ca
@@ -355,6 +413,11 @@ def _segment_sx(a1, b1, a2, b2):
     t = (bb * s + f) / ca.fmax(e, EPS)
     s = ca.if_else(t < 0, _clip01(-c / ca.fmax(a, EPS)), ca.if_else(t > 1, _clip01((bb - c) / ca.fmax(a, EPS)), s))
     t = _clip01(t)
+    if degenerate:  # as segment_distance (no value of a non-degenerate pair changes)
+        s = ca.if_else(e <= EPS, _clip01(-c / ca.fmax(a, EPS)), s)
+        t = ca.if_else(e <= EPS, 0.0, t)
+        s = ca.if_else(a <= EPS, 0.0, s)
+        t = ca.if_else(a <= EPS, _clip01(f / ca.fmax(e, EPS)), t)
     return ca.norm_2(a1 + s * d1 - (a2 + t * d2))
 
 
@@ -389,7 +452,12 @@ def clearance_terms(robot: RobotModel, scene: Scene, q, p):
     F = kin.frames_fn(q, p)
     R, o = ca.DM(robot.T_base[:3, :3]), ca.DM(robot.T_base[:3, 3])
     O = [R @ F[:3, 4 * k + 3] + o for k in range(F.shape[1] // 4)]
-    links = [(O[i], O[j], float(rr)) for (i, j), rr in zip(robot.segments, robot.radii)]
+    Z = [R @ F[:3, 4 * k + 2] for k in range(F.shape[1] // 4)]
+
+    def end(k: int, c: float):
+        return O[k] if c == 0 else O[k] + c * Z[k]
+
+    links = [(end(i, ci), end(j, cj), float(rr)) for (i, j), (ci, cj), rr in zip(robot.segments, robot.offsets, robot.radii)]
     skip = robot.exempt_mask(scene)
     nc, ns, npl = len(scene.cap_r), len(scene.sph_r), len(scene.plane_c)
     env = []

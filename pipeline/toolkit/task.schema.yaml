@@ -161,8 +161,97 @@ properties:
         approach: {$ref: "#/$defs/vec3", default: [0, 1, 0], description: "default approach direction (tool z) of the set's targets, in the file's frame; need not be unit length"}
         target: {$ref: "#/$defs/target", description: "the kind of target and its tolerances"}
         pre_approach: {type: number, minimum: 0, default: 0, description: "the pre-approach point of the motions lies this far back from the target along tool z [units.length]"}
+  obstacles:
+    description: "collision geometry in the file's frame, each with a clearance margin: the arm's capsule bodies (arm file collision block) must stay this far from it for a target to count as collision-free reached and along every motion (docs/task-files.md#obstacles). The keep_out volumes are obstacles too"
+    type: array
+    default: []
+    items:
+      type: object
+      required: [name, kind]
+      properties:
+        name: {type: string, pattern: "^[A-Za-z0-9_ -]+$", description: "name of the obstacle, shown in the summaries and figures (unique in the file)"}
+        kind: {enum: [box, capsule, cylinder, sphere, half_space, plant_stems, canopy], description: "box (centre, size, rpy), capsule (segment a-b, radius), cylinder (vertical: centre, radius, z; or a, b, radius), sphere (centre, radius), half_space (the free side normal . x >= offset), plant_stems (the stems of a plant_row or stem_sectors target set), canopy (a slab behind a canopy_face set)"}
+        margin: {type: number, minimum: 0, maximum: 1000, default: 0, description: "clearance the arm's bodies must keep from the obstacle's surface [units.length]"}
+      allOf:
+        - if: {properties: {kind: {const: box}}}
+          then:
+            additionalProperties: false
+            required: [centre, size]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              centre: {$ref: "#/$defs/vec3", description: "centre of the box [units.length]"}
+              size: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 3, maxItems: 3, description: "edge lengths along the box's own x, y, z [units.length]"}
+              rpy: {$ref: "#/$defs/vec3", default: [0, 0, 0], description: "orientation of the box as roll, pitch, yaw about x, y, z [units.angle]"}
+        - if: {properties: {kind: {const: capsule}}}
+          then:
+            additionalProperties: false
+            required: [a, b, radius]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              a: {$ref: "#/$defs/vec3", description: "one end of the capsule's axis [units.length]"}
+              b: {$ref: "#/$defs/vec3", description: "the other end of the capsule's axis [units.length]"}
+              radius: {type: number, exclusiveMinimum: 0, description: "radius of the capsule [units.length]"}
+        - if: {properties: {kind: {const: cylinder}}}
+          then:
+            additionalProperties: false
+            required: [radius]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              centre: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "axis position [x, y] of a vertical cylinder (with z) [units.length]"}
+              z: {$ref: "#/$defs/range", description: "range of z of a vertical cylinder (with centre) [units.length]"}
+              a: {$ref: "#/$defs/vec3", description: "one end of the axis of a cylinder in any direction (with b) [units.length]"}
+              b: {$ref: "#/$defs/vec3", description: "the other end of the axis (with a) [units.length]"}
+              radius: {type: number, exclusiveMinimum: 0, description: "radius of the cylinder (modelled as a capsule: conservative at the ends) [units.length]"}
+        - if: {properties: {kind: {const: sphere}}}
+          then:
+            additionalProperties: false
+            required: [centre, radius]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              centre: {$ref: "#/$defs/vec3", description: "centre of the sphere [units.length]"}
+              radius: {type: number, exclusiveMinimum: 0, description: "radius of the sphere [units.length]"}
+        - if: {properties: {kind: {const: half_space}}}
+          then:
+            additionalProperties: false
+            required: [normal, offset]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              normal: {$ref: "#/$defs/vec3", description: "normal pointing to the free side (need not be unit length; non-zero)"}
+              offset: {type: number, description: "the free side is normal . x >= offset, with the normal made unit [units.length]"}
+        - if: {properties: {kind: {const: plant_stems}}}
+          then:
+            additionalProperties: false
+            required: [set, radius]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              set: {type: string, description: "a target set with a plant_row generator (a vertical stem at each plant) or stem_sectors (each model's main stem, an obstacle of that model's targets only)"}
+              radius: {type: number, exclusiveMinimum: 0, description: "stem radius [units.length]"}
+              z: {$ref: "#/$defs/range", description: "plant_row: range of z of the stems (default: the set's z range) [units.length]"}
+              length: {type: number, exclusiveMinimum: 0, description: "stem_sectors: length of the stem on each side of the crossing point (default 3 x stem_length) [units.length]"}
+        - if: {properties: {kind: {const: canopy}}}
+          then:
+            additionalProperties: false
+            required: [set, thickness]
+            properties:
+              name: {}
+              kind: {}
+              margin: {}
+              set: {type: string, description: "a target set with a canopy_face generator: the slab starts behind its deepest targets (depth upper bound along the approach) and spans the face's x and z ranges"}
+              thickness: {type: number, exclusiveMinimum: 0, description: "thickness of the canopy slab along the approach [units.length]"}
   keep_out:
-    description: "volumes in the file's frame the tool should stay out of; targets and motion tool samples inside them are counted in the case's summary (the IK does not avoid them)"
+    description: "volumes in the file's frame the tool should stay out of; targets and motion tool samples inside them are counted in the case's summary, and each is an obstacle (box, or a cylinder modelled as a capsule) with its margin"
     type: array
     default: []
     items:
@@ -171,6 +260,7 @@ properties:
       properties:
         name: {type: string, description: "name of the volume, shown in the task-space figure and the counts"}
         kind: {enum: [box, cylinder], description: "box (axis-aligned ranges x, y, z) or cylinder (vertical, centre, radius, z)"}
+        margin: {type: number, minimum: 0, maximum: 1000, default: 0, description: "clearance margin of the volume as an obstacle [units.length]"}
       allOf:
         - if: {properties: {kind: {const: box}}}
           then:
@@ -179,6 +269,7 @@ properties:
             properties:
               name: {}
               kind: {}
+              margin: {}
               x: {$ref: "#/$defs/range", description: "range of x of the box [units.length]"}
               y: {$ref: "#/$defs/range", description: "range of y of the box [units.length]"}
               z: {$ref: "#/$defs/range", description: "range of z of the box [units.length]"}
@@ -189,6 +280,7 @@ properties:
             properties:
               name: {}
               kind: {}
+              margin: {}
               centre: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "axis position [x, y] of the vertical cylinder [units.length]"}
               radius: {type: number, exclusiveMinimum: 0, description: "radius of the cylinder [units.length]"}
               z: {$ref: "#/$defs/range", description: "range of z of the cylinder [units.length]"}

@@ -33,6 +33,7 @@ from casadi_models.kinematics import Kinematics
 from pipeline.core.yamlio import YamlFileError, load_yaml
 
 from .geometry import frame_from_approach
+from .obstacles import keep_out_obstacles, parse_obstacles, target_stems, task_scene
 from .reach import Escalation, PostureFree, Prefilter, Reach, beyond_reach, budgets, escalate, posture_free
 from .stems import StemSectors, poses, sample_task_space
 
@@ -76,6 +77,17 @@ class Task:
     keep_out: tuple[dict, ...]  # SI, task frame
     notes: tuple[str, ...] = ()
     length_unit: str = "m"   # units.length of the file (for messages)
+    obstacles: tuple[dict, ...] = ()    # SI, task frame (pipeline.toolkit.obstacles): fixed primitives
+    model_stems: tuple[dict, ...] = ()  # per-model stems of stem_sectors sets (obstacles.target_stems)
+
+    def scene(self):
+        """The fixed obstacles as a collision :class:`~pipeline.toolkit.collision.Scene` (task frame)."""
+        return task_scene(self.obstacles)
+
+    @property
+    def base_pose(self) -> np.ndarray:
+        """Pose (4, 4) of the arm's base in the task frame (the mount for frame world)."""
+        return self.mount if self.frame == "world" else np.eye(4)
 
 
 @dataclass
@@ -303,10 +315,18 @@ def load_task(path: str | Path) -> Task:
     if len(set(names)) != len(names):
         raise TaskFileError(path, "target_sets", f"duplicate set names {names}")
     keep = tuple(_keep_out(k, L) for k in d["keep_out"])
+    fixed, per_model = parse_obstacles(d["obstacles"], d["target_sets"], L, ang,
+                                       lambda f, problem: TaskFileError(path, f, problem))
+    fixed = keep_out_obstacles(d["keep_out"], L) + fixed
+    names = [o["name"] for o in fixed] + [o["name"] for o in per_model]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise TaskFileError(path, "keep_out", f"obstacle names {dup} are used twice (keep_out volumes are "
+                            "obstacles too); allowed: unique names")
     hag = m.get("height_above_ground")
     return Task(d["name"], str(path), d["source"], d.get("description", ""), d["frame"], M,
                 None if hag is None else float(hag) * L, tuple(sets), keep, tuple(d.get("notes", [])),
-                d["units"]["length"])
+                d["units"]["length"], tuple(fixed), tuple(per_model))
 
 
 def _target_spec(t: dict, ang, path, where: str) -> dict:
@@ -384,7 +404,12 @@ def _generate(g: dict, approach: np.ndarray, rng: np.random.Generator) -> tuple[
                          min_angle_to_stem=g["min_angle_to_stem"], region_counts=tuple(g["sector_counts"]),
                          max_redraws=int(g.get("max_redraws", 1000)), where=g["where"])
         table = sample_task_space(ts, rng)
-        return poses(table), table[["model", "region"]].rename(columns={"region": "sector"})
+        extra = table[["model", "region"]].rename(columns={"region": "sector"})
+        for c in ("x", "y", "z"):  # each model's main stem (crossing point, unit direction): plant_stems obstacles
+            extra[f"stem_a{c}"] = table[f"A_{c}"].to_numpy()
+        for c in ("x", "y", "z"):
+            extra[f"stem_s{c}"] = table[f"s_{c}"].to_numpy()
+        return poses(table), extra
     if k == "explicit":
         P = np.atleast_2d(g["points"])
         A = np.array(g["approaches"], float) if "approaches" in g else np.tile(approach, (len(P), 1))
@@ -445,6 +470,11 @@ def sample_task(task: Task, rng: np.random.Generator) -> SampledTask:
             T = Minv[None] @ T
         Ts.append(T), idx.append(np.full(len(T), i)), extra.append(ex)
     return SampledTask(np.concatenate(Ts), np.concatenate(idx), task, pd.concat(extra, ignore_index=True))
+
+
+def sampled_stems(st: SampledTask) -> np.ndarray | None:
+    """(N, 9) per-target stem capsules of the task's stem_sectors plant_stems (task frame), or None."""
+    return target_stems(st.task.model_stems, [s.name for s in st.task.sets], st.set_index, st.extra)
 
 
 def pre_approach_frames(st: SampledTask) -> np.ndarray:
