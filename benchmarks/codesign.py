@@ -15,7 +15,10 @@ On the same sequence of designs (the one a seeded NSGA-II run visits, cold), in 
   from earlier generations; and the same one design after another (batch off).
 
 Prints each rate, its ratio to today's loop, and the agreement of the per-target verdicts
-(reached or not) against the cold solve beside the IK's own noise floor.
+(reached or not) against the cold solve beside the IK's own noise floor. All of these are
+kinematic (``reach.collision.check`` off); last, the codesign default with the collision check
+on (the task file's obstacles and self-collision, further postures for the colliding targets,
+:mod:`pipeline.toolkit.collision_reach`) beside it without, in the same run.
 
     .venv/bin/python benchmarks/codesign.py                     # pop 40 x 4 generations
     .venv/bin/python benchmarks/codesign.py --pop 20 --gens 3
@@ -177,7 +180,7 @@ def main() -> None:
 
     # the co-design loop's evaluation of the same designs (the tomato_harvest case, warm starts on)
     c = next(c for c in cfg["codesign"]["cases"] if c["name"] == "tomato_harvest")
-    c = dict(c, reach=dict(c["reach"], warm_start=True))
+    c = dict(c, reach=dict(c["reach"], warm_start=True, collision={"check": False}))
     if args.max_starts is not None:
         c["reach"]["escalation"] = dict(c["reach"].get("escalation", {}), max_starts=args.max_starts)
     case = case_settings(section_with_defaults({"cases": [c]})["cases"][0], 0)
@@ -228,6 +231,13 @@ def main() -> None:
               f"reachability {100 * np.mean([b.reachability - a.reachability for a, b in zip(old, rs)]):+.3f} "
               f"%-points against today's loop; unsettled targets per design at the budget: mean "
               f"{np.mean([r.unsettled for r in rs]):.1f}, max {max(r.unsettled for r in rs)}")
+    col = case_settings(section_with_defaults({"cases": [dict(c, reach=dict(c["reach"], collision={"check": True}))]})
+                        ["cases"][0], 0)
+    evaluator(col, kin, sampled, seed, args.threads)(kin.arm.p0)  # compile the collision check before timing
+    with_col, t_col = timed(evaluator(col, kin, sampled, seed, args.threads), True)
+    print(f"codesign default with collisions: {n / t_col:8.1f} designs/s ({t_col:.2f} s) beside {n / t_new:.1f} "
+          f"without ({t_col / t_new:.2f}x the time); mean reachability {100 * np.mean([r.reachability for r in with_col]):.2f} %, "
+          f"collision-free {100 * np.mean([r.collision_free_reachability for r in with_col]):.2f} %")
     agree_old = np.mean([np.mean(a.reachable == b.reachable) for (_, a), b in zip(cold, old)])
     print(f"today's loop: verdict agreement with the cold solve {100 * agree_old:.3f} %")
     print(f"noise floor (today's cold solve, restart seed + 1, {len(other)} designs): verdict agreement "

@@ -49,6 +49,14 @@ properties:
             tol_pos_mm: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.01, description: "position tolerance of a solved target [mm]"}
             tol_rot_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.001, description: "orientation tolerance of a solved target [deg]"}
             warm_start: {type: boolean, default: false, description: "start each design from the nearest evaluated design's postures"}
+            collision:
+              type: object
+              additionalProperties: false
+              default: {}
+              description: "collision-free reach (pipeline/toolkit/collision_reach.py): the reached targets' postures are checked against the task file's obstacles (and self-collision) with the arm file's capsules; a colliding target gets further postures; the summary gives both shares per design"
+              properties:
+                check: {type: boolean, default: true, description: "check the reached targets' postures for collisions (false: kinematic reach only; the collision objectives are refused)"}
+                tries: {type: integer, minimum: 0, maximum: 1000, default: 8, description: "further postures (one seeded random start each) tried per reached target whose posture collides"}
             batch:
               type: boolean
               default: true
@@ -93,7 +101,7 @@ properties:
           minItems: 1
           maxItems: 4
           uniqueItems: true
-          items: {enum: [sigma, unreachability, total_length, manipulability, isotropy, joint_travel, minimax_limits, peak_torque, energy]}
+          items: {enum: [sigma, unreachability, collision_free_unreachability, min_clearance, total_length, manipulability, isotropy, joint_travel, minimax_limits, peak_torque, energy]}
         constraints:
           description: "constraints g <= 0 of the NSGA-II problem"
           type: array
@@ -103,8 +111,8 @@ properties:
             additionalProperties: false
             required: [name, value]
             properties:
-              name: {enum: [min_reachability, torque_feasible], description: "min_reachability: reachability >= value; torque_feasible: peak |tau| / limit <= value"}
-              value: {type: number, minimum: 0, maximum: 1, description: "min_reachability: share of targets; torque_feasible: largest allowed peak |tau| / limit"}
+              name: {enum: [min_reachability, min_collision_free_reachability, min_clearance, torque_feasible], description: "min_reachability: reachability >= value; min_collision_free_reachability: collision-free reachability >= value; min_clearance: the smallest clearance of the reached targets' postures >= value [m]; torque_feasible: peak |tau| / limit <= value"}
+              value: {type: number, minimum: 0, maximum: 1, description: "min_reachability, min_collision_free_reachability: share of targets; min_clearance: m; torque_feasible: largest allowed peak |tau| / limit"}
         optimiser:
           description: "seeded NSGA-II (pymoo) over the arm file's design_variables within their bounds"
           type: object

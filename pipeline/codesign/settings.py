@@ -10,7 +10,7 @@ from typing import Any, Mapping
 from casadi_models.arm_files import load_arm
 from casadi_models.minimax import design_limits
 from pipeline.toolkit.motion import TorqueSettings, torque_settings
-from pipeline.toolkit.objectives import (TORQUE_NAMES, TORQUE_SKIPPED, has_motors, torque_check_runs,  # noqa: F401
+from pipeline.toolkit.objectives import (COLLISION_NAMES, TORQUE_NAMES, TORQUE_SKIPPED, has_motors, torque_check_runs,  # noqa: F401
                                          torque_requests)
 from pipeline.toolkit.optimisation import NSGA2Settings
 from pipeline.toolkit.reach import Escalation
@@ -32,6 +32,8 @@ class Reach:
     prefilter: dict | None
     escalation: Escalation = Escalation()
     batch: bool = True  # an NSGA-II generation's designs share engine calls (Evaluator.batch)
+    collision: bool = True     # collision-free reach (pipeline/toolkit/collision_reach.py)
+    collision_tries: int = 8   # further postures per colliding reached target
 
 
 @dataclass(frozen=True)
@@ -83,6 +85,9 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         if not ({"unreachability", "sigma"} & set(objs) or any(n == "min_reachability" for n, _ in cons)):
             _fail(f"{where}.objectives", list(objs), f"with {torque_used} also unreachability or sigma, or the "
                   "constraint min_reachability (a design reaching nothing has an empty motion set)")
+    col_used = sorted(set(objs) & set(COLLISION_NAMES) | {n for n, _ in cons if n in COLLISION_NAMES})
+    if col_used and not c["reach"]["collision"]["check"]:
+        _fail(f"{where}.reach.collision.check", False, f"true: {col_used} need the collision check")
     for k, (n, v) in enumerate(cons):
         if n == "torque_feasible" and v <= 0:
             _fail(f"{where}.constraints[{k}].value", v, "torque_feasible: a peak |tau| / limit in (0, 1]")
@@ -112,7 +117,7 @@ def case(c: Mapping[str, Any], i: int) -> Case:
         namespace=tuple(c.get("seed_namespace", [SECTION, c["name"]])),
         reach=Reach(int(r["restarts"]), int(r["max_iter"]), r["tol_pos_mm"] * 1e-3, float(r["tol_rot_deg"]),
                     bool(r["warm_start"]), dict(pre) if pre else None, Escalation(**r.get("escalation", {})),
-                    bool(r.get("batch", True))),
+                    bool(r.get("batch", True)), bool(r["collision"]["check"]), int(r["collision"]["tries"])),
         objectives=objs, constraints=cons,
         optimiser=NSGA2Settings(int(o["pop_size"]), int(o["n_gen"]), float(o["pc"]), float(o["pm"]),
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),

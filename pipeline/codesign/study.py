@@ -19,6 +19,7 @@ from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
 from pipeline.toolkit.optimisation import OptimisationResult, choose_weighted, dominates, run_nsga2, weakly_dominates
+from pipeline.toolkit.collision_reach import collision_check, collision_free_many, collision_report, min_clearance
 from pipeline.toolkit.reach import DesignRun, Reach, elbow_limit, spherical_wrist_filter
 from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path, sample_task
 from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,
@@ -142,15 +143,25 @@ def evaluator(case: Case, kin: Kinematics, st: SampledTask, seed: int, threads: 
             gave_up = ~near.reachable & ~near.excluded & (near.starts > 0)  # escalated there in vain
         return DesignRun(kin.arm.design_vector(p), pre(p) if pre else None, q0, hint, q_prev, gave_up)
 
+    check = collision_check(kin, st, case.reach.collision_tries) if case.reach.collision else None
+    s_col = seed_from(seed, *case.namespace, "collision")
+
+    def checked(ps, rs: list[Reach]) -> list[Reach]:
+        if check is None:
+            return rs
+        return collision_free_many(check, kin, st, rs, [kin.arm.design_vector(p) for p in ps], s_col, opts)
+
     def reach(p, q0, hint, near: Reach | None = None) -> Reach:
-        return evaluate_task_many(kin, st, [run(p, q0, hint, near)], s_ik, opts, esc)[0]
+        return checked([p], evaluate_task_many(kin, st, [run(p, q0, hint, near)], s_ik, opts, esc))[0]
 
     def reach_many(ps, q0s, hints, nears) -> list[Reach]:
-        return evaluate_task_many(kin, st, [run(*a) for a in zip(ps, q0s, hints, nears)], s_ik, opts, esc)
+        return checked(ps, evaluate_task_many(kin, st, [run(*a) for a in zip(ps, q0s, hints, nears)], s_ik, opts, esc))
 
     ms = None if limits is None else motion_set(case, kin, len(st.T), seed, limits)
-    return Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None,
-                     reach_many=reach_many if case.reach.batch else None)
+    ev = Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None,
+                   reach_many=reach_many if case.reach.batch else None)
+    ev.collision = check
+    return ev
 
 
 def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
@@ -159,6 +170,8 @@ def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
     row = {f"{k}_mm": round(float(v) * 1e3, 6) for k, v in zip(ev.kin.arm.design_names, p)}
     row.update({n: objective(n).fn(ev, p) for n in case.objectives})
     row.update(reachability=r.reachability, solved_share=float(np.mean(r.solved)), sigma_deg=r.sigma_deg)
+    if r.clearance is not None:
+        row.update(collision_free_reachability=r.collision_free_reachability, min_clearance_m=min_clearance(r))
     if ev.motion_set is not None:
         tq = ev.torques(p)
         row.update({f"motion_set_{k}": v for k, v in tq.items()})
@@ -252,6 +265,8 @@ def reach_report(case: Case, ev: Evaluator, designs: Mapping[str, np.ndarray]) -
             "excluded": None if r.excluded is None else int(r.excluded.sum()),
             "unsettled": r.unsettled if r.excluded is not None else None,
             "lower_bound": r.excluded is None or r.unsettled > 0}
+        if r.clearance is not None:
+            out["designs"][name]["collision"] = collision_report(ev.collision, r, p)
     return out
 
 
@@ -274,7 +289,7 @@ def plan_waypoints(kin: Kinematics, st: SampledTask, r: Reach, p: np.ndarray, pi
     left = list(picks)
     while left:
         i = left.pop(int(np.argmin([np.linalg.norm(st.T[k, :3, 3] - here) for k in left])))
-        q_t, off = r.q[i], st.task.sets[st.set_index[i]].pre_approach
+        q_t, off = (r.q if r.q_free is None else r.q_free)[i], st.task.sets[st.set_index[i]].pre_approach
         info = {"target": int(i), "position_base_m": np.round(st.T[i, :3, 3], 12).tolist()}
         if off > 0:
             pre = backed_off(kin.fk(q_t, p), off)
@@ -307,10 +322,19 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
                      if r.excluded is not None else "") + "; no motion to plan")
         log.warning("%s: %s", case.name, reason)
         return empty_motion(case, kin, p, reason, t0)
+    free = np.flatnonzero(r.collision_free)
+    pool_note = None
+    if free.size:
+        reached = free   # the collision-free reached targets, at their free postures
+    elif r.clearance is not None:
+        pool_note = {"note": f"none of the {reached.size} reached targets has a collision-free posture; "
+                             "the motion goes through colliding postures"}
+        log.warning("%s: %s", case.name, pool_note["note"])
     rng = rng_from(seed, *case.namespace, "motion")
     picks = np.sort(rng.choice(reached, size=min(case.motion.n_targets, reached.size), replace=False))
     way, notes = plan_waypoints(kin, st, r, p, picks, seed_from(seed, *case.namespace, "motion_ik"),
                                 ik_options(case, threads))
+    notes = ([pool_note] if pool_note else []) + notes
     m = case.motion
     lim = motion_limits(case, kin, limits)
     Q = np.stack([w.q for w in way])

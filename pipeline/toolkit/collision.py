@@ -232,7 +232,8 @@ def arm_robot_model(kin: Kinematics, T_base: np.ndarray | None = None, exempt: S
     pair of bodies not adjacent in that list, less the file's ``ignore_pairs`` and the pairs
     that already touch at the zero posture clipped into the limits (structural contacts, as
     MoveIt's setup assistant disables pairs in collision at the default pose); none if the
-    file says ``self_collision: false``."""
+    file says ``self_collision: false``. An arm file whose table contains the end effector
+    (``end_effector_length``) has its last link end that far back along its frame's z."""
     arm = kin.arm
     c = arm.collision_model()
     lo, hi = arm.joint_limits()
@@ -242,6 +243,10 @@ def arm_robot_model(kin: Kinematics, T_base: np.ndarray | None = None, exempt: S
     radii = [c.radii[j - 1] if j <= n else c.end_effector_radius for _, j in seg] + [c.end_effector_radius]
     segments = seg + [(n + 1, n + 1)]
     offsets = [(0.0, 0.0)] * len(seg) + [(-c.end_effector_length, -c.end_effector_tip)]
+    if arm.end_effector_length and seg and seg[-1][1] >= n:
+        # the table already contains the end effector (e.g. tomato7's cutter inside d7): the last
+        # link stops where the end effector's own capsule begins
+        offsets[len(seg) - 1] = (0.0, -float(arm.end_effector_length))
     Tb = np.eye(4) if T_base is None else np.asarray(T_base, float)
     model = RobotModel(kin, Tb, tuple(segments), np.array(radii, float), (), tuple(exempt), tuple(names), tuple(offsets))
     if not c.self_collision:
@@ -323,6 +328,15 @@ def _min(x: np.ndarray, axes, N: int) -> np.ndarray:
     return x.min(axes) if x.size else np.full(N, np.inf)
 
 
+def own_capsule_clearances(robot: RobotModel, Q: np.ndarray, G: np.ndarray, p=None) -> np.ndarray:
+    """(N, L) clearance [m] of every body to each posture's own capsule ``G`` (N, 9): [a, b,
+    radius, margin, present] (inf where not present), e.g. a stem_sectors model's main stem."""
+    a, b = robot.capsules(Q, p)
+    G = np.asarray(G, float)
+    d = segment_distance(a, b, G[:, None, 0:3], G[:, None, 3:6]) - robot.radii - G[:, None, 6] - G[:, None, 7]
+    return np.where(G[:, None, 8] > 0, d, np.inf)
+
+
 def pair_clearances(robot: RobotModel, scene: Scene, Q: np.ndarray, p=None) -> np.ndarray:
     """(N, L, O) clearance [m] of every body to every obstacle (surface distance - margin;
     ``scene.names`` order; inf where exempt)."""
@@ -369,11 +383,19 @@ def is_free(robot: RobotModel, scene: Scene, Q: np.ndarray, self_collision: bool
     return (c["min"] if self_collision else c["environment"]) >= 0.0
 
 
-def closest(robot: RobotModel, scene: Scene, Q: np.ndarray, p=None, self_collision: bool = True) -> dict:
+def closest(robot: RobotModel, scene: Scene, Q: np.ndarray, p=None, self_collision: bool = True,
+            G: np.ndarray | None = None, own_name: str = "own") -> dict:
     """Per posture (N,): the smallest clearance [m] (with margins), the true surface distance of
-    that pair [m], and which body and obstacle (``self:<body>`` for another link)."""
+    that pair [m], and which body and obstacle (``self:<body>`` for another link); ``G`` (N, 9)
+    each posture's own capsule (:func:`own_capsule_clearances`, named ``own_name``)."""
     E = pair_clearances(robot, scene, Q, p)
     N, L, O = E.shape
+    if G is not None:
+        E = np.concatenate([E, own_capsule_clearances(robot, Q, G, p)[:, :, None]], axis=2)
+        scene_names, margins = scene.names + (own_name,), np.concatenate([scene.margins, [0.0]])
+    else:
+        scene_names, margins = scene.names, scene.margins
+    O = E.shape[2]
     S = self_clearances(robot, Q, p) if self_collision else np.zeros((N, 0))
     flat = np.concatenate([E.reshape(N, L * O), S], axis=1)
     if flat.shape[1] == 0:
@@ -381,10 +403,12 @@ def closest(robot: RobotModel, scene: Scene, Q: np.ndarray, p=None, self_collisi
                 "body": np.array([""] * N, object), "obstacle": np.array([""] * N, object)}
     k = np.argmin(flat, axis=1)
     c = flat[np.arange(N), k]
-    marg = np.concatenate([np.tile(scene.margins, L), np.zeros(S.shape[1])])
-    names = [(robot.body_names[li], scene.names[oi]) for li in range(L) for oi in range(O)]
+    Mo = np.broadcast_to(margins, (N, O)) if G is None else \
+        np.concatenate([np.broadcast_to(scene.margins, (N, O - 1)), G[:, 7:8]], axis=1)
+    marg = np.concatenate([np.repeat(Mo[:, None, :], L, axis=1).reshape(N, L * O), np.zeros((N, S.shape[1]))], axis=1)
+    names = [(robot.body_names[li], scene_names[oi]) for li in range(L) for oi in range(O)]
     names += [(robot.body_names[i], "self:" + robot.body_names[j]) for i, j in robot.self_pairs][: S.shape[1]]
-    return {"clearance": c, "distance": c + marg[k], "body": np.array([names[x][0] for x in k], object),
+    return {"clearance": c, "distance": c + marg[np.arange(N), k], "body": np.array([names[x][0] for x in k], object),
             "obstacle": np.array([names[x][1] for x in k], object)}
 
 
@@ -445,8 +469,9 @@ def _box_sx(a, b, c: np.ndarray, R: np.ndarray, h: np.ndarray):
     return ca.mmin(ca.vertcat(*out))
 
 
-def clearance_terms(robot: RobotModel, scene: Scene, q, p):
-    """Symbolic (environment terms, self terms) [m] of posture ``q`` and design ``p``."""
+def clearance_terms(robot: RobotModel, scene: Scene, q, p, g=None):
+    """Symbolic (environment terms, self terms) [m] of posture ``q`` and design ``p``; ``g`` (9,)
+    an optional own capsule [a, b, radius, margin, present] (:func:`own_capsule_clearances`)."""
     import casadi as ca
     kin = robot.kin
     F = kin.frames_fn(q, p)
@@ -473,6 +498,8 @@ def clearance_terms(robot: RobotModel, scene: Scene, q, p):
         env += [_box_sx(a, b, c, Rb, h) - rr - bm
                 for k, (c, Rb, h, bm) in enumerate(zip(scene.box_c, scene.box_R, scene.box_h, scene.box_m))
                 if not skip[li, nc + ns + npl + k]]
+        if g is not None:
+            env.append(ca.if_else(g[8] > 0, _segment_sx(a, b, g[0:3], g[3:6]) - rr - g[6] - g[7], ca.inf))
     own = [_segment_sx(*links[i][:2], *links[j][:2]) - links[i][2] - links[j][2] for i, j in robot.self_pairs]
     return env, own
 
@@ -488,6 +515,12 @@ def clearance_function(robot: RobotModel, scene: Scene, name: str = "clearance",
     import casadi as ca
     kin = robot.kin
     q = ca.SX.sym("q", kin.n)
+    if design == "own":   # (q, p, g): symbolic design and each posture's own capsule g (9,)
+        ps, g = ca.SX.sym("p", kin.p.numel()), ca.SX.sym("g", 9)
+        env, own = clearance_terms(robot, scene, q, ps, g)
+        env = ca.mmin(ca.vertcat(*env))
+        own = ca.mmin(ca.vertcat(*own)) if own else ca.inf
+        return ca.Function(name, [q, ps, g], [env, own], ["q", "p", "g"], ["environment", "self"])
     if design == "symbolic":
         ps = ca.SX.sym("p", kin.p.numel())
         env, own = clearance_terms(robot, scene, q, ps)
@@ -504,15 +537,15 @@ BATCH_C = r"""
 #include <math.h>
 typedef long long casadi_int_t;
 int CLEARANCE_NAME(const double **arg, double **res, casadi_int_t *iw, double *w, int mem);
-/* env, own (N,) of postures Q (N, NQ) at design p (NP,) */
-void clearance_batch(long N, const double *Q, const double *p, double *env, double *own) {
-    const double *arg[SZ_ARG > 2 ? SZ_ARG : 2];
+/* env, own (N,) of postures Q (N, NQ) at design p (NP,), with own capsules G (N, 9) */
+void clearance_batch(long N, const double *Q, const double *p, const double *G, double *env, double *own) {
+    const double *arg[SZ_ARG > 3 ? SZ_ARG : 3];
     double *res[SZ_RES > 2 ? SZ_RES : 2];
     casadi_int_t iw[SZ_IW > 1 ? SZ_IW : 1];
     double w[SZ_W > 1 ? SZ_W : 1];
     #pragma omp parallel for private(arg, res, iw, w) schedule(static) if (N > 256)
     for (long k = 0; k < N; ++k) {
-        arg[0] = Q + k * NQ; arg[1] = p;
+        arg[0] = Q + k * NQ; arg[1] = p; arg[2] = G + k * 9;
         res[0] = env + k; res[1] = own + k;
         CLEARANCE_NAME(arg, res, iw, w, 0);
     }
@@ -533,7 +566,7 @@ class BatchClearance:
     def __post_init__(self):
         import casadi as ca
         from casadi_models.codegen import compile_library, load_library
-        f = clearance_function(self.robot, self.scene, "clearance_qp", design="symbolic")
+        f = clearance_function(self.robot, self.scene, "clearance_qp", design="own")
         cg = ca.CodeGenerator("clearance_qp.c", {"with_header": False})
         cg.add(f)
         gen = cg.dump()
@@ -546,18 +579,20 @@ class BatchClearance:
         dll = load_library(str(lib))
         fn = dll.clearance_batch
         dp = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
-        fn.argtypes = [ctypes.c_long, dp, dp, dp, dp]
+        fn.argtypes = [ctypes.c_long, dp, dp, dp, dp, dp]
         fn.restype = None
         self.path, self._fn = str(lib), fn
 
-    def __call__(self, Q: np.ndarray, p) -> tuple[np.ndarray, np.ndarray]:
-        """Environment and self clearances [m] (N,) of postures Q (N, n) at design ``p`` (SI)."""
+    def __call__(self, Q: np.ndarray, p, G: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Environment and self clearances [m] (N,) of postures Q (N, n) at design ``p`` (SI);
+        ``G`` (N, 9) each posture's own capsule (None: none)."""
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
         pv = np.ascontiguousarray(self.robot.kin.arm.p0 if p is None else self.robot.kin.arm.design_vector(p),
                                   dtype=np.float64)
         if pv.size == 0:
             pv = np.zeros(1)
+        G = np.zeros((len(Q), 9)) if G is None else np.ascontiguousarray(G, dtype=np.float64)
         env, own = np.empty(len(Q)), np.empty(len(Q))
         if len(Q):
-            self._fn(len(Q), Q, pv, env, own)
+            self._fn(len(Q), Q, pv, G, env, own)
         return env, own

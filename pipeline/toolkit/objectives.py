@@ -8,6 +8,11 @@ Registry (name: unit, sense):
 
 * ``sigma``: mean deviation from the ideal tool frame, deg, min (Peng et al. 2024, Eq. 11).
 * ``unreachability``: share of targets not reached, -, min (1 - reachability, Eq. 15).
+* ``collision_free_unreachability``: share of targets not reached with a posture whose bodies
+  clear every obstacle by its margin, -, min (:mod:`pipeline.toolkit.collision_reach`).
+* ``min_clearance``: the smallest clearance of the reached targets' best postures (surface
+  distance less the obstacle's margin; negative: a reached target collides), m, max; 0 when
+  nothing is reached (pair it with a reach objective).
 * ``total_length``: sum of |a| + |d| over the DH rows (constant offsets), plus the stroke
   upper - lower of every prismatic joint (at the design: a design variable setting a limit
   counts), plus the tool offset, mm, min (Eq. 12 for tomato7, whose rows hold only d1, d3, d5,
@@ -40,8 +45,10 @@ included, batched generated C (:func:`pipeline.toolkit.motion.timing_dynamics`).
 reaches none of the targets has an empty set (peak_torque and energy 0): pair these with
 ``unreachability``, ``sigma`` or ``min_reachability`` (the codesign settings require it).
 
-Constraints (g <= 0): ``min_reachability`` (value r): r - reachability; ``torque_feasible``
-(value r, e.g. 1): peak_torque - r.
+Constraints (g <= 0): ``min_reachability`` (value r): r - reachability;
+``min_collision_free_reachability`` (value r): r - collision-free reachability;
+``min_clearance`` (value c [m]): c - min_clearance; ``torque_feasible`` (value r, e.g. 1):
+peak_torque - r.
 """
 from __future__ import annotations
 
@@ -57,6 +64,7 @@ from casadi_models.minimax import design_limits, smallest_design_limits, smalles
 from pipeline.toolkit.trajectory import quintic
 
 from .motion import Limits, TorqueSettings, segment_durations, timing_dynamics, torque_check
+from .collision_reach import min_clearance
 from .reach import Reach
 
 
@@ -80,10 +88,11 @@ class MotionSet:
         """Home, target, home, ... (2K+1, n) [rad or m]; (0, n) with no reached target."""
         lo, hi = self.kin.arm.joint_limits(p)
         home = np.clip(np.zeros(self.kin.n), lo, hi)
-        picks = [i for i in self.order if r.reachable[i]][: self.n_targets]
+        ok, Qr = (r.reachable, r.q) if r.q_free is None else (r.collision_free, r.q_free)  # collision-free postures
+        picks = [i for i in self.order if ok[i]][: self.n_targets]
         if not picks:
             return np.zeros((0, self.kin.n))
-        return np.stack([home] + [q for i in picks for q in (np.clip(r.q[i], lo, hi), home)])
+        return np.stack([home] + [q for i in picks for q in (np.clip(Qr[i], lo, hi), home)])
 
     def __call__(self, p: np.ndarray, r: Reach) -> dict:
         """Peak |tau| / limit (-), energy [J], number of motions and total duration [s].
@@ -133,6 +142,7 @@ class Evaluator:
     torque_cache: dict = field(default_factory=dict)
     previous_postures: bool = False
     reach_many: Callable[..., list[Reach]] | None = None
+    collision: Any = None  # the case's collision_reach.CollisionCheck (None: kinematic reach only)
 
     def batch(self, ps: Sequence[np.ndarray]) -> list[Reach]:
         """The reach of designs ``ps`` (SI), the new ones evaluated together through
@@ -276,6 +286,8 @@ def minimax_limits(ev: Evaluator, p: np.ndarray) -> float:
 OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("sigma", "deg", "min", lambda ev, p: ev(p).sigma_deg),
     Objective("unreachability", "-", "min", lambda ev, p: 1.0 - ev(p).reachability),
+    Objective("collision_free_unreachability", "-", "min", lambda ev, p: 1.0 - _checked(ev(p)).collision_free_reachability),
+    Objective("min_clearance", "m", "max", lambda ev, p: min_clearance(_checked(ev(p)))),
     Objective("total_length", "mm", "min", lambda ev, p: total_length_mm(ev.kin, p)),
     Objective("manipulability", "m^3", "max", manipulability),
     Objective("isotropy", "-", "max", isotropy),
@@ -285,6 +297,14 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("energy", "J", "min", lambda ev, p: ev.torques(p)["energy"]),
 )}
 TORQUE_NAMES = ("peak_torque", "energy", "torque_feasible")  # need a motion set
+# need the collision check (pipeline.toolkit.collision_reach)
+COLLISION_NAMES = ("collision_free_unreachability", "min_clearance", "min_collision_free_reachability")
+
+
+def _checked(r: Reach) -> Reach:
+    if r.clearance is None:
+        raise ValueError("collision objectives need the collision check (codesign reach.collision.check: true)")
+    return r
 
 
 def has_motors(arm) -> bool:
@@ -319,6 +339,8 @@ TORQUE_SKIPPED = "no torques: arm {arm} has no dynamics block with motors (kinem
 
 CONSTRAINTS: dict[str, Callable[[Evaluator, np.ndarray, float], float]] = {
     "min_reachability": lambda ev, p, v: v - ev(p).reachability,
+    "min_collision_free_reachability": lambda ev, p, v: v - _checked(ev(p)).collision_free_reachability,
+    "min_clearance": lambda ev, p, v: v - min_clearance(_checked(ev(p))),
     "torque_feasible": lambda ev, p, v: ev.torques(p)["peak_torque"] - v,
 }
 

@@ -78,6 +78,22 @@ class Reach:
     band: np.ndarray | None = None  # index of the search band each target was solved in (-1: unsolved)
     starts: np.ndarray | None = None     # escalation: extra IK starts spent per target (None: no escalation)
     excluded: np.ndarray | None = None   # targets proven unreachable (reach bound, pre-filter)
+    # collision check (pipeline.toolkit.collision_reach; None: not checked): per target the
+    # clearance [m] of its best posture (NaN if not reached) and that posture q_free
+    clearance: np.ndarray | None = None
+    q_free: np.ndarray | None = None
+
+    @property
+    def collision_free(self) -> np.ndarray:
+        """Reached with a posture whose bodies clear every obstacle by its margin (all reached
+        targets when no collision check ran)."""
+        if self.clearance is None:
+            return self.reachable
+        return self.reachable & (np.nan_to_num(self.clearance, nan=-np.inf) >= 0.0)
+
+    @property
+    def collision_free_reachability(self) -> float:
+        return float(np.mean(self.collision_free))
 
     @property
     def unsettled(self) -> int:
