@@ -48,6 +48,20 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
                  f"weighted sum of normalised objectives, weights {list(case.weights)}; "
                  + _reach_note(optimum, "chosen")),
     ]
+    for label, name, d in (("initial design (arm file)", "initial", ini), ("chosen design", "chosen", ch)):
+        col = optimum.get("reach", {}).get("designs", {}).get(name, {}).get("collision")
+        if col is None:
+            continue
+        blocked = ", ".join(f"{k}: {v}" for k, v in sorted(col["blocked_by"].items(), key=lambda kv: -kv[1]))
+        rows.append(Headline(f"collision-free reachability of the {label}", "%", None,
+                             100 * col["collision_free_reachability"],
+                             f"{col['collision_free']} of {col['reached']} reached targets with a posture clearing "
+                             f"every obstacle of {case.task} by its margin"
+                             + (f"; still colliding, closest obstacle: {blocked}" if blocked else "")))
+        if col["min_clearance_m"] is not None:
+            rows.append(Headline(f"minimum clearance of the {label}'s reached targets", "m", None,
+                                 col["min_clearance_m"], "surface distance less the obstacle's margin, over the "
+                                 "reached targets' best postures (negative: a reached target still collides)"))
     start = _start_row(case, optimum)
     if start is not None:
         rows.append(start)
@@ -99,6 +113,10 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
             "Where targets stay unsettled at the budget, the reached share is a lower bound."
             if e.max_starts > 0 else "No reach escalation (reach.escalation.max_starts 0): the reached share is a "
             "lower bound."),
+           (f"Collision-free reach: the arm's capsules ({_collision_source(case)}) against the task file's obstacles "
+            f"and each other (non-adjacent bodies); a reached target whose posture collides gets up to "
+            f"{case.reach.collision_tries} further postures (seeded random starts)."
+            if case.reach.collision else "No collision check (reach.collision.check false): kinematic reach only."),
            "Motions: home = zero posture clipped to the limits; targets visited nearest first, each "
            "pre-approach -> target -> pre-approach; the FMU check's joint limits scaled by the margin."]
     tq = motion["torque"]
@@ -113,6 +131,11 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
         out.append(f"The planned tool path enters keep-out volume(s) {motion['keep_out_hit']} at "
                    f"{motion['tool_samples_in_keep_out']} samples: motions are not collision-planned (reported, not fixed).")
     return out
+
+
+def _collision_source(case: Case) -> str:
+    from casadi_models.arm_files import load_arm
+    return f"{case.arm}: {load_arm(case.arm).collision_model().source}"
 
 
 def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[str]:

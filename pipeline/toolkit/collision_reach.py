@@ -7,8 +7,9 @@ postures of its reached targets are checked in one call of the generated C
 own stem as a per-posture capsule). A reached target whose posture collides gets further
 postures: ``tries`` rounds of one seeded random start each (turned about the arm's base axis
 towards the target, :func:`pipeline.toolkit.reach.align_to_targets`), solved without restarts
-in the target's own search; a new solution counts when it reaches the target (within its
-acceptable bound) and is free. The kinematic outcome (phi, q, the reached share) is left as
+for the target within its acceptable bound (:func:`pipeline.toolkit.tasks.acceptable_target`);
+the posture with the largest clearance is kept, and a target counts as collision-free once it
+is >= 0. The kinematic outcome (phi, q, the reached share) is left as
 it was; the Reach gets each target's clearance [m] (the best posture found; NaN if not
 reached) and that posture (``q_free``).
 """
@@ -24,8 +25,8 @@ from casadi_models.ik import IKOptions
 from casadi_models.kinematics import Kinematics
 
 from .collision import BatchClearance, RobotModel, Scene, arm_robot_model, closest
-from .reach import DesignRun, Reach, align_to_targets
-from .tasks import SampledTask, evaluate_task_many, sampled_stems
+from .reach import Reach, align_to_targets, solve_parts
+from .tasks import SampledTask, acceptable_target, sampled_stems
 
 
 @dataclass
@@ -65,38 +66,44 @@ def collision_check(kin: Kinematics, st: SampledTask, tries: int) -> CollisionCh
 def collision_free_many(check: CollisionCheck, kin: Kinematics, st: SampledTask, reaches: Sequence[Reach],
                         P: Sequence[np.ndarray], seed: int, options: IKOptions) -> list[Reach]:
     """Each design's Reach (designs ``P``) with the clearance of its reached targets and further
-    postures for the colliding ones (module docstring)."""
-    return [_one(check, kin, st, r, np.asarray(p, float), seed, options) for r, p in zip(reaches, P)]
-
-
-def _one(check: CollisionCheck, kin: Kinematics, st: SampledTask, r: Reach, p: np.ndarray, seed: int,
-         options: IKOptions) -> Reach:
-    N = len(st.T)
-    clear = np.full(N, np.nan)
-    q_free = np.where(r.reachable[:, None], r.q, np.nan)
-    rows = np.flatnonzero(r.reachable)
-    if rows.size:
-        clear[rows] = check.clearance(r.q[rows], p, rows)
-    lo, hi = kin.arm.joint_limits(p)
+    postures for the colliding ones (module docstring). Each round is one engine call per
+    target set for all designs together (:func:`pipeline.toolkit.reach.solve_parts`)."""
+    N, D = len(st.T), len(reaches)
+    P = [np.asarray(p, float) for p in P]
+    clear = [np.full(N, np.nan) for _ in range(D)]
+    q_free = [np.where(r.reachable[:, None], r.q, np.nan) for r in reaches]
+    for d, r in enumerate(reaches):
+        rows = np.flatnonzero(r.reachable)
+        if rows.size:
+            clear[d][rows] = check.clearance(r.q[rows], P[d], rows)
     once = dataclasses.replace(options, restarts=0)
+    limits = [kin.arm.joint_limits(p) for p in P]
     for k in range(check.tries):
-        todo = np.flatnonzero(r.reachable & (clear < 0))
-        if todo.size == 0:
+        todo = [np.flatnonzero(r.reachable & (clear[d] < 0)) for d, r in enumerate(reaches)]
+        if not any(t.size for t in todo):
             break
         rng = np.random.default_rng([seed, 0xC0111DE, k])
-        q0 = align_to_targets(kin, p, rng.uniform(lo, hi, (todo.size, kin.n)), st.T[todo, :3, 3])
-        extra = st.extra.iloc[todo].reset_index(drop=True) if len(st.extra) == N else st.extra
-        sub = SampledTask(st.T[todo], st.set_index[todo], st.task, extra)
-        s = int(np.random.SeedSequence([seed, 0xC0111DE, k]).generate_state(1, np.uint64)[0] & (2**63 - 1))
-        rr = evaluate_task_many(kin, sub, [DesignRun(p, None, q0, None, None, None)], s, once)[0]
-        got = np.flatnonzero(rr.reachable)
-        if got.size == 0:
-            continue
-        c = check.clearance(rr.q[got], p, todo[got])
-        better = c > clear[todo[got]]
-        ids = todo[got[better]]
-        clear[ids], q_free[ids] = c[better], rr.q[got[better]]
-    return dataclasses.replace(r, clearance=clear, q_free=q_free)
+        starts = [align_to_targets(kin, P[d], rng.uniform(*limits[d], (t.size, kin.n)), st.T[t, :3, 3])
+                  for d, t in enumerate(todo)]
+        s_k = int(np.random.SeedSequence([seed, 0xC0111DE, k]).generate_state(1, np.uint64)[0] & (2**63 - 1))
+        for i, s in enumerate(st.task.sets):
+            parts, q0s, who = [], [], []
+            for d, t in enumerate(todo):
+                m = st.set_index[t] == i
+                if m.any():
+                    parts.append((P[d], t[m])), q0s.append(starts[d][m]), who.append(d)
+            if not parts:
+                continue
+            results = solve_parts(kin, lambda rows, s=s: acceptable_target(s, st.T[rows]), parts, q0s,
+                                  [s_k] * len(parts), once)
+            for d, (_, rows), res in zip(who, parts, results):
+                got = rows[res.success]
+                if got.size == 0:
+                    continue
+                c = check.clearance(res.q[res.success], P[d], got)
+                better = c > clear[d][got]
+                clear[d][got[better]], q_free[d][got[better]] = c[better], res.q[res.success][better]
+    return [dataclasses.replace(r, clearance=clear[d], q_free=q_free[d]) for d, r in enumerate(reaches)]
 
 
 def collision_report(check: CollisionCheck, r: Reach, p: np.ndarray) -> dict:

@@ -27,7 +27,7 @@ import jsonschema
 import numpy as np
 import pandas as pd
 
-from casadi_models.ik import ConeTarget, IKOptions, PositionTarget
+from casadi_models.ik import AxisFreeTarget, ConeTarget, IKOptions, PoseTarget, PositionTarget
 from casadi_models.kinematics import Kinematics
 from pipeline.core.yamlio import YamlFileError, load_yaml
 
@@ -582,6 +582,18 @@ def evaluate_task_many(kin: Kinematics, st: SampledTask, runs: Sequence[DesignRu
     if escalation is None:
         return [Reach(phi[d], Q[d], accept, U, band[d]) for d in range(D)]
     return [Reach(phi[d], Q[d], accept, U, band[d], starts[d], excluded[d]) for d in range(D)]
+
+
+def acceptable_target(s: TargetSet, T: np.ndarray):
+    """The IK target of set ``s`` for frames ``T`` (N, 4, 4) whose every solution reaches it: the
+    free angle of an ``axis_free`` set within its acceptable bound, the full pose of a ``pose``
+    set, the point target of a ``position`` or ``cone`` set."""
+    if s.kind == "axis_free":
+        b = s.spec["acceptable"]
+        return AxisFreeTarget(T, s.spec["axis"], -b, b)
+    if s.kind == "pose":
+        return PoseTarget(T)
+    return _point_target(s, T)
 
 
 def _point_target(s: TargetSet, T: np.ndarray):
