@@ -134,6 +134,20 @@ def scene_from(obstacles: Iterable[Mapping]) -> Scene:
                  col(cap, 4, (-1,)), col(sph, 3, (-1,)), col(pl, 3, (-1,)), col(box, 4, (-1,)))
 
 
+def scene_obstacles(scene: Scene) -> list[dict]:
+    """The obstacles of ``scene`` as JSON-ready mappings of :func:`scene_from` (the inverse)."""
+    f = lambda x: np.asarray(x, float).tolist()  # noqa: E731
+    out = [{"name": n, "kind": "capsule", "a": f(a), "b": f(b), "radius": float(r), "margin": float(m)}
+           for n, a, b, r, m in zip(scene.cap_names, scene.cap_a, scene.cap_b, scene.cap_r, scene.cap_m)]
+    out += [{"name": n, "kind": "sphere", "centre": f(c), "radius": float(r), "margin": float(m)}
+            for n, c, r, m in zip(scene.sph_names, scene.sph_c, scene.sph_r, scene.sph_m)]
+    out += [{"name": n, "kind": "half_space", "normal": f(nn), "offset": float(c), "margin": float(m)}
+            for n, nn, c, m in zip(scene.plane_names, scene.plane_n, scene.plane_c, scene.plane_m)]
+    out += [{"name": n, "kind": "box", "centre": f(c), "rotation": f(R), "half_extents": f(h), "margin": float(m)}
+            for n, c, R, h, m in zip(scene.box_names, scene.box_c, scene.box_R, scene.box_h, scene.box_m)]
+    return out
+
+
 def transformed(scene: Scene, T: np.ndarray) -> Scene:
     """The scene moved by the rigid transform ``T`` (4, 4): x -> R x + t."""
     R, t = T[:3, :3], T[:3, 3]

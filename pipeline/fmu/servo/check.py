@@ -22,6 +22,7 @@ from casadi_models import build_kinematics, load_arm
 from casadi_models.arm import Arm
 from pipeline.fmu.servo.model import FLAGS, POSE_NAMES, ServoSettings, fmu_parameters, pose_rows
 from pipeline.fmu.simulate import ServoFMU, SimResult
+from pipeline.toolkit.collision import arm_robot_model, closest, scene_from
 from pipeline.toolkit.trajectory import joint_arrays
 from pipeline.core.io import read_json
 
@@ -151,8 +152,10 @@ def _first_times(t: np.ndarray, flags: dict[str, np.ndarray]) -> dict[str, list[
 
 
 def assess(sim: SimResult, t: np.ndarray, q: np.ndarray, arm: Arm, p: np.ndarray, events: list[dict],
-           servo: ServoSettings, tol: Tolerances) -> dict[str, Any]:
-    """Errors, peaks, flag times and the verdict of one simulation against its reference."""
+           servo: ServoSettings, tol: Tolerances, collision: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Errors, peaks, flag times and the verdict of one simulation against its reference; with a
+    ``collision`` scene also the clearance along the simulated path (:func:`clearance_along`),
+    and entering an obstacle fails the check."""
     if not sim.ok:
         return {"status": "fmu_error", "passed": False, "reason": f"FMU error at t = {sim.t_fail:.6g} s: {sim.message}",
                 "t_fail_s": sim.t_fail}
@@ -185,10 +188,36 @@ def assess(sim: SimResult, t: np.ndarray, q: np.ndarray, arm: Arm, p: np.ndarray
         "peak_acceleration_ratio": float((np.abs(sim.qdd).max(axis=0) / amax).max()),
         "first_flag_time_s": first,
     }
+    if collision is not None:
+        c = clearance_along(sim.t, sim.q, arm, p, collision)
+        c.pop("clearance_m")
+        out["clearance"] = c
     out["reasons"] = _reasons(out, tol)
     out["passed"] = not out["reasons"]
     out["reason"] = "; ".join(out["reasons"]) or "all checks passed"
     return out
+
+
+def clearance_along(t: np.ndarray, q: np.ndarray, arm: Arm, p: np.ndarray, collision: dict[str, Any]) -> dict[str, Any]:
+    """The clearance [m] of the arm's bodies along a simulated path ``q`` (k, n) at times ``t`` to
+    the manifest's ``collision`` scene (``base_pose`` 4 x 4, ``obstacles`` as
+    :func:`pipeline.toolkit.collision.scene_from`, ``self_collision``): the smallest clearance
+    (surface distance less the margin), when, which body and obstacle, and the first time the
+    path enters an obstacle's margin (None if never), with its body and obstacle."""
+    kin = build_kinematics(arm)
+    robot = arm_robot_model(kin, np.asarray(collision["base_pose"], float))
+    scene = scene_from(collision["obstacles"])
+    d = closest(robot, scene, q, p, bool(collision.get("self_collision", True)) and bool(robot.self_pairs))
+    c = d["clearance"]
+    k = int(np.argmin(c))
+    hit = np.flatnonzero(c < 0)
+    first = int(hit[0]) if hit.size else None
+    return {"min_clearance_m": float(c[k]), "min_clearance_t_s": float(t[k]), "min_clearance_body": str(d["body"][k]),
+            "min_clearance_obstacle": str(d["obstacle"][k]), "min_distance_m": float(d["distance"][k]),
+            "first_contact_t_s": None if first is None else float(t[first]),
+            "first_contact_body": None if first is None else str(d["body"][first]),
+            "first_contact_obstacle": None if first is None else str(d["obstacle"][first]),
+            "clearance_m": c}
 
 
 def _reasons(r: dict[str, Any], tol: Tolerances) -> list[str]:
@@ -205,6 +234,10 @@ def _reasons(r: dict[str, Any], tol: Tolerances) -> list[str]:
     for key, limit, unit, label in checks:
         if r[key] is not None and r[key] > limit:
             why.append(f"{label} {r[key]:.3g} {unit} > {limit:g} {unit}")
+    c = r.get("clearance")
+    if c and c["first_contact_t_s"] is not None:
+        why.append(f"enters obstacle {c['first_contact_obstacle']} (with its margin) with {c['first_contact_body']} "
+                   f"at t = {c['first_contact_t_s']:.3f} s; smallest clearance {c['min_clearance_m']:.4g} m")
     return why
 
 
@@ -229,7 +262,7 @@ def check_manifest(manifest: str | Path, fmu_paths: dict[str, str], servo: Servo
             # A non-finite start is left to the FMU, which reports the bad input itself.
             start = fmu_parameters(arm, servo, p, q0=np.nan_to_num(q[0]), qd0=np.nan_to_num(qd[0]))
             sim = fmu.simulate(t, q, qd, qdd, start, step)
-            res = assess(sim, t, q, arm, p, tr.get("events", []), servo, tol)
+            res = assess(sim, t, q, arm, p, tr.get("events", []), servo, tol, m.get("collision"))
             res.update(name=tr["name"], file=tr["file"], description=tr.get("description", ""))
             log.info("%s/%s: %s (%s)", m["study"], tr["name"], "PASS" if res["passed"] else "FAIL", res["reason"])
             results.append(res)
