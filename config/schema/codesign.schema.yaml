@@ -151,6 +151,18 @@ properties:
             segment_min_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 1.0, description: "shortest duration of a quintic segment; segments are lengthened to keep the joint limits [s]"}
             dt_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01, description: "sample step of the trajectory table [s]"}
             margin: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8, description: share of the FMU check's joint limits used}
+            planning:
+              type: object
+              additionalProperties: false
+              default: {}
+              description: "collision planning of the motion (pipeline/toolkit/planning.py): a straight joint-space segment that enters an obstacle (with its margin) is planned with the native OMPL driver, shortcut and timed like the rest; a segment the planner does not solve keeps its straight line and is an alert"
+              properties:
+                use: {type: boolean, default: true, description: "plan the colliding segments (false: straight segments only; the clearance is still reported)"}
+                planner: {enum: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL], default: RRTConnect, description: "OMPL planner of the colliding segments"}
+                resolution_rad: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.02, description: "joint-space step of the segment checks (Euclidean, rad or m)"}
+                max_checks: {type: integer, minimum: 100, maximum: 100000000, default: 200000, description: "validity checks per segment (reproducible termination)"}
+                max_samples: {type: integer, minimum: 100, maximum: 100000000, default: 100000, description: "states the planner may sample per segment"}
+                time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 20, description: "wall-time safety cap per segment [s]"}
             torque_limits:
               type: object
               additionalProperties: false

@@ -13,6 +13,7 @@ from pipeline.toolkit.motion import TorqueSettings, torque_settings
 from pipeline.toolkit.objectives import (COLLISION_NAMES, TORQUE_NAMES, TORQUE_SKIPPED, has_motors, torque_check_runs,  # noqa: F401
                                          torque_requests)
 from pipeline.toolkit.optimisation import NSGA2Settings
+from pipeline.toolkit.planning import PlanSettings
 from pipeline.toolkit.reach import Escalation
 
 SECTION = "codesign"
@@ -43,6 +44,7 @@ class Motion:
     dt_s: float
     margin: float
     torque: TorqueSettings = TorqueSettings()
+    plan: PlanSettings | None = PlanSettings()   # None: straight segments only
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,13 @@ class Case:
     reference_designs: dict[str, dict[str, float]]  # name -> {variable: value [m]}
     motion: Motion
     seed_designs: bool = True  # the arm file's and the reference designs enter NSGA-II's first population
+
+
+def _plan(c: Mapping[str, Any]) -> PlanSettings | None:
+    if not c["use"]:
+        return None
+    return PlanSettings(c["planner"], float(c["resolution_rad"]), int(c["max_checks"]), int(c["max_samples"]),
+                        float(c["time_limit_s"]))
 
 
 def case(c: Mapping[str, Any], i: int) -> Case:
@@ -123,7 +132,8 @@ def case(c: Mapping[str, Any], i: int) -> Case:
                                 float(o["eta_c"]), float(o["eta_m"]), o.get("beta"), int(o["patience"])),
         weights=w, reference_designs=refs,
         motion=Motion(int(m["n_targets"]), float(m["segment_min_s"]), float(m["dt_s"]), float(m["margin"]),
-                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits")),
+                      torque_settings(m.get("torque_limits"), f"{SECTION}.{where}.motion.torque_limits"),
+                      _plan(m["planning"])),
         seed_designs=bool(o.get("seed_designs", True)))
 
 

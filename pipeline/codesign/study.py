@@ -19,9 +19,12 @@ from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
 from pipeline.toolkit.optimisation import OptimisationResult, choose_weighted, dominates, run_nsga2, weakly_dominates
+from pipeline.toolkit.collision import arm_robot_model, closest, scene_obstacles
 from pipeline.toolkit.collision_reach import collision_check, collision_free_many, collision_report, min_clearance
+from pipeline.toolkit.planning import plan_path
 from pipeline.toolkit.reach import DesignRun, Reach, elbow_limit, spherical_wrist_filter
-from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path, sample_task
+from pipeline.toolkit.tasks import (SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path,
+                                    sample_task, sampled_stems)
 from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,
                                      build_manifest, inside_limits, limits_from_arm, segment_durations, torque_check,
                                      torque_report, torque_timing)
@@ -335,6 +338,7 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     way, notes = plan_waypoints(kin, st, r, p, picks, seed_from(seed, *case.namespace, "motion_ik"),
                                 ik_options(case, threads))
     notes = ([pool_note] if pool_note else []) + notes
+    way, planning = plan_motion(case, kin, st, p, way, seed)
     m = case.motion
     lim = motion_limits(case, kin, limits)
     Q = np.stack([w.q for w in way])
@@ -349,16 +353,25 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     motion = Motion(case.name, f"{case.name}: chosen design through {len(picks)} seeded reached targets", tuple(way),
                     durations)
     # named like its FMU-check folder (fmu_check/codesign_<case>/), so the check's summary has a row per case
+    robot = arm_robot_model(kin, st.task.base_pose)
+    collision = {"base_pose": st.task.base_pose.tolist(), "obstacles": scene_obstacles(st.task.scene()),
+                 "self_collision": bool(robot.self_pairs)}
     manifest, tables = build_manifest(f"{STUDY}_{case.name}", case.arm, dict(zip(kin.arm.design_names, p)), [motion],
-                                      m.dt_s, extra={"case": case.name})
+                                      m.dt_s, extra={"case": case.name, "collision": collision})
     df = tables[case.name]
-    X = kin.positions(df[[f"q{i + 1}" for i in range(kin.n)]].to_numpy(), p)
+    Qt = df[[f"q{i + 1}" for i in range(kin.n)]].to_numpy()
+    X = kin.positions(Qt, p)
     inside = in_keep_out(st.task, X)
+    along = closest(robot, st.task.scene(), Qt, p, bool(robot.self_pairs))
+    k_min = int(np.argmin(along["clearance"]))
+    planning["trajectory_min_clearance_m"] = float(along["clearance"][k_min])
+    planning["trajectory_min_clearance_at"] = {"t_s": float(df["t"].iloc[k_min]), "body": str(along["body"][k_min]),
+                                               "obstacle": str(along["obstacle"][k_min])}
     result = {"case": case.name, "n_targets": int(len(picks)), "targets": picks.tolist(), "n_via_points": len(way),
               "duration_s": motion.duration, "segment_durations_s": motion.durations.tolist(), "margin": m.margin,
               "tool_samples_in_keep_out": int(np.sum(inside >= 0)),
               "keep_out_hit": sorted({st.task.keep_out[k]["name"] for k in inside[inside >= 0]}),
-              "kinematic_duration_s": float(kinematic.sum()),
+              "kinematic_duration_s": float(kinematic.sum()), "planning": planning,
               "torque": ({**torque_report(df, torque_check(kin.arm, m.torque, p)), "timing": m.torque.use,
                           "margin": m.torque.margin, "infeasible": infeasible} if has_motors(kin.arm)
                          else {"skipped": TORQUE_SKIPPED.format(arm=kin.arm.name, path=kin.arm.path),
@@ -367,6 +380,54 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     log.info("%s: motion through %d targets, %.2f s, %d tool samples in keep-out volumes",
              case.name, len(picks), motion.duration, result["tool_samples_in_keep_out"])
     return manifest, tables, result
+
+
+def _target_of(label: str) -> int | None:
+    for pre in ("Pr", "T"):
+        if label.startswith(pre) and label[len(pre):].isdigit():
+            return int(label[len(pre):])
+    return None
+
+
+def plan_motion(case: Case, kin: Kinematics, st: SampledTask, p: np.ndarray, way: list[Waypoint],
+                seed: int) -> tuple[list[Waypoint], dict]:
+    """The waypoints with the via points of every planned segment (:func:`pipeline.toolkit.planning.plan_path`:
+    the straight joint-space segments that enter an obstacle planned around it with OMPL and
+    shortcut), and the report: one row per segment, the planner's failures. A segment towards or
+    from a target of a stem_sectors set has that target's own stem in its scene (towards the next
+    target on a transfer)."""
+    robot = arm_robot_model(kin, st.task.base_pose)
+    scene = st.task.scene()
+    stems = sampled_stems(st)
+    Q = np.stack([w.q for w in way])
+    G = None
+    if stems is not None:
+        G = []
+        for a, b in zip(way[:-1], way[1:]):
+            i = _target_of(b.label)
+            i = _target_of(a.label) if i is None else i
+            G.append(None if i is None else stems[i])
+    plan = case.motion.plan
+    if plan is None:
+        from pipeline.toolkit.planning import segment_clearance
+        rows = [{"segment": k, "straight_clearance_m": segment_clearance(robot, scene, Q[k], Q[k + 1], p, 0.02,
+                                                                           None if G is None else G[k])[0],
+                 "planned": False} for k in range(len(Q) - 1)]
+        return way, {"use": False, "segments": rows, "failed": []}
+    vias, rows = plan_path(robot, scene, Q, p, plan, seed_from(seed, *case.namespace, "motion_plan"), G,
+                           st.task.model_stems[0]["name"] if st.task.model_stems else "own")
+    out = [way[0]]
+    for k, (a, b) in enumerate(zip(way[:-1], way[1:])):
+        for j, q in enumerate(vias[k]):
+            out.append(Waypoint(f"{a.label}>{b.label}.{j + 1}", q))
+        out.append(b)
+        rows[k].update({"from": a.label, "to": b.label})
+    failed = [{"segment": r["segment"], "from": r["from"], "to": r["to"], "outcome": r.get("outcome"),
+               "straight_clearance_m": r["straight_clearance_m"]} for r in rows if r.get("failed")]
+    log.info("%s: %d of %d segments planned around obstacles, %d failed", case.name,
+             sum(r["planned"] for r in rows), len(rows), len(failed))
+    return out, {"use": True, "planner": plan.planner, "resolution_rad": plan.resolution, "segments": rows,
+                 "planned": int(sum(r["planned"] for r in rows)), "failed": failed}
 
 
 def empty_motion(case: Case, kin: Kinematics, p: np.ndarray, reason: str, t0: float) -> tuple[dict, dict, dict]:
@@ -379,6 +440,7 @@ def empty_motion(case: Case, kin: Kinematics, p: np.ndarray, reason: str, t0: fl
     result = {"case": case.name, "n_targets": 0, "targets": [], "n_via_points": 0, "duration_s": 0.0,
               "segment_durations_s": [], "margin": case.motion.margin, "tool_samples_in_keep_out": 0,
               "keep_out_hit": [], "kinematic_duration_s": 0.0, "empty": reason,
+              "planning": {"use": case.motion.plan is not None, "segments": [], "failed": []},
               "torque": {"skipped": reason, "timing": False, "infeasible": None},
               "notes": [], "runtime_s": time.perf_counter() - t0}
     return manifest, {case.name: pd.DataFrame(columns=cols)}, result

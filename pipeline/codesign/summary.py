@@ -83,6 +83,13 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
                              f"{motion['n_targets']} targets, quintic segments within {motion['margin']:g} of the "
                              "joint limits" + (f" and {tq['margin']:g} of the motors' {tq['which']} torques"
                                                if tq["timing"] and not tq["infeasible"] else "")))
+    pl = motion.get("planning", {})
+    if "trajectory_min_clearance_m" in pl:
+        at = pl["trajectory_min_clearance_at"]
+        rows.append(Headline("minimum clearance along the planned motion", "m", None, pl["trajectory_min_clearance_m"],
+                             f"{at['body']} to {at['obstacle']} at t = {at['t_s']:.2f} s (reference trajectory; the FMU "
+                             f"check reports it along the simulated path); {pl.get('planned', 0)} of "
+                             f"{len(pl['segments'])} segments planned around obstacles"))
     if "skipped" not in tq:
         rows += [
             Headline("peak joint torque of the motion / motor limit", "-", None, tq["peak_ratio"],
@@ -127,9 +134,16 @@ def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
                    f"{tq['payload_kg']:g} kg) against its motors' {case.motion.torque.which} torques; "
                    + (f"segments lengthened until every torque is within {case.motion.torque.margin:g} of its limit."
                       if case.motion.torque.use else "timing by the kinematic limits only (torque_limits.use false)."))
+    pl = motion.get("planning", {})
+    out.append("Motions: every straight joint-space segment is checked against the task's obstacles (with margins) "
+               "and, where it enters one, planned around it with the native OMPL driver "
+               f"({pl.get('planner', 'RRTConnect')}), shortcut, then timed by the same limits."
+               if pl.get("use") else "Motions are straight joint-space segments (motion.planning.use false): "
+               "their clearance is reported, not planned.")
     if motion["tool_samples_in_keep_out"]:
-        out.append(f"The planned tool path enters keep-out volume(s) {motion['keep_out_hit']} at "
-                   f"{motion['tool_samples_in_keep_out']} samples: motions are not collision-planned (reported, not fixed).")
+        out.append(f"The tool path enters keep-out volume(s) {motion['keep_out_hit']} at "
+                   f"{motion['tool_samples_in_keep_out']} samples (a volume the planner's capsules may touch "
+                   "within the margin, or a segment the planner did not solve).")
     return out
 
 
@@ -142,6 +156,9 @@ def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[
     out = [f"{t['name']} failed the FMU check: {t['reason']}" for t in fmu["trajectories"] if not t["passed"]]
     if motion.get("empty"):
         out.append(f"no motion planned: {motion['empty']}")
+    for f in motion.get("planning", {}).get("failed", []):
+        out.append(f"motion segment {f['segment']} ({f['from']} -> {f['to']}) not planned ({f['outcome']}): its straight "
+                   f"line keeps clearance {f['straight_clearance_m']:.4g} m")
     tq = motion["torque"]
     if tq.get("infeasible"):
         out.append(f"torque-aware timing refused (kinematic timing kept): {tq['infeasible']}")

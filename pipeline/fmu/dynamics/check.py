@@ -23,7 +23,7 @@ import pandas as pd
 from casadi_models import load_arm
 from casadi_models.arm import Arm
 from casadi_models.dynamics import Dynamics, build_dynamics, torque_limits, torque_usage
-from pipeline.fmu.servo.check import ManifestError, load_reference, read_manifest
+from pipeline.fmu.servo.check import ManifestError, clearance_along, load_reference, read_manifest
 from pipeline.fmu.dynamics.model import FLAGS, SIGNALS, DynamicsSettings, dynamics_parameters
 from pipeline.fmu.servo.model import POSE_NAMES
 from pipeline.fmu.simulate import FMUInstance
@@ -175,6 +175,14 @@ def check_torques(manifest: str | Path, fmu_paths: dict[str, str], settings: Dyn
             start = dynamics_parameters(arm, settings, p, q0=np.nan_to_num(q[0]), qd0=np.nan_to_num(qd[0]))
             sim = fmu.simulate(t, q, qd, qdd, start, step)
             res = assess_torques(sim, ref, arm, p, dyn, settings)
+            if sim.ok and m.get("collision") is not None:   # along the simulated (dynamic) path
+                c = clearance_along(sim.t, sim.signals["q"], arm, p, m["collision"])
+                c.pop("clearance_m")
+                res["clearance"] = c
+                if c["first_contact_t_s"] is not None:
+                    res["reasons"].append(f"enters obstacle {c['first_contact_obstacle']} (with its margin) with "
+                                          f"{c['first_contact_body']} at t = {c['first_contact_t_s']:.3f} s")
+                    res["passed"], res["reason"] = False, "; ".join(res["reasons"])
             res.update(name=tr["name"], file=tr["file"], description=tr.get("description", ""))
             log.info("%s/%s: %s (%s)", m["study"], tr["name"], "PASS" if res["passed"] else "FAIL", res["reason"])
             results.append(res)
