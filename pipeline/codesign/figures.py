@@ -111,3 +111,24 @@ def plot_motion(df: pd.DataFrame, motion: Mapping[str, Any], fmu: Mapping[str, A
     if n and len(df):
         ax.legend(ncol=4, fontsize=7)
     save(fig, path)
+
+
+def plot_case_clearance(case, st: SampledTask, df: pd.DataFrame, manifest: Mapping[str, Any], path: str | Path) -> None:
+    """The scene and the clearance of the case's motion (:func:`pipeline.toolkit.collision_figures.plot_clearance`);
+    an empty motion gets the scene alone."""
+    from casadi_models import kinematics
+    from pipeline.toolkit.collision import arm_robot_model
+    from pipeline.toolkit.collision_figures import draw_scene, plot_clearance
+    kin = kinematics(case.arm)
+    robot = arm_robot_model(kin, st.task.base_pose)
+    if len(df) == 0:
+        fig = plt.figure(figsize=(6, 5))
+        ax = fig.add_subplot(projection="3d")
+        draw_scene(ax, st.task.scene())
+        ax.set_title(f"{case.name}: no motion (nothing reached)")
+        save(fig, path)
+        return
+    p = kin.arm.design_vector(manifest["design"])
+    Q = df[[f"q{i + 1}" for i in range(kin.n)]].to_numpy()
+    plot_clearance(robot, st.task.scene(), df["t"].to_numpy(), Q, p, f"{case.name}: clearance of the chosen design's "
+                   "motion", path)

@@ -106,6 +106,14 @@ rule codesign_motion:
             case="{case}",
             figure="motion of the chosen design",
         ),
+        clearance_fig=figure(
+            f"{CD_DIR}/clearance.png",
+            "codesign_clearance.rst",
+            category="codesign/{case}",
+            subcategory="case",
+            case="{case}",
+            figure="clearance of the motion and the scene at its closest approach",
+        ),
     params:
         case=lambda w: CASE_CFG[w.case],
         seed=config["seed"],

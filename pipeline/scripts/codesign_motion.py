@@ -5,7 +5,7 @@ from pathlib import Path
 import pandas as pd
 
 from pipeline.core.io import read_json, write_json
-from pipeline.codesign.figures import plot_motion
+from pipeline.codesign.figures import plot_case_clearance, plot_motion
 from pipeline.codesign.settings import case as case_settings
 from pipeline.codesign.study import motion_study, read_targets
 from pipeline.core.logs import redirect_log
@@ -23,3 +23,4 @@ with redirect_log(snakemake.log[0]):
         write_trajectory(tables[case.name], out.trajectory)
     write_json(result, out.result)
     plot_motion(tables[case.name], result, None, out.motion_fig)
+    plot_case_clearance(case, st, tables[case.name], manifest, out.clearance_fig)
