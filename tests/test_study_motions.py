@@ -123,6 +123,17 @@ def test_tomato_harvest_motions_pick_within_the_band_and_repeat():
             # pre-approach: the same orientation, 5 cm back along the tool Z axis
             np.testing.assert_allclose(Tpre[:3, :3], T[:3, :3], atol=1e-4)
             np.testing.assert_allclose(T[:3, 3] - Tpre[:3, 3], 0.05 * T[:3, 2], atol=1e-4)
+    # among the stem: each trajectory carries its bunch's main stem; where nothing failed to plan,
+    # the timed reference path keeps the margin (checked at the table's samples)
+    from pipeline.toolkit.collision import arm_robot_model, clearances, scene_from
+    robot = arm_robot_model(kin)
+    plans = {b["trajectory"]: b["planning"] for b in sc["bunches"] if b["trajectory"]}
+    for e in m1["trajectories"]:
+        assert [o["name"] for o in e["collision"]["obstacles"]] == ["main_stem"]
+        Q = t1[e["name"]][[f"q{i + 1}" for i in range(kin.n)]].to_numpy()
+        c = clearances(robot, scene_from(e["collision"]["obstacles"]), Q, p)["min"]
+        if not plans[e["name"]]["failed"]:
+            assert c.min() >= -1e-3, (e["name"], c.min())
 
 
 def test_vine_waypoints_follow_the_path_and_stop_at_the_first_unsolved_segment():

@@ -141,6 +141,26 @@ properties:
       min_segment_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 0.5,
                       description: "shortest quintic segment [s]; longer where the limits need it"}
       dt_s: {type: number, minimum: 1.0e-4, maximum: 0.1, default: 0.01, description: "sample step of the trajectory tables [s]"}
+      collision:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          the picking motions among the plant (beyond the paper, which plans no motions): each bunch's
+          main stem is a capsule through its crossing point A; a pick or pre-approach posture whose bodies
+          (arm file collision block) come closer than the margin gets further IK starts, and every straight
+          segment that enters the stem is planned around it with the native OMPL driver (pipeline/toolkit/planning.py)
+        properties:
+          use: {type: boolean, default: true, description: "check and plan the motions against the stems (false: straight segments, no clearance)"}
+          stem_radius_m: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.006, description: "radius of the main stem [m] (assumption: 12 mm stems)"}
+          stem_length_m: {type: number, exclusiveMinimum: 0, maximum: 2, default: 0.15, description: "the stem reaches this far either side of the crossing point A along the stem direction [m]"}
+          margin_m: {type: number, minimum: 0, maximum: 0.1, default: 0.005, description: "clearance the arm's bodies keep from the stem [m]"}
+          tries: {type: integer, minimum: 0, maximum: 1000, default: 8, description: "further seeded IK starts for a pick whose posture collides"}
+          planner: {enum: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL], default: RRTConnect, description: "OMPL planner of the colliding segments"}
+          resolution_rad: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.02, description: "joint-space step of the segment checks [rad]"}
+          max_checks: {type: integer, minimum: 100, maximum: 100000000, default: 200000, description: "validity checks per planned segment"}
+          max_samples: {type: integer, minimum: 100, maximum: 100000000, default: 100000, description: "states the planner may sample per segment"}
+          time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 20, description: "wall-time safety cap per segment [s]"}
       torque_limits:
         type: object
         additionalProperties: false

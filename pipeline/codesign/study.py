@@ -19,9 +19,9 @@ from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
 from pipeline.toolkit.optimisation import OptimisationResult, choose_weighted, dominates, run_nsga2, weakly_dominates
-from pipeline.toolkit.collision import arm_robot_model, closest, scene_obstacles
+from pipeline.toolkit.collision import arm_robot_model, closest
 from pipeline.toolkit.collision_reach import collision_check, collision_free_many, collision_report, min_clearance
-from pipeline.toolkit.planning import plan_path
+from pipeline.toolkit.planning import collision_block, planned_waypoints, segment_clearance
 from pipeline.toolkit.reach import DesignRun, Reach, elbow_limit, spherical_wrist_filter
 from pipeline.toolkit.tasks import (SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path,
                                     sample_task, sampled_stems)
@@ -354,8 +354,7 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
                     durations)
     # named like its FMU-check folder (fmu_check/codesign_<case>/), so the check's summary has a row per case
     robot = arm_robot_model(kin, st.task.base_pose)
-    collision = {"base_pose": st.task.base_pose.tolist(), "obstacles": scene_obstacles(st.task.scene()),
-                 "self_collision": bool(robot.self_pairs)}
+    collision = collision_block(robot, st.task.scene())
     manifest, tables = build_manifest(f"{STUDY}_{case.name}", case.arm, dict(zip(kin.arm.design_names, p)), [motion],
                                       m.dt_s, extra={"case": case.name, "collision": collision})
     df = tables[case.name]
@@ -409,25 +408,15 @@ def plan_motion(case: Case, kin: Kinematics, st: SampledTask, p: np.ndarray, way
             G.append(None if i is None else stems[i])
     plan = case.motion.plan
     if plan is None:
-        from pipeline.toolkit.planning import segment_clearance
         rows = [{"segment": k, "straight_clearance_m": segment_clearance(robot, scene, Q[k], Q[k + 1], p, 0.02,
                                                                            None if G is None else G[k])[0],
                  "planned": False} for k in range(len(Q) - 1)]
         return way, {"use": False, "segments": rows, "failed": []}
-    vias, rows = plan_path(robot, scene, Q, p, plan, seed_from(seed, *case.namespace, "motion_plan"), G,
-                           st.task.model_stems[0]["name"] if st.task.model_stems else "own")
-    out = [way[0]]
-    for k, (a, b) in enumerate(zip(way[:-1], way[1:])):
-        for j, q in enumerate(vias[k]):
-            out.append(Waypoint(f"{a.label}>{b.label}.{j + 1}", q))
-        out.append(b)
-        rows[k].update({"from": a.label, "to": b.label})
-    failed = [{"segment": r["segment"], "from": r["from"], "to": r["to"], "outcome": r.get("outcome"),
-               "straight_clearance_m": r["straight_clearance_m"]} for r in rows if r.get("failed")]
-    log.info("%s: %d of %d segments planned around obstacles, %d failed", case.name,
-             sum(r["planned"] for r in rows), len(rows), len(failed))
-    return out, {"use": True, "planner": plan.planner, "resolution_rad": plan.resolution, "segments": rows,
-                 "planned": int(sum(r["planned"] for r in rows)), "failed": failed}
+    out, report = planned_waypoints(robot, scene, way, p, plan, seed_from(seed, *case.namespace, "motion_plan"), G,
+                                    st.task.model_stems[0]["name"] if st.task.model_stems else "own")
+    log.info("%s: %d of %d segments planned around obstacles, %d failed", case.name, report["planned"],
+             len(report["segments"]), len(report["failed"]))
+    return out, report
 
 
 def empty_motion(case: Case, kin: Kinematics, p: np.ndarray, reason: str, t0: float) -> tuple[dict, dict, dict]:

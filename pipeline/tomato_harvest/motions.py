@@ -11,6 +11,11 @@ peduncle in the tool's X-Y plane): the pre-approach pose is the solved picking p
 posture. A peduncle whose picking or pre-approach pose has no IK solution is skipped and
 recorded. Trajectory: home -> (pre-approach -> pick -> pre-approach) per peduncle, every
 segment a jtraj quintic with limit-keeping timing.
+
+Among the plant (``motions.collision``, beyond the paper): each bunch's main stem is a capsule
+through its crossing point; a pick whose posture collides with it (arm file collision block)
+gets further IK starts, every straight segment entering it is planned around it (native OMPL,
+:mod:`pipeline.toolkit.planning`), and each trajectory carries its stem to the FMU checks.
 """
 from __future__ import annotations
 
@@ -24,6 +29,8 @@ import pandas as pd
 from casadi_models.arm_files import load_arm
 from casadi_models.ik import AxisFreeTarget, IKOptions, PoseTarget, solve_ik
 from casadi_models.kinematics import Kinematics, kinematics
+from pipeline.toolkit.collision import Scene, arm_robot_model, clearances, scene_from
+from pipeline.toolkit.planning import collision_block, plan_settings, planned_waypoints
 from pipeline.toolkit.sampling import rng_from
 from pipeline.toolkit.motion import (Motion, Waypoint, approach_and_back, backed_off, build_manifest, inside_limits,
                                      motion_settings, segment_durations)
@@ -62,9 +69,28 @@ def solve_pick(kin: Kinematics, T: np.ndarray, p: np.ndarray, q_prev: np.ndarray
     return (q, r2.q[0]) if r2.success[0] else None
 
 
+def free_pick(kin: Kinematics, T: np.ndarray, p: np.ndarray, q_prev: np.ndarray, pk: Picking, offset: float,
+              seed: int, free, tries: int) -> tuple[tuple[np.ndarray, np.ndarray] | None, bool]:
+    """:func:`solve_pick`, then, while its pick or pre-approach posture collides (``free(Q)`` False),
+    up to ``tries`` further seeded random starts without restarts. Returns the postures (the
+    first solution if none is free) and whether they are free."""
+    got = solve_pick(kin, T, p, q_prev, pk, offset, seed)
+    if got is None or free is None or free(np.stack(got)):
+        return got, got is not None
+    lo, hi = kin.arm.joint_limits(p)
+    rng = np.random.default_rng([seed, 0xC0111DE])
+    for _ in range(tries):
+        alt = solve_pick(kin, T, p, rng.uniform(lo, hi), pk, offset, seed, restarts=0)
+        if alt is not None and free(np.stack(alt)):
+            return alt, True
+    return got, False
+
+
 def bunch_waypoints(kin: Kinematics, T: np.ndarray, rows: np.ndarray, p: np.ndarray, pk: Picking, offset: float,
-                    home: np.ndarray, seed: int, want: int) -> tuple[list[Waypoint], list[int], list[int]]:
-    """Waypoints through up to ``want`` of the poses ``T[rows]`` (in the given order).
+                    home: np.ndarray, seed: int, want: int, free=None, tries: int = 0
+                    ) -> tuple[list[Waypoint], list[int], list[int]]:
+    """Waypoints through up to ``want`` of the poses ``T[rows]`` (in the given order); with a
+    collision test ``free`` (postures (k, n) -> bool) a colliding pick gets ``tries`` further starts.
 
     Returns the waypoints (home first), the picked rows and the skipped rows.
     """
@@ -72,7 +98,7 @@ def bunch_waypoints(kin: Kinematics, T: np.ndarray, rows: np.ndarray, p: np.ndar
     for i in rows:
         if len(picked) == want:
             break
-        got = solve_pick(kin, T[i], p, q_prev, pk, offset, seed)
+        got, _ = free_pick(kin, T[i], p, q_prev, pk, offset, seed, free, tries)
         if got is None:
             skipped.append(int(i))
             continue
@@ -98,22 +124,34 @@ def motions_study(section: Mapping[str, Any], seed: int, table: pd.DataFrame,
     T, model = poses(table), table["model"].to_numpy()
     rng = rng_from(seed, STUDY, "motions")
     s_ik = int(rng_from(seed, STUDY, "motions_ik").integers(2**31))
-    motions, bunches = [], []
+    motions, bunches, collisions = [], [], {}
+    col = c["collision"]
+    robot = arm_robot_model(kin)   # the poses are in the base frame
+    s_plan = int(rng_from(seed, STUDY, "motions_plan").integers(2**31))
     for m in rng.permutation(np.unique(model)):
         if len(motions) == c["n_bunches"]:
             break
         rows = rng.permutation(np.flatnonzero(model == m))
-        wps, picked, skipped = bunch_waypoints(kin, T, rows, p, pk, ms.pre_approach, home, s_ik, c["picks_per_bunch"])
+        scene = bunch_scene(table, int(m), col) if col["use"] else None
+        free = None if scene is None else (lambda Q, scene=scene: bool(np.all(clearances(robot, scene, Q, p)["min"] >= 0)))
+        wps, picked, skipped = bunch_waypoints(kin, T, rows, p, pk, ms.pre_approach, home, s_ik, c["picks_per_bunch"],
+                                               free, int(col["tries"]))
         if not picked:
             bunches.append({"model": int(m), "picked_rows": [], "skipped_rows": skipped, "trajectory": None})
             continue
         name = f"bunch_{len(motions)}"
         wps = inside_limits(wps, *arm.joint_limits(p))
+        planning = None
+        if scene is not None:
+            wps, planning = planned_waypoints(robot, scene, wps, p, plan_settings(col), s_plan + len(motions))
+            wps = inside_limits(wps, *arm.joint_limits(p))
+            collisions[name] = collision_block(robot, scene)
         Q = np.stack([w.q for w in wps])
         dur = segment_durations(Q, ms.T_min, ms.dt, lim, kin, p, torque=ms.torque_timing(arm, p))
         motions.append(Motion(name, f"bunch model {int(m)}: home, then {len(picked)} peduncles (pre-approach "
                               f"{ms.pre_approach:g} m back along tool Z, pick, back)", tuple(wps), dur))
-        bunches.append({"model": int(m), "picked_rows": picked, "skipped_rows": skipped, "trajectory": name})
+        bunches.append({"model": int(m), "picked_rows": picked, "skipped_rows": skipped, "trajectory": name,
+                        "planning": planning})
         log.info("%s (model %d): %d picked, %d skipped, %.2f s", name, m, len(picked), len(skipped), motions[-1].duration)
     if len(motions) < c["n_bunches"]:
         raise ValueError(f"config {STUDY}.motions.n_bunches: only {len(motions)} of the {len(np.unique(model))} "
@@ -130,4 +168,18 @@ def motions_study(section: Mapping[str, Any], seed: int, table: pd.DataFrame,
                        "limits": {"qd_max": lim.qd_max.tolist(), "qdd_max": lim.qdd_max.tolist(),
                                   "v_tool_max_m_s": lim.v_tool_max, "margin": lim.margin}},
              "runtime_s": time.perf_counter() - t0}
-    return build_manifest(STUDY, arm.name, design, motions, ms.dt, extra)
+    manifest, tables = build_manifest(STUDY, arm.name, design, motions, ms.dt, extra)
+    for tr in manifest["trajectories"]:   # each bunch among its own stem (the FMU checks' clearance)
+        if tr["name"] in collisions:
+            tr["collision"] = collisions[tr["name"]]
+    return manifest, tables
+
+
+def bunch_scene(table: pd.DataFrame, model: int, col: Mapping[str, Any]) -> Scene:
+    """The main stem of bunch ``model`` as a capsule through its crossing point A along s (base frame)."""
+    row = table[table["model"] == model].iloc[0]
+    A = row[["A_x", "A_y", "A_z"]].to_numpy(float)
+    s = row[["s_x", "s_y", "s_z"]].to_numpy(float)
+    L = float(col["stem_length_m"])
+    return scene_from([{"name": "main_stem", "kind": "capsule", "a": A - L * s, "b": A + L * s,
+                        "radius": float(col["stem_radius_m"]), "margin": float(col["margin_m"])}])

@@ -130,3 +130,35 @@ def plan_path(robot: RobotModel, scene: Scene, Q: np.ndarray, p, settings: PlanS
         vias.append(path[1:-1])
         rows.append(row)
     return vias, rows
+
+
+def plan_settings(c) -> PlanSettings:
+    """:class:`PlanSettings` of a validated config block (``planner``, ``resolution_rad``,
+    ``max_checks``, ``max_samples``, ``time_limit_s``)."""
+    return PlanSettings(c["planner"], float(c["resolution_rad"]), int(c["max_checks"]), int(c["max_samples"]),
+                        float(c["time_limit_s"]))
+
+
+def planned_waypoints(robot: RobotModel, scene: Scene, way: list, p, settings: PlanSettings, seed: int,
+                      G: Sequence[np.ndarray | None] | None = None, own_name: str = "own") -> tuple[list, dict]:
+    """The waypoints (:class:`pipeline.toolkit.motion.Waypoint`) with the via points of every planned
+    segment inserted (labelled ``<from>><to>.<k>``) and the report: one row per segment (from, to,
+    straight clearance, planned, outcome), the count planned and the failures."""
+    from .motion import Waypoint
+    Q = np.stack([w.q for w in way])
+    vias, rows = plan_path(robot, scene, Q, p, settings, seed, G, own_name)
+    out = [way[0]]
+    for k, (a, b) in enumerate(zip(way[:-1], way[1:])):
+        out += [Waypoint(f"{a.label}>{b.label}.{j + 1}", q) for j, q in enumerate(vias[k])]
+        out.append(b)
+        rows[k].update({"from": a.label, "to": b.label})
+    failed = [{"segment": r["segment"], "from": r["from"], "to": r["to"], "outcome": r.get("outcome"),
+               "straight_clearance_m": r["straight_clearance_m"]} for r in rows if r.get("failed")]
+    return out, {"use": True, "planner": settings.planner, "resolution_rad": settings.resolution, "segments": rows,
+                 "planned": int(sum(r["planned"] for r in rows)), "failed": failed}
+
+
+def collision_block(robot: RobotModel, scene: Scene) -> dict:
+    """The manifest's ``collision`` entry of a scene (read by the FMU checks' clearance)."""
+    return {"base_pose": np.asarray(robot.T_base, float).tolist(), "obstacles": scene_obstacles(scene),
+            "self_collision": bool(robot.self_pairs)}

@@ -175,8 +175,9 @@ def check_torques(manifest: str | Path, fmu_paths: dict[str, str], settings: Dyn
             start = dynamics_parameters(arm, settings, p, q0=np.nan_to_num(q[0]), qd0=np.nan_to_num(qd[0]))
             sim = fmu.simulate(t, q, qd, qdd, start, step)
             res = assess_torques(sim, ref, arm, p, dyn, settings)
-            if sim.ok and m.get("collision") is not None:   # along the simulated (dynamic) path
-                c = clearance_along(sim.t, sim.signals["q"], arm, p, m["collision"])
+            col = tr.get("collision", m.get("collision"))  # a trajectory's own scene, else the manifest's
+            if sim.ok and col is not None:   # along the simulated (dynamic) path
+                c = clearance_along(sim.t, sim.signals["q"], arm, p, col)
                 c.pop("clearance_m")
                 res["clearance"] = c
                 if c["first_contact_t_s"] is not None:

@@ -262,7 +262,7 @@ def check_manifest(manifest: str | Path, fmu_paths: dict[str, str], servo: Servo
             # A non-finite start is left to the FMU, which reports the bad input itself.
             start = fmu_parameters(arm, servo, p, q0=np.nan_to_num(q[0]), qd0=np.nan_to_num(qd[0]))
             sim = fmu.simulate(t, q, qd, qdd, start, step)
-            res = assess(sim, t, q, arm, p, tr.get("events", []), servo, tol, m.get("collision"))
+            res = assess(sim, t, q, arm, p, tr.get("events", []), servo, tol, tr.get("collision", m.get("collision")))
             res.update(name=tr["name"], file=tr["file"], description=tr.get("description", ""))
             log.info("%s/%s: %s (%s)", m["study"], tr["name"], "PASS" if res["passed"] else "FAIL", res["reason"])
             results.append(res)
