@@ -128,6 +128,30 @@ def check_keep_out(df: pd.DataFrame, name: str, P: np.ndarray, segments: list[di
     return _group("keep_out", name, df["t"].to_numpy(), seg, transfer & (depth > 0), depth, 0.0, None)
 
 
+def body_clearance(df: pd.DataFrame, kin: Kinematics, base: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                   margin: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Clearance [m] of the arm's capsule bodies (arm file collision block) to the crown box
+    [lo, hi] (world) less ``margin`` at every sample, with the closest body per sample."""
+    from pipeline.toolkit.collision import arm_robot_model, closest, scene_from
+    _, q, _, _ = joint_arrays(df)
+    T = np.eye(4)
+    T[:3, 3] = base
+    robot = arm_robot_model(kin, T)
+    scene = scene_from([{"name": "crown", "kind": "box", "centre": (lo + hi) / 2, "half_extents": (hi - lo) / 2,
+                         "margin": margin}])
+    # the arm's own links are not this check's business (the planner keeps them apart): scene only
+    d = closest(robot, scene, q, None, self_collision=False)
+    return d["clearance"], d["body"], d["obstacle"]
+
+
+def check_clearance(df: pd.DataFrame, name: str, clearance: np.ndarray, segments: list[dict]) -> list[Violation]:
+    """No body of the arm within the keep-out margin of the crown on a transfer segment (between
+    Pr and H): the keep-out check of the tool point extended to every capsule of the arm."""
+    seg = df["segment"].to_numpy()
+    transfer = np.isin(seg, [s["id"] for s in segments if s["kind"] == "transfer"])
+    return _group("clearance", name, df["t"].to_numpy(), seg, transfer & (clearance < 0), -clearance, 0.0, None)
+
+
 def peaks(df: pd.DataFrame) -> dict[str, list[float]]:
     """Peak |qd| [rad/s] and |qdd| [rad/s^2] per joint."""
     _, _, qd, qdd = joint_arrays(df)

@@ -246,6 +246,7 @@ def trajectory_study(section: Mapping[str, Any], seed: int) -> tuple[dict, dict,
                            "height": scene.canopy.height, "width": scene.canopy.width,
                            "thickness": scene.canopy.thickness},
         "keep_out_world_m": {"lo": lo.tolist(), "hi": hi.tolist()},
+        "keep_out_margin_m": float(scene.orchard.keep_out_margin),
         "segment_duration_s": ts.T, "dt_s": ts.dt,
         "orchard_apples": [a.position.tolist() for a in scene.apples["orchard"]],
         "orchard_skipped": scene.plans["orchard"].skipped}
@@ -282,8 +283,16 @@ def checks_study(section: Mapping[str, Any], manifest: dict, tables: dict) -> tu
                  + ck.check_keep_out(df, name, P, entry["segments"], ko_lo, ko_hi))
         transfer = np.isin(df["segment"].to_numpy(), [s["id"] for s in entry["segments"] if s["kind"] == "transfer"])
         depth = ck.penetration(P, ko_lo, ko_hi)
+        crown = manifest["scene"]["canopy_world_m"]
+        margin = float(manifest["scene"].get("keep_out_margin_m", 0.0))
+        clear, body, _ = ck.body_clearance(df, kin, base, np.asarray(crown["lo"]), np.asarray(crown["hi"]), margin)
+        found += ck.check_clearance(df, name, clear, entry["segments"])
+        k_min = int(np.argmin(np.where(transfer, clear, np.inf))) if transfer.any() else None
         per[name] = {**ck.peaks(df), "tool_speed_peak_m_s": float(v.max()),
                      "min_keep_out_clearance_transfer_m": float(-depth[transfer].max()) if transfer.any() else None,
+                     "min_body_clearance_transfer_m": float(clear[k_min]) if k_min is not None else None,
+                     "min_body_clearance_transfer_body": str(body[k_min]) if k_min is not None else None,
+                     "min_body_clearance_transfer_t_s": float(df["t"].iloc[k_min]) if k_min is not None else None,
                      "max_approach_deviation_m": ck.approach_deviation(P, df["segment"].to_numpy(), entry["segments"]),
                      "duration_s": float(df["t"].iloc[-1]), "n_samples": int(len(df)),
                      "torque": torque_report(df, tt),
