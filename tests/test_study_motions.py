@@ -83,6 +83,12 @@ def test_the_fmu_check_of_the_prrpr_pruning_motions_passes(prune, tmp_path):
         assert r["max_joint_error_m"] < TOL.joint_m and r["max_joint_error_rad"] < TOL.joint_rad
         assert r["max_pick_position_error_m"] < TOL.pick_position_m and len(r["picks"]) == 2
         assert r["peak_velocity_ratio"] <= 1.0
+        # among the trajectory's branches: the co-simulated path keeps the margin
+        assert r["clearance"]["first_contact_t_s"] is None and r["clearance"]["min_clearance_m"] >= 0
+    col = manifest["scene"]["collision"]
+    assert 0 < col["collision_free_forms"] <= col["reachable_forms"]
+    print("tomato_prune collision", {k: v for k, v in col.items() if k != "planning"},
+          {k: (v["planned"], len(v["failed"])) for k, v in col["planning"].items()})
 
 
 def test_prune_motions_keep_their_limits(prune):

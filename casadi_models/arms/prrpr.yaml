@@ -24,6 +24,13 @@ design_variables:
   d4max: {value: 440, lower: 100, upper: 1000}
 # Inertial data: the paper states none. A stated construction model (assumption); the
 # telescope (joint 4) carries a tube as long as its stroke d4max, so d4max sets its mass.
+# the 390 mm wrist row (d5) contains the pruning cutter (assumption: 150 mm, its 60 mm blades the
+# part that must reach the branch); capsules for collision checks (assumption: the 60 mm tubes)
+end_effector_length: 150
+collision:
+  link_radius: 30
+  end_effector: {radius: 30, length: 150, tip: 60}
+  source: "assumption: 60 mm tubes (dynamics.construction), a 60 mm cutter with 60 mm blades"
 dynamics:
   source: "Construction model (assumption; Ma et al. 2024 give no masses, motors or payload)"
   units: {mass: kg}

@@ -172,6 +172,25 @@ properties:
       min_segment_s: {type: number, exclusiveMinimum: 0, maximum: 60, default: 0.5,
                       description: "shortest quintic segment [s]; longer where the limits need it"}
       dt_s: {type: number, minimum: 1.0e-4, maximum: 0.1, default: 0.01, description: "sample step of the trajectory tables [s]"}
+      collision:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          the approach among the branches (beyond the paper): each sampled branch is a capsule from the
+          cut point D back towards the main stem; only forms whose cut and pre-approach postures keep the
+          margin from their own branch (arm file collision block) are sampled, each trajectory's branches
+          are its scene, and every straight segment entering one is planned around it (native OMPL)
+        properties:
+          use: {type: boolean, default: true, description: "check and plan the motions among the branches (false: straight segments, no clearance)"}
+          branch_radius_m: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.005, description: "radius of a lateral branch [m] (assumption: 10 mm branches)"}
+          branch_length_m: {type: number, exclusiveMinimum: 0, maximum: 2, default: 0.1, description: "the branch from D back along -l towards the main stem [m] (assumption)"}
+          margin_m: {type: number, minimum: 0, maximum: 0.1, default: 0.005, description: "clearance the arm's bodies keep from the branches [m]"}
+          planner: {enum: [RRT, LazyRRT, RRTConnect, KPIECE, BKPIECE, LBKPIECE, EST, SBL], default: RRTConnect, description: "OMPL planner of the colliding segments"}
+          resolution_rad: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.02, description: "joint-space step of the segment checks (rad, m)"}
+          max_checks: {type: integer, minimum: 100, maximum: 100000000, default: 200000, description: "validity checks per planned segment"}
+          max_samples: {type: integer, minimum: 100, maximum: 100000000, default: 100000, description: "states the planner may sample per segment"}
+          time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 3600, default: 20, description: "wall-time safety cap per segment [s]"}
       torque_limits:
         type: object
         additionalProperties: false
