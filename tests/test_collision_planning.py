@@ -13,6 +13,7 @@ from casadi_models.ik import IKOptions
 from pipeline.core.config import ROOT
 from pipeline.fmu.build import build_fmu
 from pipeline.fmu.servo.check import Tolerances, check_manifest
+from pipeline.fmu.servo.figures import plot_clearance
 from pipeline.fmu.servo.model import ServoSettings
 from pipeline.toolkit.collision import arm_robot_model, clearances, scene_from, scene_obstacles
 from pipeline.toolkit.collision_reach import collision_check, collision_free_many
@@ -77,9 +78,11 @@ def test_wall_straight_collides_planned_does_not_fmu_confirms(world, tmp_path, f
     motions = [_motion(kin, [a, b], "straight"), _motion(kin, list(path), "planned")]
     manifest, tables = build_manifest("wall", ARM, {}, motions, 0.01, extra={"collision": col})
     write_manifest(tmp_path / "m" / "manifest.json", manifest, tables)
-    check, _ = check_manifest(tmp_path / "m" / "manifest.json", {ARM: str(fmu)}, servo,
-                              Tolerances(0.01, 0.005, 0.01, 0.002), 0.01)
+    check, sims = check_manifest(tmp_path / "m" / "manifest.json", {ARM: str(fmu)}, servo,
+                                 Tolerances(0.01, 0.005, 0.01, 0.002), 0.01)
     straight, planned = check["trajectories"]
+    plot_clearance(check, sims, manifest, tmp_path / "clearance.png")
+    assert (tmp_path / "clearance.png").stat().st_size > 0
     assert not straight["passed"] and straight["clearance"]["first_contact_t_s"] is not None
     assert "enters obstacle" in straight["reason"] and straight["clearance"]["first_contact_obstacle"] == "wall"
     assert planned["passed"], planned["reason"]

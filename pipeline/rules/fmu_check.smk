@@ -158,6 +158,14 @@ rule fmu_check:
             study="{study}",
             figure="tool paths",
         ),
+        clearance=figure(
+            f"{RESULTS}/fmu_check/{{study}}/clearance.png",
+            "fmu_clearance.rst",
+            category="fmu_check",
+            subcategory="co-simulation",
+            study="{study}",
+            figure="clearance along the simulated paths",
+        ),
     params:
         section=FMU_CFG,
         arms=lambda w: [FMU_PLAN.arms[w.study]],

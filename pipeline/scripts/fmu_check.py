@@ -3,7 +3,8 @@ import time
 
 from pipeline.core.io import write_json
 from pipeline.fmu.servo.check import Tolerances, check_manifest, simulated_table
-from pipeline.fmu.servo.figures import plot_joints, plot_tool_paths
+from pipeline.core.io import read_json
+from pipeline.fmu.servo.figures import plot_clearance, plot_joints, plot_tool_paths
 from pipeline.fmu.servo.model import ServoSettings
 from pipeline.core.logs import redirect_log
 
@@ -17,3 +18,4 @@ with redirect_log(snakemake.log[0]):
     simulated_table(sims).to_csv(out.simulated, index=False, float_format="%.9g")
     plot_joints(check, sims, out.joints)
     plot_tool_paths(check, sims, out.tool_path)
+    plot_clearance(check, sims, read_json(snakemake.input.manifest), out.clearance)

@@ -157,3 +157,37 @@ def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
                  color=STUDY_COLOURS["fmu_check"])
     fig.tight_layout(rect=(0, 0, 1, 0.94))  # room for the suptitle
     save(fig, out)
+
+
+def plot_clearance(check: dict, sims: dict[str, SimResult], manifest: dict, out: str | Path) -> None:
+    """The clearance [mm] of the arm's bodies to each trajectory's scene along the simulated path
+    over time (:func:`pipeline.fmu.servo.check.clearance_along`), the first entry into an
+    obstacle's margin marked; a figure saying so where the manifest has no scene."""
+    from pipeline.fmu.servo.check import clearance_along
+    if _nothing(check, out):
+        return
+    arm = load_arm(check["arm"])
+    p = arm.design_vector(check["design"])
+    scenes = {tr["name"]: tr.get("collision", manifest.get("collision")) for tr in manifest["trajectories"]}
+    rows = [r for r in check["trajectories"] if scenes.get(r["name"]) is not None and r["name"] in sims
+            and sims[r["name"]].ok]
+    fig, ax = plt.subplots(figsize=(7.5, 3.8))
+    if not rows:
+        ax.text(0.5, 0.5, f"{check['study']}: its motions carry no obstacle scene (not collision-checked here)",
+                ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        save(fig, out)
+        return
+    for r in rows:
+        sim = sims[r["name"]]
+        c = clearance_along(sim.t, sim.q, arm, p, scenes[r["name"]])
+        line, = ax.plot(sim.t, 1e3 * c["clearance_m"], lw=1.0,
+                        label=f"{r['name']}: min {1e3 * c['min_clearance_m']:.1f} mm ({c['min_clearance_body']} - "
+                              f"{c['min_clearance_obstacle']})")
+        if c["first_contact_t_s"] is not None:
+            ax.axvline(c["first_contact_t_s"], color=line.get_color(), ls=":", lw=0.8)
+    ax.axhline(0.0, color="r", ls="--", lw=0.8)
+    ax.set_xlabel("t [s]"), ax.set_ylabel("clearance less margin [mm]")
+    ax.set_title(f"{check['study']}: clearance along the co-simulated paths", fontsize=10)
+    ax.legend(fontsize=7)
+    save(fig, out)
