@@ -470,6 +470,13 @@ def _scale_arm(d, f):
     p = d["dynamics"]["payload"]
     p["com"] = [v * f for v in p["com"]]
     p["radius"] *= f
+    if "end_effector_length" in d:
+        d["end_effector_length"] *= f
+    col = d.get("collision", {})
+    if "link_radius" in col:
+        col["link_radius"] *= f
+    if "end_effector" in col:
+        col["end_effector"] = {k: v * f for k, v in col["end_effector"].items()}
 
 
 def _torque_case_without_motors(cfg, tmp):
@@ -498,6 +505,8 @@ def explicit(approaches):
     def fn(d):
         d["target_sets"][0]["generator"] = {"kind": "explicit", "points": [[0, 600, 500], [100, 650, 700]],
                                             "approaches": approaches}
+        # the row's generated stems need the plant_row generator: the listed points have none
+        d["obstacles"] = [o for o in d.get("obstacles", []) if o["kind"] != "plant_stems"]
     edit = task(fn)
 
     def both_(cfg, tmp):
