@@ -226,3 +226,20 @@ def test_beta_rule_stops_nsga2_when_the_best_stops_changing():
     assert (stopped.history.change.iloc[-2:] < 1e-3).all()
     pd.testing.assert_frame_equal(stopped.history.drop(columns="elapsed_s"),
                                   capped.history.drop(columns="elapsed_s").iloc[:g].reset_index(drop=True))
+
+
+def test_collision_objectives_both_shares_and_refusal(tmp_path):
+    """The collision objectives run in the loop; every design row carries both shares (the
+    collision-free one never above the kinematic one); without the check they are refused."""
+    case = case_settings(_case(tmp_path, objectives=["collision_free_unreachability", "min_clearance"]), 0)
+    st, _ = task_study(case, 7)
+    res, opt = optimise_study(case, 7, st)
+    for name in ("initial", "chosen"):
+        row = opt[name]
+        assert 0 <= row["collision_free_reachability"] <= row["reachability"] <= 1
+        assert row["collision_free_unreachability"] == pytest.approx(1 - row["collision_free_reachability"])
+        col = opt["reach"]["designs"][name]["collision"]
+        assert col["collision_free"] <= col["reached"] and col["min_clearance_m"] == pytest.approx(row["min_clearance"])
+    with pytest.raises(ValueError, match="reach.collision.check"):
+        case_settings(_case(tmp_path, objectives=["min_clearance", "unreachability"],
+                            reach={"collision": {"check": False}}), 0)
