@@ -107,15 +107,15 @@ def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]
                              f"arm file's motors, construction-model inertia with its {tq['payload_kg']:g} kg payload"))
         rows.append(Headline(f"mechanical energy ({name} sequence)", "J", None, tq["energy_J"],
                              "int sum |tau qd| dt over the trajectory table (no regeneration)"))
-    for name, tr in checks["trajectories"].items():
-        if tr.get("min_body_clearance_transfer_m") is None:
-            continue
-        rows.append(Headline(f"smallest clearance of the arm's bodies to the crown on transfers ({name})", "m", None,
-                             tr["min_body_clearance_transfer_m"],
-                             f"{tr['min_body_clearance_transfer_body']} at t = {tr['min_body_clearance_transfer_t_s']:.2f} s; "
-                             "capsules of the arm file against the crown box less the keep-out margin (negative: "
-                             "a violation 'clearance'); the tool point alone keeps "
-                             f"{tr['min_keep_out_clearance_transfer_m']:.4g} m"))
+    clear = {n: tr for n, tr in checks["trajectories"].items() if tr.get("min_body_clearance_transfer_m") is not None}
+    if clear:
+        per = "; ".join(f"{n}: {tr['min_body_clearance_transfer_m']:.4g} m ({tr['min_body_clearance_transfer_body']} at "
+                        f"t = {tr['min_body_clearance_transfer_t_s']:.2f} s; tool point "
+                        f"{tr['min_keep_out_clearance_transfer_m']:.4g} m)" for n, tr in clear.items())
+        rows.append(Headline("smallest clearance of the arm's bodies to the crown on transfers", "m", None,
+                             min(tr["min_body_clearance_transfer_m"] for tr in clear.values()),
+                             "capsules of the arm file against the crown box less the keep-out margin (negative: a "
+                             f"violation 'clearance'); per sequence {per}"))
     rows.append(Headline("trajectory check violations (all trajectories)", "-", None, checks["n_violations"],
                          ", ".join(f"{k}: {v}" for k, v in checks["violations_by_check"].items()) or "none"))
     return with_tolerances(rows, TOLERANCES)

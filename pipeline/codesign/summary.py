@@ -53,15 +53,14 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
         if col is None:
             continue
         blocked = ", ".join(f"{k}: {v}" for k, v in sorted(col["blocked_by"].items(), key=lambda kv: -kv[1]))
+        clear = ("" if col["min_clearance_m"] is None else
+                 f"; smallest clearance of the reached targets' best postures {col['min_clearance_m']:.4g} m "
+                 "(surface distance less the margin; negative: a reached target still collides)")
         rows.append(Headline(f"collision-free reachability of the {label}", "%", None,
                              100 * col["collision_free_reachability"],
                              f"{col['collision_free']} of {col['reached']} reached targets with a posture clearing "
-                             f"every obstacle of {case.task} by its margin"
+                             f"every obstacle of {case.task} by its margin" + clear
                              + (f"; still colliding, closest obstacle: {blocked}" if blocked else "")))
-        if col["min_clearance_m"] is not None:
-            rows.append(Headline(f"minimum clearance of the {label}'s reached targets", "m", None,
-                                 col["min_clearance_m"], "surface distance less the obstacle's margin, over the "
-                                 "reached targets' best postures (negative: a reached target still collides)"))
     start = _start_row(case, optimum)
     if start is not None:
         rows.append(start)
