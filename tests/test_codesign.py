@@ -67,6 +67,18 @@ def _case(tmp_path, **over):
      "target_sets[1].target.bounds", "symmetric"),
     (lambda d: d.pop("source"), "source", ""),
     (lambda d: d["target_sets"][0].update(colour="red"), "target_sets[0].colour", "known fields"),
+    (lambda d: d.update(obstacles=[{"name": "s", "kind": "plant_stems", "set": "box", "radius": 5}]),
+     "obstacles[0].set", "plant_row or stem_sectors"),
+    (lambda d: d.update(obstacles=[{"name": "g", "kind": "half_space", "normal": [0, 0, 0], "offset": 0}]),
+     "obstacles[0].normal", "non-zero"),
+    (lambda d: d.update(obstacles=[{"name": "c", "kind": "cylinder", "radius": 5, "centre": [0, 0], "z": [0, 1],
+                                    "a": [0, 0, 0], "b": [0, 0, 1]}]), "obstacles[0]", "not both"),
+    (lambda d: d.update(obstacles=[{"name": "wall", "kind": "sphere", "centre": [0, 0, 0], "radius": 5}]),
+     "keep_out", "unique names"),
+    (lambda d: d.update(obstacles=[{"name": "b", "kind": "box", "centre": [0, 0, 0], "size": [1, 0, 1]}]),
+     "obstacles[0].size[1]", "> 0"),
+    (lambda d: d.update(obstacles=[{"name": "b", "kind": "sphere", "centre": [0, 0, 0], "radius": 5, "margin": -1}]),
+     "obstacles[0].margin", ">= 0"),
 ])
 def test_task_file_errors_name_file_field_and_range(tmp_path, patch, field, allowed):
     d = copy.deepcopy(TINY_TASK)
@@ -214,3 +226,20 @@ def test_beta_rule_stops_nsga2_when_the_best_stops_changing():
     assert (stopped.history.change.iloc[-2:] < 1e-3).all()
     pd.testing.assert_frame_equal(stopped.history.drop(columns="elapsed_s"),
                                   capped.history.drop(columns="elapsed_s").iloc[:g].reset_index(drop=True))
+
+
+def test_collision_objectives_both_shares_and_refusal(tmp_path):
+    """The collision objectives run in the loop; every design row carries both shares (the
+    collision-free one never above the kinematic one); without the check they are refused."""
+    case = case_settings(_case(tmp_path, objectives=["collision_free_unreachability", "min_clearance"]), 0)
+    st, _ = task_study(case, 7)
+    res, opt = optimise_study(case, 7, st)
+    for name in ("initial", "chosen"):
+        row = opt[name]
+        assert 0 <= row["collision_free_reachability"] <= row["reachability"] <= 1
+        assert row["collision_free_unreachability"] == pytest.approx(1 - row["collision_free_reachability"])
+        col = opt["reach"]["designs"][name]["collision"]
+        assert col["collision_free"] <= col["reached"] and col["min_clearance_m"] == pytest.approx(row["min_clearance"])
+    with pytest.raises(ValueError, match="reach.collision.check"):
+        case_settings(_case(tmp_path, objectives=["min_clearance", "unreachability"],
+                            reach={"collision": {"check": False}}), 0)

@@ -19,8 +19,12 @@ from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.sampling import rng_from, seed_from
 from pipeline.toolkit.objectives import CONSTRAINTS, TORQUE_NAMES, Evaluator, MotionSet, objective
 from pipeline.toolkit.optimisation import OptimisationResult, choose_weighted, dominates, run_nsga2, weakly_dominates
+from pipeline.toolkit.collision import arm_robot_model, closest
+from pipeline.toolkit.collision_reach import collision_check, collision_free_many, collision_report, min_clearance
+from pipeline.toolkit.planning import collision_block, planned_waypoints, segment_clearance
 from pipeline.toolkit.reach import DesignRun, Reach, elbow_limit, spherical_wrist_filter
-from pipeline.toolkit.tasks import SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path, sample_task
+from pipeline.toolkit.tasks import (SampledTask, Task, evaluate_task_many, in_keep_out, load_task, resolve_task_path,
+                                    sample_task, sampled_stems)
 from pipeline.toolkit.motion import (Limits, Motion, TorqueInfeasible, Waypoint, approach_and_back, backed_off,
                                      build_manifest, inside_limits, limits_from_arm, segment_durations, torque_check,
                                      torque_report, torque_timing)
@@ -142,15 +146,25 @@ def evaluator(case: Case, kin: Kinematics, st: SampledTask, seed: int, threads: 
             gave_up = ~near.reachable & ~near.excluded & (near.starts > 0)  # escalated there in vain
         return DesignRun(kin.arm.design_vector(p), pre(p) if pre else None, q0, hint, q_prev, gave_up)
 
+    check = collision_check(kin, st, case.reach.collision_tries) if case.reach.collision else None
+    s_col = seed_from(seed, *case.namespace, "collision")
+
+    def checked(ps, rs: list[Reach]) -> list[Reach]:
+        if check is None:
+            return rs
+        return collision_free_many(check, kin, st, rs, [kin.arm.design_vector(p) for p in ps], s_col, opts)
+
     def reach(p, q0, hint, near: Reach | None = None) -> Reach:
-        return evaluate_task_many(kin, st, [run(p, q0, hint, near)], s_ik, opts, esc)[0]
+        return checked([p], evaluate_task_many(kin, st, [run(p, q0, hint, near)], s_ik, opts, esc))[0]
 
     def reach_many(ps, q0s, hints, nears) -> list[Reach]:
-        return evaluate_task_many(kin, st, [run(*a) for a in zip(ps, q0s, hints, nears)], s_ik, opts, esc)
+        return checked(ps, evaluate_task_many(kin, st, [run(*a) for a in zip(ps, q0s, hints, nears)], s_ik, opts, esc))
 
     ms = None if limits is None else motion_set(case, kin, len(st.T), seed, limits)
-    return Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None,
-                     reach_many=reach_many if case.reach.batch else None)
+    ev = Evaluator(kin, reach, warm, motion_set=ms, previous_postures=esc is not None,
+                   reach_many=reach_many if case.reach.batch else None)
+    ev.collision = check
+    return ev
 
 
 def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
@@ -159,6 +173,8 @@ def design_row(case: Case, ev: Evaluator, p: np.ndarray) -> dict[str, Any]:
     row = {f"{k}_mm": round(float(v) * 1e3, 6) for k, v in zip(ev.kin.arm.design_names, p)}
     row.update({n: objective(n).fn(ev, p) for n in case.objectives})
     row.update(reachability=r.reachability, solved_share=float(np.mean(r.solved)), sigma_deg=r.sigma_deg)
+    if r.clearance is not None:
+        row.update(collision_free_reachability=r.collision_free_reachability, min_clearance_m=min_clearance(r))
     if ev.motion_set is not None:
         tq = ev.torques(p)
         row.update({f"motion_set_{k}": v for k, v in tq.items()})
@@ -252,6 +268,8 @@ def reach_report(case: Case, ev: Evaluator, designs: Mapping[str, np.ndarray]) -
             "excluded": None if r.excluded is None else int(r.excluded.sum()),
             "unsettled": r.unsettled if r.excluded is not None else None,
             "lower_bound": r.excluded is None or r.unsettled > 0}
+        if r.clearance is not None:
+            out["designs"][name]["collision"] = collision_report(ev.collision, r, p)
     return out
 
 
@@ -274,7 +292,7 @@ def plan_waypoints(kin: Kinematics, st: SampledTask, r: Reach, p: np.ndarray, pi
     left = list(picks)
     while left:
         i = left.pop(int(np.argmin([np.linalg.norm(st.T[k, :3, 3] - here) for k in left])))
-        q_t, off = r.q[i], st.task.sets[st.set_index[i]].pre_approach
+        q_t, off = (r.q if r.q_free is None else r.q_free)[i], st.task.sets[st.set_index[i]].pre_approach
         info = {"target": int(i), "position_base_m": np.round(st.T[i, :3, 3], 12).tolist()}
         if off > 0:
             pre = backed_off(kin.fk(q_t, p), off)
@@ -307,10 +325,20 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
                      if r.excluded is not None else "") + "; no motion to plan")
         log.warning("%s: %s", case.name, reason)
         return empty_motion(case, kin, p, reason, t0)
+    free = np.flatnonzero(r.collision_free)
+    pool_note = None
+    if free.size:
+        reached = free   # the collision-free reached targets, at their free postures
+    elif r.clearance is not None:
+        pool_note = {"note": f"none of the {reached.size} reached targets has a collision-free posture; "
+                             "the motion goes through colliding postures"}
+        log.warning("%s: %s", case.name, pool_note["note"])
     rng = rng_from(seed, *case.namespace, "motion")
     picks = np.sort(rng.choice(reached, size=min(case.motion.n_targets, reached.size), replace=False))
     way, notes = plan_waypoints(kin, st, r, p, picks, seed_from(seed, *case.namespace, "motion_ik"),
                                 ik_options(case, threads))
+    notes = ([pool_note] if pool_note else []) + notes
+    way, planning = plan_motion(case, kin, st, p, way, seed)
     m = case.motion
     lim = motion_limits(case, kin, limits)
     Q = np.stack([w.q for w in way])
@@ -325,16 +353,24 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     motion = Motion(case.name, f"{case.name}: chosen design through {len(picks)} seeded reached targets", tuple(way),
                     durations)
     # named like its FMU-check folder (fmu_check/codesign_<case>/), so the check's summary has a row per case
+    robot = arm_robot_model(kin, st.task.base_pose)
+    collision = collision_block(robot, st.task.scene())
     manifest, tables = build_manifest(f"{STUDY}_{case.name}", case.arm, dict(zip(kin.arm.design_names, p)), [motion],
-                                      m.dt_s, extra={"case": case.name})
+                                      m.dt_s, extra={"case": case.name, "collision": collision})
     df = tables[case.name]
-    X = kin.positions(df[[f"q{i + 1}" for i in range(kin.n)]].to_numpy(), p)
+    Qt = df[[f"q{i + 1}" for i in range(kin.n)]].to_numpy()
+    X = kin.positions(Qt, p)
     inside = in_keep_out(st.task, X)
+    along = closest(robot, st.task.scene(), Qt, p, bool(robot.self_pairs))
+    k_min = int(np.argmin(along["clearance"]))
+    planning["trajectory_min_clearance_m"] = float(along["clearance"][k_min])
+    planning["trajectory_min_clearance_at"] = {"t_s": float(df["t"].iloc[k_min]), "body": str(along["body"][k_min]),
+                                               "obstacle": str(along["obstacle"][k_min])}
     result = {"case": case.name, "n_targets": int(len(picks)), "targets": picks.tolist(), "n_via_points": len(way),
               "duration_s": motion.duration, "segment_durations_s": motion.durations.tolist(), "margin": m.margin,
               "tool_samples_in_keep_out": int(np.sum(inside >= 0)),
               "keep_out_hit": sorted({st.task.keep_out[k]["name"] for k in inside[inside >= 0]}),
-              "kinematic_duration_s": float(kinematic.sum()),
+              "kinematic_duration_s": float(kinematic.sum()), "planning": planning,
               "torque": ({**torque_report(df, torque_check(kin.arm, m.torque, p)), "timing": m.torque.use,
                           "margin": m.torque.margin, "infeasible": infeasible} if has_motors(kin.arm)
                          else {"skipped": TORQUE_SKIPPED.format(arm=kin.arm.name, path=kin.arm.path),
@@ -343,6 +379,44 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     log.info("%s: motion through %d targets, %.2f s, %d tool samples in keep-out volumes",
              case.name, len(picks), motion.duration, result["tool_samples_in_keep_out"])
     return manifest, tables, result
+
+
+def _target_of(label: str) -> int | None:
+    for pre in ("Pr", "T"):
+        if label.startswith(pre) and label[len(pre):].isdigit():
+            return int(label[len(pre):])
+    return None
+
+
+def plan_motion(case: Case, kin: Kinematics, st: SampledTask, p: np.ndarray, way: list[Waypoint],
+                seed: int) -> tuple[list[Waypoint], dict]:
+    """The waypoints with the via points of every planned segment (:func:`pipeline.toolkit.planning.plan_path`:
+    the straight joint-space segments that enter an obstacle planned around it with OMPL and
+    shortcut), and the report: one row per segment, the planner's failures. A segment towards or
+    from a target of a stem_sectors set has that target's own stem in its scene (towards the next
+    target on a transfer)."""
+    robot = arm_robot_model(kin, st.task.base_pose)
+    scene = st.task.scene()
+    stems = sampled_stems(st)
+    Q = np.stack([w.q for w in way])
+    G = None
+    if stems is not None:
+        G = []
+        for a, b in zip(way[:-1], way[1:]):
+            i = _target_of(b.label)
+            i = _target_of(a.label) if i is None else i
+            G.append(None if i is None else stems[i])
+    plan = case.motion.plan
+    if plan is None:
+        rows = [{"segment": k, "straight_clearance_m": segment_clearance(robot, scene, Q[k], Q[k + 1], p, 0.02,
+                                                                           None if G is None else G[k])[0],
+                 "planned": False} for k in range(len(Q) - 1)]
+        return way, {"use": False, "segments": rows, "failed": []}
+    out, report = planned_waypoints(robot, scene, way, p, plan, seed_from(seed, *case.namespace, "motion_plan"), G,
+                                    st.task.model_stems[0]["name"] if st.task.model_stems else "own")
+    log.info("%s: %d of %d segments planned around obstacles, %d failed", case.name, report["planned"],
+             len(report["segments"]), len(report["failed"]))
+    return out, report
 
 
 def empty_motion(case: Case, kin: Kinematics, p: np.ndarray, reason: str, t0: float) -> tuple[dict, dict, dict]:
@@ -355,6 +429,7 @@ def empty_motion(case: Case, kin: Kinematics, p: np.ndarray, reason: str, t0: fl
     result = {"case": case.name, "n_targets": 0, "targets": [], "n_via_points": 0, "duration_s": 0.0,
               "segment_durations_s": [], "margin": case.motion.margin, "tool_samples_in_keep_out": 0,
               "keep_out_hit": [], "kinematic_duration_s": 0.0, "empty": reason,
+              "planning": {"use": case.motion.plan is not None, "segments": [], "failed": []},
               "torque": {"skipped": reason, "timing": False, "infeasible": None},
               "notes": [], "runtime_s": time.perf_counter() - t0}
     return manifest, {case.name: pd.DataFrame(columns=cols)}, result
