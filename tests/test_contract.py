@@ -17,7 +17,7 @@ from pipeline.core.summary import Headline, write_summary
 
 def _write_good(folder):
     rows = [Headline("cycle time per fruit", "s", 7.59, 7.8, "timed segments", tolerance=0.5,
-                     tolerance_reason="half a second: the paper rounds its timing"),
+                     tolerance_reason="half a second: the paper rounds its timing", primary=True, rank=1),
             Headline("workspace span x", "m", 1.2, 1.5, "another reading", tolerance=0.1,
                      tolerance_reason="10 cm, the paper's figure resolution"),
             Headline("peak torque ratio", "-", None, 0.62, "beyond the paper"),
@@ -93,7 +93,36 @@ CASES = {
     "alerts not a list": (_set("details", "alerts", value="failed"), "details.alerts must be a non-empty list"),
     "assumption not a string": (_set("assumptions", value=[3]), "assumptions[0] must be a non-empty string"),
     "version not a string": (_set("versions", "casadi", value=3.8), "versions.casadi must be a version string"),
+    "primary missing": (_drop("headline", 1, "primary"), "headline[1]: missing 'primary'"),
+    "primary not a bool": (_set("headline", 1, "primary", value=1), "headline[1].primary must be true or false"),
+    "no primary row": (_set("headline", 0, "primary", value=False), "no headline row is primary"),
+    "rank on a row that is not primary": (_set("headline", 1, "rank", value=2), "a rank is only for a primary row"),
+    "rank not a positive integer": (_set("headline", 0, "rank", value=0), "headline[0].rank must be an integer >= 1"),
+    "exact tolerance wider than the printed digit": (
+        lambda d: d["headline"][0].update(tolerance_reason="exact: the paper's arithmetic", tolerance=0.4),
+        "an 'exact' tolerance is at most half a unit"),
 }
+
+
+def test_primary_rows_ranked_in_the_order_of_the_prefixes():
+    from pipeline.core.summary import with_primary
+
+    rows = [Headline("Eq. 15 coefficient a, reading x", "-", None, 1.0, ""),
+            Headline("Eq. 15 coefficient a", "-", None, 2.0, ""),
+            Headline("reach of the design", "%", None, 3.0, ""),
+            Headline("reach of the start", "%", None, 4.0, "")]
+    out = with_primary(rows, ("reach of", "Eq. 15 coefficient a$"))
+    assert [(h.primary, h.rank) for h in out] == [(False, None), (True, 3), (True, 1), (True, 2)]
+    with pytest.raises(ValueError, match="matching no headline row"):
+        with_primary(rows, ("sigma",))
+
+
+def test_printed_tolerances_say_exact():
+    from pipeline.core.summary import is_exact, with_tolerances
+
+    row = with_tolerances([Headline("L stated in the text", "mm", 403.3507, 403.35, "")],
+                          {"L stated": ("printed", "the paper's sum")})[0].as_dict()
+    assert row["tolerance"] == pytest.approx(5e-5) and is_exact(row)
 
 
 @pytest.mark.parametrize("case", sorted(CASES))

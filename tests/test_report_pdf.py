@@ -22,12 +22,12 @@ pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None, reason="needs
 
 HEADLINES = {
     "apple_pick": [Headline("cycle time per fruit", "s", 7.59, 9.123456789, "slower joints", tolerance=0.5,
-                            tolerance_reason="a demo choice"),
+                            tolerance_reason="a demo choice", primary=True, rank=1),
                    Headline("workspace x extent", "mm", 1200.0, 1187.25),
                    Headline("success rate", "%", 0.0, 0.5, "paper value zero", tolerance=1.0,
                             tolerance_reason="a demo choice"),
                    Headline("max joint speed", "rad/s", None, 1.75)],
-    "fmu_check": [Headline("trajectories passed", "1", None, 12)],
+    "fmu_check": [Headline("trajectories passed", "1", None, 12, primary=True)],
 }
 
 

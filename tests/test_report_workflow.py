@@ -46,7 +46,7 @@ rule demo_summary:
     run:
         from pipeline.core.summary import Headline, write_summary
         write_summary(output[0], study="demo", config_name=config["run_name"], seed=config["seed"],
-                      runtime_s=0.25, headline=[Headline("plots", "1", 3.0, float(len(input)), "one arm less")],
+                      runtime_s=0.25, headline=[Headline("plots", "1", 3.0, float(len(input)), "one arm less", primary=True)],
                       details={}, assumptions=["none really"], method="Two plots of a straight line.")
 
 

@@ -298,7 +298,7 @@ rule {study}_summary:
     run:
         from pipeline.core.summary import Headline, write_summary
         write_summary(output[0], study="{study}", config_name=config["run_name"], seed=config["seed"],
-                      runtime_s=0.5, headline=[Headline("answer of {study}", "1", None, 42.0, "")],
+                      runtime_s=0.5, headline=[Headline("answer of {study}", "1", None, 42.0, "", primary=True)],
                       details={{}}, assumptions=["one"], method="A line.")
 
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.core.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_primary, with_tolerances, write_summary
 
 from .study import STUDY, cycle_times
 
@@ -52,6 +52,16 @@ TOLERANCES = {
     "two-apple sequence duration": ("printed", "a planned duration (6 jtraj segments)"),
     "peak tool speed": ("10%", "the paper's arm speed setting; within 10 % is the same speed"),
 }
+
+
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+PRIMARY_RULE = ("Primary: the workspace extents (Fig. 5), the cycle time per fruit, the peak tool speed and the "
+                "trajectory check violations. Not primary: the two-apple sequence duration (6 segments of the "
+                "configured 2 s: an echo of the input), the limit-keeping timings (our reading beside the paper's), "
+                "the IK branch counts and the dexterous workspace (intermediate numbers), peak joint rates, torques "
+                "and energies (no published value to stand on).")
+PRIMARY = ("cycle time per fruit$", "workspace X", "workspace Y", "workspace Z", "peak tool speed",
+           "trajectory check violations")
 
 
 def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]:
@@ -109,7 +119,7 @@ def headline(ws: dict, ik: dict, manifest: dict, checks: dict) -> list[Headline]
                              "int sum |tau qd| dt over the trajectory table (no regeneration)"))
     rows.append(Headline("trajectory check violations (all trajectories)", "-", None, checks["n_violations"],
                          ", ".join(f"{k}: {v}" for k, v in checks["violations_by_check"].items()) or "none"))
-    return with_tolerances(rows, TOLERANCES)
+    return with_primary(with_tolerances(rows, TOLERANCES), PRIMARY)
 
 
 def _numeric_note(nm: dict) -> str:
@@ -155,7 +165,7 @@ def write_apple_summary(path, section: Mapping[str, Any], config_name: str, seed
     runtime = sum(x.get("runtime_s", 0.0) for x in (ws, ik, manifest, checks))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
                          headline=headline(ws, ik, manifest, checks), details=details,
-                         assumptions=assumptions(section), method=METHOD,
+                         assumptions=assumptions(section), method=METHOD, primary_rule=PRIMARY_RULE,
                          alerts=[f"{n} trajectory check violation(s) of kind {k} (violations.csv)"
                                  for k, n in checks["violations_by_check"].items() if n]
                          + [f"{name} needs {t['torque']['peak_ratio']:.3g} x the {t['torque']['which']} torque of "

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.core.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_primary, with_tolerances, write_summary
 
 STUDY = "baselines"
 METHOD = (
@@ -49,13 +49,19 @@ TOLERANCES = {
 }
 
 
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+PRIMARY_RULE = ("Primary: every arm's reachability on every task (the study's result); the papers' own arms "
+                "first, as they check the task sets against the papers.")
+PRIMARY = ("tomato_harvest: tomato7 (paper optimum)", "apple_pick: apple6", "vine_prune: prubot7", "")
+
+
 def headline(results: list[Mapping[str, Any]]) -> list[Headline]:
     out = []
     for res in results:
         for r in res["rows"]:
             q = f"{res['task']}: {r['arm']} ({r['design']}), reachability of {r['n_targets']} targets"
             out.append(Headline(q, "%", paper_value(r), r["reachability_pct"], _note(r)))
-    return with_tolerances(out, TOLERANCES, strict=False)
+    return with_primary(with_tolerances(out, TOLERANCES, strict=False), PRIMARY, strict=False)
 
 
 def assumptions(c: Mapping[str, Any]) -> list[str]:
@@ -85,4 +91,5 @@ def write_baselines_summary(path, c: Mapping[str, Any], config_name: str, seed: 
                             results: list[Mapping[str, Any]], runtime_s: float) -> dict[str, Any]:
     details = {res["task"]: {k: v for k, v in res.items() if k != "task"} for res in results}
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime_s,
-                         headline=headline(results), details=details, assumptions=assumptions(c), method=METHOD)
+                         headline=headline(results), details=details, assumptions=assumptions(c), method=METHOD,
+                         primary_rule=PRIMARY_RULE)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.core.summary import Headline, write_summary
+from pipeline.core.summary import Headline, with_primary, write_summary
 
 from .settings import Case
 
@@ -83,6 +83,19 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
     return rows
 
 
+PRIMARY_RULE = ("Primary: the reachability of the arm file's design and of the chosen design, the chosen design's "
+                "objectives, its torque margin and the FMU verdict of its motion. Not primary: the target count "
+                "(an input), the start comparison, the generation count, the motion's duration and energy.")
+
+
+def primary(optimum: Mapping) -> tuple[str, ...]:
+    """Primary rows of a case, most important first (pipeline.core.summary.with_primary)."""
+    return ("reachability of the initial design", "reachability of the chosen design",
+            *(f"{n} of the chosen design" for n in optimum["objectives"]),
+            "peak torque / motor limit of the chosen design's motion set", "peak joint torque of the motion",
+            "FMU co-simulated trajectories passed")
+
+
 def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
     e = case.reach.escalation
     out = [f"Task file {case.task}: {task['source']}.",
@@ -156,7 +169,9 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
                "fmu": [{k: t.get(k) for k in ("name", "passed", "reason", "max_tool_position_error_m")}
                        for t in fmu["trajectories"]]}
     return write_summary(path, study=STUDY, config_name=run_name, seed=seed, runtime_s=runtime,
-                         headline=headline(case, task, optimum, motion, fmu), details=details,
+                         headline=with_primary(headline(case, task, optimum, motion, fmu), primary(optimum),
+                                               strict=False),
+                         primary_rule=PRIMARY_RULE, details=details,
                          assumptions=assumptions(case, task, motion), alerts=alerts(case, optimum, motion, fmu),
                          method=(f"Case {case.name}: arm {case.arm} and task {case.task} as data. Seeded targets from "
                                  "the task file; posture-free reachability through the batched IK engine; NSGA-II over "

@@ -28,8 +28,11 @@ TOP: dict[str, type | tuple[type, ...]] = {
     "study": str, "config": str, "seed": int, "runtime_s": (int, float),
     "headline": list, "details": dict, "assumptions": list, "versions": dict}
 #: Keys of a headline row: required ones, then the optional ones.
-ROW_REQUIRED = ("quantity", "unit", "paper", "ours", "note")
-ROW_OPTIONAL = ("tolerance", "tolerance_reason", "verdict")
+ROW_REQUIRED = ("quantity", "unit", "paper", "ours", "note", "primary")
+ROW_OPTIONAL = ("tolerance", "tolerance_reason", "verdict", "rank")
+#: How the reason of a tolerance that only an exact computation can meet starts
+#: (pipeline.core.summary.EXACT).
+EXACT = "exact"
 VERDICTS = ("agrees", "differs", "beyond")
 #: Relative slack of the ``agrees`` test, as in :class:`pipeline.core.summary.Headline`.
 SLACK = 1e-12
@@ -107,6 +110,18 @@ def _row_problems(row: Any, where: str) -> Iterator[str]:
         yield f"{where}.ours must be a finite number"
     yield from _tolerance_problems(row, where)
     yield from _verdict_problems(row, where)
+    yield from _primary_problems(row, where)
+
+
+def _primary_problems(row: dict, where: str) -> Iterator[str]:
+    if "primary" in row and not isinstance(row["primary"], bool):
+        yield f"{where}.primary must be true or false (a number the study stands on, or not)"
+    if "rank" in row:
+        rank = row["rank"]
+        if isinstance(rank, bool) or not isinstance(rank, int) or rank < 1:
+            yield f"{where}.rank must be an integer >= 1 (1 = the study's most important row)"
+        elif row.get("primary") is not True:
+            yield f"{where}: a rank is only for a primary row"
 
 
 def _tolerance_problems(row: dict, where: str) -> Iterator[str]:
@@ -117,6 +132,16 @@ def _tolerance_problems(row: dict, where: str) -> Iterator[str]:
         yield f"{where}: a tolerance needs its tolerance_reason (why this much, stated before the result)"
     if "tolerance_reason" in row and not isinstance(row["tolerance_reason"], str):
         yield f"{where}.tolerance_reason must be a string"
+    elif str(row.get("tolerance_reason", "")).startswith(EXACT) and _is_number(tol) and _is_number(row.get("paper")):
+        half = 0.5 * 10.0 ** -_printed_decimals(row["paper"])
+        if tol > half * (1 + SLACK):
+            yield (f"{where}: an '{EXACT}' tolerance is at most half a unit of the paper's last printed digit "
+                   f"({half:g}), not {tol:g}")
+
+
+def _printed_decimals(x: float) -> int:
+    s = repr(float(x))
+    return 0 if s.endswith(".0") or "." not in s or "e" in s else len(s.split(".")[1])
 
 
 def _verdict_problems(row: dict, where: str) -> Iterator[str]:
@@ -146,6 +171,15 @@ def _verdict_problems(row: dict, where: str) -> Iterator[str]:
                    f"{'<=' if within else '>'} tolerance {tol:g}")
 
 
+def _ranking_problems(rows: list[dict]) -> Iterator[str]:
+    if rows and not any(r.get("primary") is True for r in rows):
+        yield "no headline row is primary: which numbers does this study stand on? (pipeline.core.summary.with_primary)"
+    ranks = [r["rank"] for r in rows if isinstance(r.get("rank"), int) and not isinstance(r.get("rank"), bool)]
+    dup = sorted({k for k in ranks if ranks.count(k) > 1})
+    if dup:
+        yield f"headline ranks repeat: {dup} (each primary row has its own)"
+
+
 def check_summary(path: str | Path) -> list[str]:
     """Problems of one ``summary.json`` (empty when it keeps the contract).
 
@@ -162,8 +196,10 @@ def check_summary(path: str | Path) -> list[str]:
     out = list(_top_problems(s, path))
     if isinstance(s.get("details"), dict):
         out += _details_problems(s["details"])
-    for i, row in enumerate(s.get("headline") if isinstance(s.get("headline"), list) else []):
+    rows = s.get("headline") if isinstance(s.get("headline"), list) else []
+    for i, row in enumerate(rows):
         out += _row_problems(row, f"headline[{i}]")
+    out += _ranking_problems([r for r in rows if isinstance(r, dict)])
     return [f"{path}: {p}" for p in out]
 
 

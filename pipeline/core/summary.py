@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Mapping, Sequence
 
 PACKAGES = ("casadi", "numpy", "scipy", "pandas", "matplotlib", "pymoo", "fmpy", "snakemake")
 
@@ -37,6 +37,11 @@ class Headline:
     note: str = ""
     tolerance: float | None = None
     tolerance_reason: str = ""
+    #: A number the study stands on (shown in the reports' executive summary); readings,
+    #: echoes of inputs and per-trajectory rows are not. Set by :func:`with_primary`.
+    primary: bool = False
+    #: Order of a primary row in its study (1 = the most important); None for other rows.
+    rank: int | None = None
 
     def __post_init__(self) -> None:
         if self.tolerance is not None and not (math.isfinite(self.tolerance) and self.tolerance >= 0):
@@ -61,15 +66,67 @@ class Headline:
             d["verdict"] = self.verdict
         if self.tolerance_reason:
             d["tolerance_reason"] = self.tolerance_reason
+        d["primary"] = bool(self.primary)
+        if self.primary and self.rank is not None:
+            d["rank"] = int(self.rank)
         return d
+
+
+#: How a tolerance that only an exact computation can meet starts its reason; the reports
+#: print such a tolerance as "exact" instead of a tiny number (± 5e-16).
+EXACT = "exact"
 
 
 def printed_precision(paper: float) -> tuple[float, str]:
     """Tolerance of a value the pipeline should reproduce exactly: half a unit of the
-    paper's last printed digit (89.98 -> 0.005), with its reason."""
+    paper's last printed digit (89.98 -> 0.005), with its reason (which starts with
+    :data:`EXACT`: only an exact computation meets it)."""
     s = repr(float(paper))
     decimals = 0 if s.endswith(".0") or "." not in s or "e" in s else len(s.split(".")[1])
-    return 0.5 * 10.0 ** -decimals, "half a unit of the paper's last printed digit"
+    return 0.5 * 10.0 ** -decimals, f"{EXACT}: half a unit of the paper's last printed digit"
+
+
+def is_exact(row: Mapping[str, Any]) -> bool:
+    """A row (summary.json dict) whose tolerance only an exact computation can meet."""
+    return row.get("tolerance") is not None and str(row.get("tolerance_reason", "")).startswith(EXACT)
+
+
+def with_primary(rows: Iterable[Headline], prefixes: Sequence[str], strict: bool = True) -> list[Headline]:
+    """Rows with the ``primary`` flag and ``rank`` a study states once, as quantity prefixes.
+
+    A row is primary when its quantity starts with one of ``prefixes`` (the numbers the
+    study stands on; its rule is stated beside the list in its summary.py), or equals one
+    that ends in ``$`` (``"Eq. 15 coefficient a$"`` leaves out "..., reading X"); ranks follow
+    the order of the prefixes, then the order of the rows. With ``strict``, a prefix that
+    matches no row is an error, so a renamed row cannot silently drop out of the
+    executive summary.
+    """
+    from dataclasses import replace
+
+    rows = list(rows)
+    hits = {}
+    for i, h in enumerate(rows):
+        k = next((j for j, p in enumerate(prefixes)
+                  if (h.quantity == p[:-1] if p.endswith("$") else h.quantity.startswith(p))), None)
+        if k is not None:
+            hits[i] = k
+    unused = [p for j, p in enumerate(prefixes) if j not in hits.values()]
+    if unused and strict:
+        raise ValueError(f"primary prefixes matching no headline row: {unused}")
+    order = sorted(hits, key=lambda i: (hits[i], i))
+    rank = {i: n + 1 for n, i in enumerate(order)}
+    return [replace(h, primary=i in rank, rank=rank.get(i)) for i, h in enumerate(rows)]
+
+
+def _consecutive_ranks(rows: list[Headline]) -> list[Headline]:
+    # Rows joined from several with_primary calls: ranks 1..n over the primary rows, by
+    # (rank, position), rows without a rank last; the row order stays the study's own.
+    from dataclasses import replace
+
+    prim = sorted((i for i, h in enumerate(rows) if h.primary),
+                  key=lambda i: (rows[i].rank is None, rows[i].rank or 0, i))
+    rank = {i: n + 1 for n, i in enumerate(prim)}
+    return [replace(h, rank=rank.get(i)) for i, h in enumerate(rows)]
 
 
 def relative_tolerance(paper: float, fraction: float, why: str) -> tuple[float, str]:
@@ -135,16 +192,27 @@ def versions(packages: Iterable[str] = PACKAGES) -> dict[str, str]:
 
 def write_summary(path: str | Path, *, study: str, config_name: str, seed: int, runtime_s: float,
                   headline: Iterable[Headline], details: dict[str, Any],
-                  assumptions: Iterable[str], method: str, alerts: Iterable[str] = ()) -> dict[str, Any]:
+                  assumptions: Iterable[str], method: str, alerts: Iterable[str] = (),
+                  primary_rule: str = "") -> dict[str, Any]:
     """Write a study's summary.json in the shape of docs/summary-json.md and return it.
 
     ``method`` is a few plain sentences on what the study computes; it is stored as
     ``details["method"]`` and printed at the head of the study's section in the PDF.
     ``alerts`` name failed checks and unconverged runs; they are
     stored as ``details["alerts"]`` and listed in the reports' overview.
+    ``primary_rule``: which rows are primary and why (stored as ``details["primary_rule"]``,
+    printed beside the study's rows in the reports' appendix). At least one row must be
+    primary (:func:`with_primary`); primary rows without a rank are ranked after the
+    ranked ones in headline order.
     """
     if not method.strip():
         raise ValueError(f"summary of {study}: method text is empty")
+    headline = list(headline)
+    if not any(h.primary for h in headline):
+        raise ValueError(f"summary of {study}: no primary headline row (pipeline.core.summary.with_primary)")
+    headline = _consecutive_ranks(headline)
+    if primary_rule.strip():
+        details = {**details, "primary_rule": " ".join(primary_rule.split())}
     details = {"method": " ".join(method.split()), **details}
     alerts = [str(a) for a in alerts]
     if alerts:

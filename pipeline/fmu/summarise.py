@@ -8,7 +8,7 @@ from typing import Any
 
 from pipeline.fmu.servo.check import pass_fail_table
 from pipeline.fmu.dynamics.check import torque_table
-from pipeline.core.summary import Headline, write_summary
+from pipeline.core.summary import Headline, with_primary, write_summary
 from pipeline.core.io import read_json
 
 METHOD = """
@@ -233,5 +233,15 @@ def summarise(checks: list[str], verifies: list[str], reference: str | None, ski
     alerts += [f"dynamics FMU of {v['arm']} failed its verification: "
                f"{[k for k, ok in v['checks'].items() if not ok]}" for v in dyn_d if not v["passed"]]
     return write_summary(out_json, study="fmu_check", config_name=config_name, seed=seed, runtime_s=runtime,
-                         headline=headline, details=details, assumptions=ASSUMPTIONS, method=METHOD,
-                         alerts=alerts)
+                         headline=with_primary(headline, PRIMARY, strict=False), details=details,
+                         assumptions=ASSUMPTIONS, method=METHOD, alerts=alerts, primary_rule=PRIMARY_RULE)
+
+
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+PRIMARY_RULE = ("Primary: the trajectories passed over all studies, the worst tool error, the trajectories within "
+                "the motors' limits and the two FMU verifications (against scipy and the pipeline's FK). Not "
+                "primary: the per-study and per-trajectory rows (each study's own section shows them) and the "
+                "dynamics FMU's numerical self-checks.")
+PRIMARY = ("trajectories passed$", "max tool position error during motion$",
+           "trajectories within motor torque and speed limits (dynamics FMU)", "FMU vs scipy reference",
+           "FMU FK vs pipeline FK")

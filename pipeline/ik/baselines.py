@@ -538,7 +538,9 @@ def headlines(result: dict) -> list:
                                 e["solves_per_s"] / rtb["solves_per_s"], "peer is single-threaded, per-pose calls"))
     from pipeline.core.summary import with_tolerances
 
-    return with_tolerances(out, IK_TOLERANCES, strict=False)
+    from pipeline.core.summary import with_primary
+
+    return with_primary(with_tolerances(out, IK_TOLERANCES, strict=False), IK_PRIMARY, strict=False)
 
 
 # Tolerances, stated before looking at our values (pipeline.core.summary.with_tolerances).
@@ -550,6 +552,14 @@ IK_TOLERANCES = {
                                     "moved between 2.2 and 3.8 under changing load"),
     "PSO mean fitness after": (1e-5, "the paper's own convergence threshold (Section 2.4)"),
 }
+
+
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+IK_PRIMARY_RULE = ("Primary: Table 3's PSO fitness and time ratio at 200 iterations (the paper's numbers) and the "
+                   "engine's success rate and speed-up over the paper's PSO. Not primary: the along-a-path reading of "
+                   "Table 3, absolute times (they measure the machine) and the other peers' speed-ups.")
+IK_PRIMARY = ("PSO mean fitness after 200 iterations (Table 3)$", "PSO time per IK solve ratio",
+              "engine success rate", "engine speed-up over Peng")
 
 
 def write_benchmark(result: dict, csv_path, json_path, table3_path, summary_path, *, config_name: str,
@@ -570,4 +580,4 @@ def write_benchmark(result: dict, csv_path, json_path, table3_path, summary_path
     write_summary(summary_path, study="ik", config_name=config_name, seed=seed, runtime_s=runtime_s,
                   headline=headlines(result), details={k: result.get(k) for k in ("rows", "table3", "table3_path", "load_before",
                                                                                "load_after", "cores", "options")},
-                  assumptions=ASSUMPTIONS, method=METHOD)
+                  assumptions=ASSUMPTIONS, method=METHOD, primary_rule=IK_PRIMARY_RULE)

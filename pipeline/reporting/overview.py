@@ -14,6 +14,7 @@ import html
 import math
 from typing import Any, Iterable, Mapping
 
+from pipeline.core.summary import EXACT  # how a tolerance only an exact computation meets starts its reason
 MARKS = {"agrees": ("✓", "agrees"), "differs": ("✗", "differs"), "beyond": ("○", "beyond"),
          None: ("?", "no tolerance")}
 MAX_DECIMALS = 8
@@ -87,9 +88,10 @@ def row_view(row: Mapping[str, Any]) -> dict[str, str]:
                 if paper != 0:
                     diff_text += f" ({_signed(100.0 * d / abs(paper), 1)} %)"
     tol = row.get("tolerance")
+    exact = tol is not None and str(row.get("tolerance_reason", "")).startswith(EXACT)
     return {"paper": p_text, "ours": o_text, "diff": diff_text,
             "mark": mark, "verdict": word, "cls": word.replace(" ", "-"),
-            "tolerance": "" if tol is None else f"± {format_sig(tol, 2)}"}
+            "tolerance": "" if tol is None else "exact" if exact else f"± {format_sig(tol, 2)}"}
 
 
 def _decimals_for_sig(x: float | None, sig: int) -> int:

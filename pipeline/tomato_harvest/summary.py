@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping, NamedTuple
 
-from pipeline.core.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_primary, with_tolerances, write_summary
 
 from .settings import DESIGN_NAMES
 
@@ -190,6 +190,14 @@ TOLERANCES = {
     "task-space sampling": ("printed", "the paper's task-space size"),
 }
 TOL_SIGMA = {"sigma of": _SIGMA}
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+PRIMARY_RULE = ("Primary: the paper's optimum under our model (sigma, reachability over the task poses and the "
+                "workspace traversal) and the design our NSGA-II chooses (sigma, lengths, L). Not primary: the other "
+                "readings of Eq. 11, the text's L (an arithmetic check of the paper's print), the task-pose count "
+                "(an input), the d5 sweep and Fig. 8 points (intermediate figures), the initial design, and front "
+                "designs the paper does not have.")
+PRIMARY = ("sigma of the paper's optimum, our model", "reachability of the paper's optimum", "optimum sigma",
+           "workspace traversal reachability, paper's optimum", "optimum d", "optimum L")
 BETA = 1e-6  # Peng et al. 2024: NSGA-II stops when the front changes by less than beta
 
 
@@ -212,6 +220,8 @@ def write_tomato_summary(path, section: Mapping[str, Any], config_name: str, see
                                             "fig8_region_order": "II > I > IV > III"}}
     runtime = sum(x.get("runtime_s", 0.0) for x in (task, opt, cmp, val))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
-                         headline=with_tolerances(headline(task, opt, cmp, val), TOLERANCES)
-                         + with_tolerances(sigma_rows(task, cmp, front), TOL_SIGMA, strict=False), details=details,
-                         assumptions=assumptions(section), method=METHOD, alerts=alerts(opt))
+                         headline=with_primary(with_tolerances(headline(task, opt, cmp, val), TOLERANCES)
+                                               + with_tolerances(sigma_rows(task, cmp, front), TOL_SIGMA, strict=False),
+                                               PRIMARY), details=details,
+                         assumptions=assumptions(section), method=METHOD, alerts=alerts(opt),
+                         primary_rule=PRIMARY_RULE)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
-from pipeline.core.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_primary, with_tolerances, write_summary
 
 from .sensitivity import closest_reading
 from .study import STUDY
@@ -225,6 +225,13 @@ TOL_BASE = {"optimal d": _LENGTH, "reachability v at the paper": _REACH, "Fig. 8
             "Fig. 6 plateau": _REACH, "Fig. 7 plateau": _REACH}
 TOL_CASADI = {"CasADi posture NLP: reachability": _REACH, "CasADi minimax": _LENGTH, "CasADi LP minimax": _LENGTH}
 TOL_SENS = {"v at the paper's design": _REACH, "designed d": _LENGTH}
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+PRIMARY_RULE = ("Primary: reachability v at the paper's design (Fig. 6 and Fig. 8), the designed lengths d1max and "
+                "d4max, and the Fig. 6 / Fig. 7 plateaus. Not primary: the cumulative-count shortcut and the paper's "
+                "solver on a subsample (method checks), the CasADi posture NLP and minimax (a second method for the "
+                "same numbers), and the sensitivity readings of the unstated task space.")
+PRIMARY = ("reachability v at the paper's design", "optimal d1max", "optimal d4max", "Fig. 8 reachability",
+           "Fig. 6 plateau", "Fig. 7 plateau", "reachability v at our design")
 
 
 def write_prune_summary(path: str, section: Mapping[str, Any], run_name: str, seed: int, runtime_s: float,
@@ -243,4 +250,5 @@ def write_prune_summary(path: str, section: Mapping[str, Any], run_name: str, se
         rows += with_tolerances(sensitivity_headline(sens, paper), TOL_SENS)
         details["sensitivity"] = _finite(list(sens))
     return write_summary(path, study=STUDY, config_name=run_name, seed=seed, runtime_s=runtime_s,
-                         headline=rows, details=details, assumptions=assumptions(section), method=METHOD)
+                         headline=with_primary(rows, PRIMARY), details=details, assumptions=assumptions(section),
+                         method=METHOD, primary_rule=PRIMARY_RULE)

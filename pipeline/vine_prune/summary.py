@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.core.summary import Headline, with_tolerances, write_summary
+from pipeline.core.summary import Headline, with_primary, with_tolerances, write_summary
 
 from . import STUDY
 
@@ -292,6 +292,19 @@ TOL_PLANNING = {
 }
 
 
+# Primary rows, most important first (pipeline.core.summary.with_primary).
+PRIMARY_RULE = ("Primary: the Eq. 15 coefficients and the Pareto extremes of the default reading, the cut-points "
+                "reached and the elbow clearance of the 7R arm, and the planner comparison's ranks and Test 2 success "
+                "rates. Not primary: the task-space bounds (the paper's own arithmetic on its stated inputs), the "
+                "other readings of the twist and the manipulability (reported beside the default), the count of "
+                "planners run (an input), planner times and validity checks (no verdict or no published value), "
+                "and the front counts.")
+PRIMARY = ("Eq. 15 coefficient a$", "Pareto point 2 l2 (max isotropy)$", "cut-points reached (kinematic success)$",
+           "Eq. 15 coefficient b$", "Pareto point 1 l2 (max manipulability)$", "Pareto point 1 l3$",
+           "Pareto point 2 l3$", "elbow-to-wall clearance at the joint-2 limits")
+PRIMARY_PLANNING = ("rank of", "Test 2 success")
+
+
 def _planning_rows(pl: dict) -> list[Headline]:
     rows = planning_headline(pl)
     ratio = any(h.quantity.startswith(RATIO_ROW) for h in rows)  # absent unless both of the paper's planners ran
@@ -318,9 +331,10 @@ def write_vine_summary(path, section: Mapping[str, Any], config_name: str, seed:
     rows = (with_tolerances(headline(ix, opt, ev), TOL_DESIGN)
             + (_planning_rows(pl) if pl else [])
             + with_tolerances(readings_headline(ix, opt, rev, c["paper_a"], c["paper_b"]), TOL_DESIGN, strict=False))
+    rows = with_primary(rows, PRIMARY + (PRIMARY_PLANNING if pl else ()))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
                          headline=rows, details=details, assumptions=assumptions(section) + readings_assumptions(section),
-                         method=METHOD)
+                         method=METHOD, primary_rule=PRIMARY_RULE)
 
 
 def readings_assumptions(section: Mapping[str, Any]) -> list[str]:
