@@ -137,12 +137,27 @@ def test_title_page_facts(built):
     assert "weasyprint" in tail and "casadi" in tail
 
 
-def test_overview_after_the_title_page_with_verdicts(built):
+def test_executive_summary_on_page_2_counts_primary_rows(built):
     tmp, out, context, summaries, _ = built
-    overview = pdf_text(out / "report.pdf").split("\f")[1]
-    assert "Overview: papers versus ours" in overview
+    pages = pdf_text(out / "report.pdf").split("\f")
+    page = pages[1]
+    assert "Executive summary" in page and "Executive summary" not in pages[2]
+    ex = context["executive"]
+    assert [line["name"] for line in ex["lines"]] == ["apple_pick", "fmu_check"]
+    apple = ex["lines"][0]
+    # one primary row (the cycle time, differs): its numbers and the first clause of its note
+    assert apple["counts"]["differs"] == 1 and apple["n_primary"] == 1 and apple["n_rows"] == 4
+    assert apple["keys"][0]["paper"] == "7.59" and apple["keys"][0]["ours"] in page
+    assert apple["reason"] == "slower joints" and "slower joints" in page
+
+
+def test_every_row_in_the_appendix_grouped_by_study(built):
+    tmp, out, context, summaries, _ = built
+    pages = pdf_text(out / "report.pdf").split("\f")
+    overview = next(p for p in pages[1:] if "Appendix: every headline row" in p)
     assert "✗ differs" in overview and "✓ agrees" in overview and "○ beyond" in overview
     assert "? no tolerance" in overview  # a published value without a stated tolerance
+    assert [g["name"] for g in context["grouped"]] == ["apple_pick", "fmu_check"]
     rows = [r for s in summaries.values() for r in s["headline"]]
     assert context["overview"]["counts"] == {"agrees": 1, "differs": 1, "beyond": 2, "no tolerance": 1}
     assert len(context["overview"]["rows"]) == len(rows)

@@ -449,6 +449,8 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
     view = overview(summaries, opts["study_order"])
     for r in view["rows"]:
         r["anchor"] = r["study"].replace("/", "-")
+    from pipeline.reporting.executive import executive, grouped_rows
+    from pipeline.reporting.overview import MARKS
     assumptions = [(st["name"], a) for st in studies for a in (st["summary"] or {}).get("assumptions", [])]
     return {
         "title": opts["title"], "config_name": config["run_name"], "seed": config["seed"],
@@ -459,6 +461,8 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         "studies": [s for s in studies if not s["appendix"]],
         "appendix_figures": [f for s in studies if s["appendix"] for _, figs in s["steps"] for f in figs],
         "overview": view, "assumptions": assumptions,
+        "executive": executive(summaries, opts["study_order"]), "grouped": grouped_rows(summaries, opts["study_order"]),
+        "marks": {w: m for m, w in MARKS.values()},
         # the papers' inconsistencies of the studies in this report (all of them in a full run)
         "notes": [n for n in notes["notes"] if n["study"] in set(names) | {m.split("/")[0] for m in names}],
         "workflow_html": workflow_html, "fmt": lambda x: format_number(x, digits),

@@ -1,0 +1,160 @@
+"""The executive summary: one line per study and codesign case, on one page.
+
+Printed on page 2 of the PDF report (right after the title page) and at the top of the HTML
+report's front page, so that a designer who reads one page knows whether the reproduction
+worked, where it differs and why, and what the co-design loop designed. Each line counts the
+verdicts over the study's *primary* rows only (``primary`` in summary.json, stated in each
+study's ``summary.py``: readings, echoes of inputs and per-trajectory rows are not primary),
+shows its first-ranked primary rows as key numbers (paper / ours / verdict, printed as in every
+other table: pipeline.reporting.overview.row_view) and, where a key number differs, the
+first sentence of that row's note as the reason. Every row, primary or not, is in the report's
+appendix table, grouped by study, with its reason beside each ``differs``.
+"""
+from __future__ import annotations
+
+import html
+import re
+from typing import Any, Iterable, Mapping
+
+from pipeline.reporting.overview import MARKS, row_view
+
+N_KEY = 3  # key numbers per line
+REASON_CHARS = 170  # longest reason printed in the summary (the full note is in the appendix)
+
+
+def reason_sentence(note: str, limit: int = REASON_CHARS) -> str:
+    """The first sentence (or clause before ';') of a note, cut at ``limit`` characters."""
+    text = " ".join(str(note).split())
+    m = re.search(r"(?<=[a-z0-9)\]%])[.;](\s|$)", text)
+    first = text[:m.start()] if m else text
+    if len(first) > limit:
+        cut = first[:limit].rsplit(" ", 1)[0].rstrip(",;:")
+        first = cut + " …"
+    return first
+
+
+def _short_quantity(q: str) -> str:
+    return " ".join(str(q).split())
+
+
+def study_line(name: str, summary: Mapping[str, Any], n_key: int = N_KEY) -> dict[str, Any]:
+    """One line of the executive summary for one summary.json (a study or a codesign case)."""
+    rows = [h for h in summary.get("headline", []) if isinstance(h, Mapping)]
+    primary = [h for h in rows if h.get("primary")]
+    primary.sort(key=lambda h: (h.get("rank") is None, h.get("rank") or 0))
+    counts = {w: 0 for _, w in MARKS.values()}
+    for h in primary:
+        counts[row_view(h)["verdict"]] += 1
+    keys = []
+    for h in primary[:n_key]:
+        v = row_view(h)
+        keys.append({"quantity": _short_quantity(h.get("quantity", "")), "unit": h.get("unit", ""),
+                     "paper": v["paper"], "ours": v["ours"], "mark": v["mark"], "verdict": v["verdict"],
+                     "cls": v["cls"], "tolerance": v["tolerance"],
+                     "values": {"paper": h.get("paper"), "ours": h.get("ours")}})
+    differs = [h for h in primary if row_view(h)["verdict"] == "differs"]
+    # the reason of the first key number that differs, else of the first primary row that differs
+    shown = [h for h in primary[:n_key] if row_view(h)["verdict"] == "differs"]
+    why_row = (shown or differs or [None])[0]
+    alerts = [str(a) for a in (summary.get("details") or {}).get("alerts", [])]
+    return {"name": name, "anchor": name.replace("/", "-"), "counts": counts, "n_primary": len(primary),
+            "n_rows": len(rows), "keys": keys,
+            "reason": reason_sentence(why_row.get("note", "")) if why_row else "",
+            "reason_of": _short_quantity(why_row.get("quantity", "")) if why_row else "",
+            "n_alerts": len(alerts), "alert": reason_sentence(alerts[0], 140) if alerts else ""}
+
+
+def executive(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str]) -> dict[str, Any]:
+    """Lines of every study (in ``order``, then the rest; codesign cases after their study)
+    and the verdict counts over all primary rows."""
+    order = list(order)
+    base = {n.split("/")[0] for n in summaries}
+    studies = [s for s in order if s in base] + sorted(base - set(order))
+    names = [n for s in studies for n in sorted(k for k in summaries if k == s or k.startswith(f"{s}/"))]
+    lines = [study_line(n, summaries[n]) for n in names]
+    total = {w: sum(line["counts"][w] for line in lines) for _, w in MARKS.values()}
+    return {"lines": lines, "counts": total, "n_primary": sum(line["n_primary"] for line in lines),
+            "n_rows": sum(line["n_rows"] for line in lines)}
+
+
+def grouped_rows(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str]) -> list[dict[str, Any]]:
+    """Every headline row, grouped by study (as :func:`executive` orders them): per group the
+    study's primary rule and its rows, each with its printed cells and, for ``differs``, its
+    one-sentence reason."""
+    out = []
+    for line in executive(summaries, order)["lines"]:
+        s = summaries[line["name"]]
+        rows = []
+        for h in s.get("headline", []):
+            v = row_view(h)
+            rows.append({"quantity": h.get("quantity", ""), "unit": h.get("unit", ""), **v,
+                         "primary": bool(h.get("primary")),
+                         "reason": reason_sentence(h.get("note", "")) if v["verdict"] == "differs" else ""})
+        out.append({"name": line["name"], "anchor": line["anchor"], "rows": rows,
+                    "rule": (s.get("details") or {}).get("primary_rule", "")})
+    return out
+
+
+def count_text(counts: Mapping[str, int]) -> str:
+    """'3 ✓ 1 ✗ 2 ○' (zero counts left out; '–' when all are zero)."""
+    parts = [f"{counts[w]} {m}" for m, w in MARKS.values() if counts.get(w)]
+    return " ".join(parts) or "–"
+
+
+CSS = """
+.exec table { border-collapse: collapse; width: 100%; table-layout: fixed; }
+.exec th, .exec td { border-bottom: 1px solid #ccc; padding: 3px 6px; text-align: left; vertical-align: top;
+  overflow-wrap: anywhere; }
+.exec thead th { background: #eee; border-bottom: 2px solid #333; }
+.exec .num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
+.exec .agrees { color: #1b7837; } .exec .differs { color: #b2182b; font-weight: bold; }
+.exec .beyond { color: #555; } .exec .no-tolerance { color: #b35806; }
+.exec .reason { font-size: 90%; color: #333; }
+.exec .alert { color: #b2182b; font-size: 90%; }
+.exec td.key div { margin-bottom: 2px; }
+"""
+
+
+def render_html(view: Mapping[str, Any]) -> str:
+    """The executive summary as an HTML fragment (the HTML report's front page)."""
+    e = html.escape
+    out = [f"<div class='exec'><p>Verdicts over the {view['n_primary']} primary rows of {len(view['lines'])} "
+           f"studies and cases ({view['n_rows']} rows in all, in the table below): "
+           + ", ".join(f"<span class='{w.replace(' ', '-')}'>{m} {view['counts'][w]} {w}</span>"
+                       for m, w in MARKS.values()) + ".</p>",
+           "<table><colgroup><col style='width:16%'><col style='width:11%'><col style='width:45%'>"
+           "<col style='width:28%'></colgroup><thead><tr><th>study</th><th>primary</th>"
+           "<th>key numbers: paper → ours</th><th>why it differs</th></tr></thead><tbody>"]
+    for line in view["lines"]:
+        keys = "".join(
+            f"<div>{e(k['quantity'])}{' [' + e(k['unit']) + ']' if k['unit'] not in ('', '-', '1') else ''}: "
+            f"{e(k['paper'])} → <b>{e(k['ours'])}</b> <span class='{k['cls']}'>{k['mark']}</span></div>"
+            for k in line["keys"])
+        why = (f"<span class='reason'>{e(line['reason_of'])}: {e(line['reason'])}</span>" if line["reason"] else "")
+        if line["alert"]:
+            why += f"<div class='alert'>⚠ {e(line['alert'])}</div>"
+        out.append(f"<tr><td>{e(line['name'])}</td><td>{e(count_text(line['counts']))}</td>"
+                   f"<td class='key'>{keys}</td><td>{why}</td></tr>")
+    out.append("</tbody></table></div>")
+    return "\n".join(out)
+
+
+def render_grouped_html(groups: list[Mapping[str, Any]]) -> str:
+    """Every headline row grouped by study, reason beside each ``differs`` (HTML fragment)."""
+    e = html.escape
+    out = ["<div class='exec'><table><colgroup><col style='width:40%'><col style='width:11%'>"
+           "<col style='width:11%'><col style='width:12%'><col style='width:26%'></colgroup>"
+           "<thead><tr><th>quantity</th><th class='num'>paper</th><th class='num'>ours</th><th>verdict</th>"
+           "<th>why it differs</th></tr></thead><tbody>"]
+    for g in groups:
+        rule = f"<div class='reason'>{e(g['rule'])}</div>" if g["rule"] else ""
+        out.append(f"<tr><th colspan='5'>{e(g['name'])}{rule}</th></tr>")
+        for r in g["rows"]:
+            unit = f" [{e(r['unit'])}]" if r["unit"] not in ("", "-", "1") else ""
+            star = " ★" if r["primary"] else ""
+            tol = f" <span class='reason'>{e(r['tolerance'])}</span>" if r["tolerance"] else ""
+            out.append(f"<tr><td>{e(r['quantity'])}{unit}{star}</td><td class='num'>{e(r['paper'])}</td>"
+                       f"<td class='num'>{e(r['ours'])}</td><td class='{r['cls']}'>{r['mark']} {e(r['verdict'])}{tol}</td>"
+                       f"<td class='reason'>{e(r['reason'])}</td></tr>")
+    out.append("</tbody></table><p class='reason'>★ primary row (counted in the executive summary).</p></div>")
+    return "\n".join(out)
