@@ -11,16 +11,24 @@ import matplotlib.text  # noqa: E402,F401  (Text artists for min_font_pt)
 import numpy as np  # noqa: E402
 
 
-# One colour per study, used by every figure of that study.
+# One colour per study, used by every figure of that study. None of them is the failure
+# colour (FAIL): a study's own colour never reads as "this failed".
 STUDY_COLOURS = {
     "arms": "#4d4d4d",
     "ik": "#7b3294",
-    "tomato_harvest": "#d7301f",
+    "tomato_harvest": "#cc79a7",
     "tomato_prune": "#238b45",
     "apple_pick": "#2171b5",
     "vine_prune": "#8c510a",
-    "fmu_check": "#e6550d",
+    "fmu_check": "#e69f00",
 }
+# Pass and fail (Okabe-Ito: told apart with every colour-vision deficiency): a failed
+# trajectory, a violated limit, a "differs" verdict are drawn in FAIL, never in a study colour.
+PASS = "#009e73"
+FAIL = "#d55e00"
+# Colour-blind-safe colour maps (viridis family) for continuous values; never red/green.
+SEQUENTIAL_CMAP = "viridis"
+DIVERGING_CMAP = "PuOr"
 DPI = 200
 
 plt.rcParams.update({
@@ -90,13 +98,189 @@ def save(fig: plt.Figure, path: str | Path) -> None:
     """Save a figure at the report's resolution and close it.
 
     The figure is first fitted to the printed page (:func:`fit_for_print`); PNGs carry
-    their smallest font size (``MIN_FONT_KEY``) so the report checks legibility at print size.
+    their smallest font size (``MIN_FONT_KEY``) so the report checks legibility at print size,
+    and their layout record (``LAYOUT_KEY``, :func:`layout_record`: overlapping texts, legends
+    over data, data in a sliver of its axes) so the report check fails on a colliding figure.
     """
+    import json
+
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fit_for_print(fig)
-    meta = {MIN_FONT_KEY: f"{min_font_pt(fig):.2f}"} if str(path).lower().endswith(".png") else None
+    meta = None
+    if str(path).lower().endswith(".png"):
+        meta = {MIN_FONT_KEY: f"{min_font_pt(fig):.2f}", LAYOUT_KEY: json.dumps(layout_record(fig))}
     fig.savefig(path, dpi=DPI, bbox_inches="tight", metadata=meta)
     plt.close(fig)
+
+
+# --- layout record: what the report check fails on ---------------------------------------
+
+# PNG text key holding the layout record of a saved figure (JSON, see layout_record).
+LAYOUT_KEY = "agri:layout"
+OVERLAP_SHARE = 0.15      # two texts collide when they share this much of the smaller box
+LEGEND_HIDES_SHARE = 0.02  # a legend covers data when it hides this share of an artist's points
+FEW_POINTS = 30           # ... or any point of an artist with at most this many (markers of events)
+SLIVER_SHARE = 0.3        # data spanning less than this of its axes in every direction: near-empty
+
+
+def _label(t) -> str:
+    txt = " ".join(t.get_text().split())
+    return txt if len(txt) <= 40 else txt[:37] + "..."
+
+
+def _text_boxes(fig: plt.Figure) -> list[tuple[str, tuple, object]]:
+    """(label, group, bbox) of every visible text; a legend counts as one box."""
+    from matplotlib.legend import Legend
+
+    renderer = fig.canvas.get_renderer()
+    legends = [lg for lg in fig.findobj(Legend) if lg.get_visible()]
+    in_legend = {id(t) for lg in legends for t in lg.findobj(matplotlib.text.Text)}
+    out = []
+    for lg in legends:
+        out.append((f"legend ({', '.join(_label(t) for t in lg.get_texts()[:3])})", ("legend", id(lg)),
+                    lg.get_window_extent(renderer)))
+    ticks = {}
+    for ax in fig.axes:
+        for name in ("xaxis", "yaxis", "zaxis"):
+            axis = getattr(ax, name, None)
+            if axis is None:
+                continue
+            for t in axis.get_ticklabels(which="both"):
+                ticks[id(t)] = (name, id(ax))
+    for t in fig.findobj(matplotlib.text.Text):
+        if id(t) in in_legend or not t.get_visible() or not t.get_text().strip() or not _in_figure(t, fig):
+            continue
+        try:
+            bb = t.get_window_extent(renderer)
+        except (RuntimeError, ValueError):
+            continue
+        if bb.width <= 0 or bb.height <= 0:
+            continue
+        out.append((_label(t), ticks.get(id(t), ("text", id(t))), bb))
+    return out
+
+
+def _overlap(a, b) -> float:
+    w = min(a.x1, b.x1) - max(a.x0, b.x0)
+    h = min(a.y1, b.y1) - max(a.y0, b.y0)
+    if w <= 0 or h <= 0:
+        return 0.0
+    return w * h / max(min(a.width * a.height, b.width * b.height), 1e-9)
+
+
+def text_overlaps(fig: plt.Figure) -> list[str]:
+    """Pairs of texts (titles, labels, tick labels, annotations, legends) whose boxes overlap.
+
+    Tick labels of one axis of a 3-D axes are not compared with each other (their projection
+    crowds them by design); every other pair is.
+    """
+    boxes = _text_boxes(fig)
+    three_d = {id(ax) for ax in fig.axes if ax.name == "3d"}
+    out = []
+    for i in range(len(boxes)):
+        for j in range(i + 1, len(boxes)):
+            (la, ga, a), (lb, gb, b) = boxes[i], boxes[j]
+            if ga == gb and (ga[0] in ("text", "legend") or ga[1] in three_d):
+                continue
+            if _overlap(a, b) > OVERLAP_SHARE:
+                out.append(f"'{la}' overlaps '{lb}'")
+    return out
+
+
+def _data_points(ax) -> list[tuple[str, np.ndarray]]:
+    """(label, display coordinates (n, 2)) of the lines and scatters plotted in data coordinates."""
+    from matplotlib.collections import PathCollection
+    from matplotlib.lines import Line2D
+
+    out = []
+    for a in ax.get_children():
+        if not a.get_visible():
+            continue
+        if isinstance(a, Line2D) and a.get_transform() == ax.transData:
+            xy = np.asarray(a.get_xydata(), dtype=float)
+            if xy.size:
+                out.append((a.get_label(), ax.transData.transform(xy)))
+        elif isinstance(a, PathCollection) and a.get_offset_transform() == ax.transData:
+            xy = np.asarray(a.get_offsets(), dtype=float)
+            if xy.size:
+                out.append((a.get_label(), ax.transData.transform(xy)))
+    return [(lab, xy[np.isfinite(xy).all(axis=1)]) for lab, xy in out]
+
+
+def legends_over_data(fig: plt.Figure) -> list[str]:
+    """Legends inside a 2-D axes that hide its data: at least ``LEGEND_HIDES_SHARE`` of an
+    artist's points inside the axes, or any point of an artist with few points."""
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for ax in fig.axes:
+        lg = ax.get_legend()
+        if lg is None or not lg.get_visible() or ax.name == "3d":
+            continue
+        box, frame = lg.get_window_extent(renderer), ax.get_window_extent(renderer)
+        for label, xy in _data_points(ax):
+            inside = ((xy[:, 0] >= frame.x0) & (xy[:, 0] <= frame.x1) & (xy[:, 1] >= frame.y0) & (xy[:, 1] <= frame.y1))
+            pts = xy[inside]
+            if not len(pts):
+                continue
+            hidden = ((pts[:, 0] > box.x0) & (pts[:, 0] < box.x1) & (pts[:, 1] > box.y0) & (pts[:, 1] < box.y1)).sum()
+            if hidden and (len(pts) <= FEW_POINTS or hidden >= LEGEND_HIDES_SHARE * len(pts)):
+                out.append(f"legend of '{ax.get_title() or ax.get_ylabel()}' hides {hidden} of {len(pts)} points "
+                           f"of '{label}'")
+    return out
+
+
+def near_empty_axes(fig: plt.Figure) -> list[str]:
+    """Axes whose data span less than ``SLIVER_SHARE`` of the axes in every direction (a
+    cloud of targets in a corner of a box far too large for it). Axes with images, meshes or
+    patches of their own are not judged."""
+    from matplotlib.collections import PathCollection
+    from matplotlib.lines import Line2D
+
+    out = []
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        if ax.images or any(not isinstance(c, (PathCollection, Line2D)) for c in ax.collections):
+            continue
+        if ax.name == "3d":
+            spans = _spans_3d(ax)
+        else:
+            pts = [xy for _, xy in _data_points(ax)]
+            if not pts:
+                continue
+            xy = np.vstack(pts)
+            frame = ax.get_window_extent()
+            spans = [(np.ptp(xy[:, 0]) / frame.width) if frame.width else 1.0,
+                     (np.ptp(xy[:, 1]) / frame.height) if frame.height else 1.0]
+        if spans and max(spans) < SLIVER_SHARE:
+            out.append(f"axes '{ax.get_title() or ax.get_xlabel()}': data span "
+                       + " x ".join(f"{100 * s:.0f} %" for s in spans) + " of the axes")
+    return out
+
+
+def _spans_3d(ax) -> list[float]:
+    pts = []
+    for a in ax.get_children():
+        data = getattr(a, "_verts3d", None)
+        if data is not None:
+            pts.append(np.column_stack([np.ravel(np.asarray(v, dtype=float)) for v in data]))
+        off = getattr(a, "_offsets3d", None)
+        if off is not None:
+            pts.append(np.column_stack([np.ravel(np.asarray(v, dtype=float)) for v in off]))
+    pts = [p[np.isfinite(p).all(axis=1)] for p in pts if p.size]
+    if not pts:
+        return []
+    xyz = np.vstack(pts)
+    lims = [ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()]
+    return [float(np.ptp(xyz[:, k]) / abs(hi - lo)) if hi != lo else 1.0 for k, (lo, hi) in enumerate(lims)]
+
+
+def layout_record(fig: plt.Figure) -> dict[str, list[str]]:
+    """What collides in ``fig`` (drawn first): overlapping texts, legends over data, near-empty
+    axes; each a list of one-line descriptions (empty lists: a clean figure)."""
+    fig.canvas.draw()
+    return {"overlaps": text_overlaps(fig), "legend_over_data": legends_over_data(fig),
+            "near_empty": near_empty_axes(fig)}
 
 
 def set_equal_3d(ax, pts: np.ndarray) -> None:

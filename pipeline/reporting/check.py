@@ -16,7 +16,7 @@ import subprocess
 import sys
 from html.parser import HTMLParser
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 from pipeline.reporting.pdf import difference, load_summaries
 from pipeline.core.io import read_json
@@ -191,6 +191,88 @@ def check_pdf_pages(pdf: str | Path, min_ink: float = MIN_INK_FRACTION) -> list[
             for i, s in enumerate(page_ink(pdf)) if s < min_ink]
 
 
+def check_figure_layout(manifest: str | Path) -> list[str]:
+    """Problems: printed figures whose texts overlap, whose legend hides data, or whose data
+    fill a sliver of the axes (the layout record pipeline.core.plotting.save stores in the PNG)."""
+    problems = []
+    for f in read_json(manifest)["figures"]:
+        if f.get("kind") != "image" or not f["path"].lower().endswith(".png"):
+            continue
+        rec = f.get("layout")
+        if rec is None:
+            problems.append(f"{f['path']}: no layout record (save figures with pipeline.core.plotting.save)")
+            continue
+        problems += [f"{f['path']}: texts overlap: {o}" for o in rec.get("overlaps", [])]
+        problems += [f"{f['path']}: legend covers data: {o}" for o in rec.get("legend_over_data", [])]
+        problems += [f"{f['path']}: near-empty figure: {o}" for o in rec.get("near_empty", [])]
+    return problems
+
+
+def check_pdf_width(manifest: str | Path, pdf: str | Path | None = None) -> list[str]:
+    """Problems: tables and images wider than the text block (the PDF's layout record written
+    when weasyprint laid it out), and printed words that pass the right margin (pdftotext)."""
+    layout = read_json(manifest).get("pdf_layout")
+    if layout is None:
+        return [f"{manifest}: no pdf_layout record (built by pipeline.reporting.pdf.build_report)"]
+    problems = [f"page {o['page']}: {o['what']} is {o['over_mm']:g} mm wider than the text block"
+                for o in layout.get("overflow", [])]
+    if pdf is not None:
+        problems += [f"{pdf}: {w}" for w in words_past_margin(pdf)]
+    return problems
+
+
+RIGHT_MARGIN_PT = 20 / 25.4 * 72  # report.css @page margin
+MARGIN_SLACK_PT = 2.0
+
+
+def words_past_margin(pdf: str | Path) -> list[str]:
+    """Words of the PDF that end right of the text block (pdftotext -bbox): one line per page."""
+    import xml.etree.ElementTree as ET
+
+    out = subprocess.run(["pdftotext", "-bbox", str(pdf), "-"], capture_output=True, text=True, check=True,
+                         timeout=300).stdout
+    out = re.sub(r"<!DOCTYPE[^>]*>", "", out)
+    root = ET.fromstring(re.sub(r'\sxmlns="[^"]+"', "", out, count=1))
+    found = []
+    for n, page in enumerate(root.iter("page"), 1):
+        edge = float(page.get("width")) - RIGHT_MARGIN_PT + MARGIN_SLACK_PT
+        words = [w.text or "" for w in page.iter("word") if float(w.get("xMax")) > edge]
+        if words:
+            found.append(f"page {n}: {len(words)} words pass the right margin ({' '.join(words[:4])[:80]})")
+    return found
+
+
+# Python reprs that must never reach a page: float noise, dicts, numpy scalars and arrays.
+REPR_PATTERNS = {
+    "float noise": re.compile(r"\d\.\d*?(?:0{7,}[1-9]|9{7,}\d)\b"),
+    "dict": re.compile(r"\{\s*'[^'\n]{1,60}'\s*:"),
+    "numpy": re.compile(r"\b(?:np\.\w+\(|array\(\[|float64\()"),
+}
+
+
+def python_reprs(text: str) -> list[str]:
+    """Python reprs in printed text: one line per hit (kind and the text around it)."""
+    out = []
+    for kind, rx in REPR_PATTERNS.items():
+        for m in rx.finditer(text):
+            ctx = " ".join(text[max(0, m.start() - 30):m.end() + 30].split())
+            out.append(f"{kind}: ...{ctx}...")
+    return out
+
+
+def check_no_repr(pdf: str | Path, html_pages: Iterable[str | Path] = ()) -> list[str]:
+    """Problems: Python reprs in the PDF's text or in the HTML pages' visible text."""
+    problems = [f"{pdf}: Python repr printed: {h}" for h in python_reprs(pdf_text(pdf, layout=False))]
+    for page in html_pages:
+        problems += [f"{page}: Python repr shown: {h}" for h in python_reprs(_visible_text(Path(page).read_text()))]
+    return problems
+
+
+def _visible_text(html: str) -> str:
+    html = re.sub(r"(?is)<(script|style)[^>]*>.*?</\1>", " ", html)
+    return re.sub(r"<[^>]+>", " ", html)
+
+
 def check_reports(results: str | Path = "results", digits: int | None = None) -> list[str]:
     """All checks on ``<run folder>/report/``; the digits come from the manifest by default."""
     rep = Path(results) / "report"
@@ -203,6 +285,9 @@ def check_reports(results: str | Path = "results", digits: int | None = None) ->
             + check_pdf_tables(rep / "report_pdf.html", summaries, digits)
             + check_pdf_text(rep / "report.pdf", manifest, summaries, digits)
             + check_figure_fonts(manifest)
+            + check_figure_layout(manifest)
+            + check_pdf_width(manifest, rep / "report.pdf")
+            + check_no_repr(rep / "report.pdf", [p for p in (rep / "overview_table.html",) if p.exists()])
             + check_pdf_pages(rep / "report.pdf"))
 
 

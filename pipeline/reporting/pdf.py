@@ -79,16 +79,30 @@ def headline_rows(summary: Mapping[str, Any], digits: int = 6) -> list[dict[str,
     """
     from pipeline.reporting.overview import row_view
 
-    rows = []
+    rows, reasons = [], tolerance_notes(summary)
     for h in summary.get("headline", []):
         d, _ = difference(h.get("paper"), h.get("ours"))
         view = row_view(h)
+        reason = h.get("tolerance_reason", "")
         rows.append({"quantity": h.get("quantity", ""), "unit": h.get("unit", ""),
                      "note": h.get("note", ""), "values": {"paper": h.get("paper"), "ours": h.get("ours"), "diff": d},
                      "text": {k: view[k] for k in ("paper", "ours", "diff")},
                      "mark": view["mark"], "verdict": view["verdict"], "cls": view["cls"],
-                     "tolerance": view.get("tolerance", ""), "tolerance_reason": h.get("tolerance_reason", "")})
+                     "primary": bool(h.get("primary")),
+                     "tolerance": view.get("tolerance", ""), "tolerance_reason": reason,
+                     "tolerance_ref": reasons.index(reason) + 1 if reason in reasons else None})
     return rows
+
+
+def tolerance_notes(summary: Mapping[str, Any]) -> list[str]:
+    """The distinct tolerance reasons of a summary's rows, in order of first use: printed once
+    below the study's table, each row refers to its number."""
+    out: list[str] = []
+    for h in summary.get("headline", []):
+        r = h.get("tolerance_reason", "")
+        if r and r not in out:
+            out.append(r)
+    return out
 
 
 # --- summaries -------------------------------------------------------------------------
@@ -261,12 +275,27 @@ def print_font_pt(path: str | Path, printed_width_mm: float) -> float | None:
     return float(native) * printed_width_mm / image_size_mm(path)[0]
 
 
+def figure_layout(path: str | Path) -> dict[str, list[str]] | None:
+    """The layout record a PNG saved by pipeline.core.plotting.save carries (overlapping texts,
+    legends over data, near-empty axes); None without one."""
+    from PIL import Image
+
+    from pipeline.core.plotting import LAYOUT_KEY
+
+    if Path(path).suffix.lower() != ".png":
+        return None
+    with Image.open(path) as im:
+        raw = im.text.get(LAYOUT_KEY) if hasattr(im, "text") else None
+    return None if raw is None else json.loads(raw)
+
+
 def read_table(path: str | Path, digits: int = 6, max_rows: int = 40, max_columns: int = 8) -> dict[str, Any]:
     """A CSV/TSV table, cells printed like the headline numbers, cut at ``max_rows``.
 
     Returned as ``blocks`` that fit the page width: a table wider than ``max_columns``
     is printed transposed (one column per record) when it has few records, otherwise
-    in column groups that each repeat the first column.
+    in column groups that each repeat its key columns (:func:`key_columns`), so that the
+    rows of every group can be told apart.
     """
     path = Path(path)
     with path.open(newline="") as fh:
@@ -275,17 +304,54 @@ def read_table(path: str | Path, digits: int = 6, max_rows: int = 40, max_column
         return {"blocks": [], "n_rows": 0, "n_shown": 0}
     head = [{"text": c, "cls": ""} for c in rows[0]]
     body = [[_cell(c, digits) for c in r] for r in rows[1:max_rows + 1]]
+    body = [r + [{"text": "", "cls": ""}] * (len(head) - len(r)) for r in body]
+    _mark_contradictions(rows[0], body)
     out = {"n_rows": len(rows) - 1, "n_shown": len(body)}
     if len(head) <= max_columns:
-        return out | {"blocks": [{"columns": rows[0], "rows": body}]}
+        return out | {"blocks": [{"columns": rows[0], "rows": body, "keys": 1}]}
     if len(body) < max_columns:
         cols = ["column"] + [f"row {i + 1}" for i in range(len(body))]
-        return out | {"blocks": [{"columns": cols, "transposed": True, "rows": [[h] + [r[j] if j < len(r) else {"text": "", "cls": ""}
-                                                            for r in body] for j, h in enumerate(head)]}]}
-    step = max_columns - 1
-    blocks = [{"columns": [rows[0][0]] + rows[0][j:j + step], "rows": [[r[0]] + r[j:j + step] for r in body]}
-              for j in range(1, len(head), step)]
+        return out | {"blocks": [{"columns": cols, "transposed": True, "keys": 1,
+                                  "rows": [[h] + [r[j] for r in body] for j, h in enumerate(head)]}]}
+    keys = key_columns(rows[0], body)
+    rest = [j for j in range(len(head)) if j not in keys]
+    step = max(1, max_columns - len(keys))
+    blocks = [{"columns": [rows[0][k] for k in keys] + [rows[0][j] for j in rest[i:i + step]],
+               "rows": [[r[k] for k in keys] + [r[j] for j in rest[i:i + step]] for r in body], "keys": len(keys)}
+              for i in range(0, len(rest), step)]
     return out | {"blocks": blocks}
+
+
+MAX_KEY_COLUMNS = 3
+
+
+def key_columns(header: list[str], body: list[list[dict[str, str]]]) -> list[int]:
+    """Columns that name a row: the leading columns whose cells are text (not numbers or
+    pass/fail marks), at most ``MAX_KEY_COLUMNS``; at least the first column."""
+    keys = []
+    for j in range(min(len(header), MAX_KEY_COLUMNS)):
+        cells = [r[j] for r in body if j < len(r) and r[j]["text"]]
+        if cells and all(c["cls"] == "" for c in cells):
+            keys.append(j)
+        else:
+            break
+    return keys or [0]
+
+
+FAILURE_WORDS = re.compile(r"\b(fail\w*|beyond|exceed\w*|violat\w*|above the|over the limit|not met|collision)\b", re.I)
+REASON_COLUMNS = ("reason", "reasons", "why", "note", "status")
+
+
+def _mark_contradictions(header: list[str], body: list[list[dict[str, str]]]) -> None:
+    # A row whose pass mark says passed while its reason column names a failure: the mark is
+    # printed as "passed?" in the failure colour, never as a plain "passed" beside the reason.
+    reasons = [j for j, h in enumerate(header) if h.strip().lower() in REASON_COLUMNS]
+    for r in body:
+        why = " ".join(r[j]["text"] for j in reasons if j < len(r))
+        if why and FAILURE_WORDS.search(why) and not re.search(r"\b(ok|none)\b", why, re.I):
+            for c in r:
+                if c["cls"] == "pass":
+                    c["cls"], c["text"] = "fail", f"{c['text']} (but: see reason)"
 
 
 def _cell(text: str, digits: int) -> dict[str, str]:
@@ -295,8 +361,40 @@ def _cell(text: str, digits: int) -> dict[str, str]:
     try:
         value = int(text) if re.fullmatch(r"[+-]?\d+", text.strip()) else float(text)
     except ValueError:
-        return {"text": text, "cls": status}
+        return {"text": literal_text(text, digits), "cls": status}
+    if not math.isfinite(value) and low in ("nan", "inf", "-inf"):
+        return {"text": "–", "cls": "num"}
     return {"text": format_number(value, digits), "cls": "num"}
+
+
+def literal_text(text: str, digits: int = 4) -> str:
+    """A cell that holds a Python or JSON list or dict (``[0.1, 0.30000000000000004]``,
+    ``{'a': 1}``) printed as plain text with rounded numbers; other text unchanged."""
+    import ast
+
+    t = text.strip()
+    if not t or t[0] not in "[({" or t[-1] not in "])}":
+        return text
+    try:
+        value = ast.literal_eval(t)
+    except (ValueError, SyntaxError, MemoryError, RecursionError):
+        try:
+            value = json.loads(t)
+        except ValueError:
+            return text
+
+    def show(v: Any) -> str:
+        if isinstance(v, bool) or v is None:
+            return {True: "yes", False: "no", None: "–"}[v]
+        if isinstance(v, (int, float)):
+            return format_number(v, digits)
+        if isinstance(v, Mapping):
+            return "; ".join(f"{k}: {show(x)}" for k, x in v.items())
+        if isinstance(v, (list, tuple)):
+            return ", ".join(show(x) for x in v)
+        return str(v)
+
+    return show(value)
 
 
 GRID_WIDTH_MM = 80.0  # figures of the appendix grid (report.appendix_categories)
@@ -330,6 +428,7 @@ def resolve_figures(figures: Iterable[Mapping[str, Any]], root: str | Path, conf
                 printed = image_width_mm(root / rel, width)
                 entry["width_mm"] = round(printed, 1)
                 entry["font_pt"] = print_font_pt(root / rel, printed)
+                entry["layout"] = figure_layout(root / rel)
             elif entry["kind"] == "table":
                 entry["table"] = read_table(root / rel, digits, max_rows)
             out.append(entry)
@@ -443,6 +542,7 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
             "method": (s or {}).get("details", {}).get("method", "") if s else "",
             "stale": bool(s and s.get("config") != config["run_name"]),
             "headline": headline_rows(s, digits) if s else [],
+            "tolerance_notes": tolerance_notes(s) if s else [],
             "details": detail_rows(s.get("details", {}), digits) if s else [],
             "steps": _group(figs), "appendix": name in appendix and not s,
         })
@@ -484,13 +584,68 @@ def render_html(context: Mapping[str, Any], templates: str | Path = TEMPLATES) -
     return env.get_template("report.html.j2").render(**context)
 
 
-def write_pdf(html: str, pdf: str | Path, templates: str | Path = TEMPLATES) -> None:
-    """Print the HTML to PDF with weasyprint and the stylesheet ``report.css``."""
+def write_pdf(html: str, pdf: str | Path, templates: str | Path = TEMPLATES) -> dict[str, Any]:
+    """Print the HTML to PDF with weasyprint and the stylesheet ``report.css``; return its
+    layout record: the page count, the first page of each section and the boxes wider than
+    the text block (:func:`overflowing_boxes`)."""
     import weasyprint
 
     Path(pdf).parent.mkdir(parents=True, exist_ok=True)
-    weasyprint.HTML(string=html, base_url=str(Path(templates).resolve())).write_pdf(
-        str(pdf), stylesheets=[weasyprint.CSS(filename=str(Path(templates) / "report.css"))])
+    doc = weasyprint.HTML(string=html, base_url=str(Path(templates).resolve())).render(
+        stylesheets=[weasyprint.CSS(filename=str(Path(templates) / "report.css"))])
+    layout = {"pages": len(doc.pages), "sections": section_pages(doc), "overflow": overflowing_boxes(doc)}
+    doc.write_pdf(str(pdf))
+    return layout
+
+
+OVERFLOW_SLACK_PX = 1.0  # CSS px (1/96 in) a box may pass the text block's right edge (rounding)
+
+
+def _box_label(box) -> str:
+    el = getattr(box, "element", None)
+    if el is None:
+        return box.element_tag
+    if box.element_tag == "img":
+        return f"image {el.get('alt') or el.get('src', '')[-60:]}"
+    heads = [" ".join("".join(th.itertext()).split()) for th in el.iter() if str(th.tag).endswith("th")]
+    cls = el.get("class") or ""
+    return f"table.{cls.split()[0] if cls else 'table'} ({', '.join(h for h in heads[:4] if h)})"
+
+
+def overflowing_boxes(document) -> list[dict[str, Any]]:
+    """Tables and images of a rendered weasyprint document that pass the right edge of the
+    text block: one entry per element (its first page), with how far [mm]."""
+    out, seen = [], set()
+    for n, page in enumerate(document.pages, 1):
+        pb = page._page_box  # weasyprint's layout tree (the only way to measure a laid-out box)
+        right = pb.content_box_x() + pb.width
+        for b in pb.descendants():
+            tag = getattr(b, "element_tag", None)
+            if tag not in ("table", "img") or (tag == "table" and type(b).__name__ != "TableBox"):
+                continue
+            over = b.position_x + b.margin_width() - right
+            key = id(getattr(b, "element", b))
+            if over > OVERFLOW_SLACK_PX and key not in seen:
+                seen.add(key)
+                out.append({"page": n, "what": _box_label(b), "over_mm": round(over * 25.4 / 96, 1)})
+    return out
+
+
+def section_pages(document) -> list[dict[str, Any]]:
+    """First page of every top-level section (its id and heading), from the rendered document."""
+    out, seen = [], set()
+    for n, page in enumerate(document.pages, 1):
+        for b in page._page_box.descendants():
+            el = getattr(b, "element", None)
+            if getattr(b, "element_tag", None) == "section" and el is not None and el.get("id") not in seen:
+                seen.add(el.get("id"))
+                h1 = next((x for x in el.iter() if str(x.tag).endswith("h1")), None)
+                title = " ".join("".join(h1.itertext()).split()) if h1 is not None else el.get("id", "")
+                out.append({"id": el.get("id") or "", "title": title, "first_page": n})
+    if out:
+        for a, b in zip(out, out[1:] + [{"first_page": len(document.pages) + 1}]):
+            a["pages"] = b["first_page"] - a["first_page"]
+    return out
 
 
 def build_report(*, config: Mapping[str, Any], figures: Iterable[Mapping[str, Any]], root: str | Path,
@@ -516,21 +671,24 @@ def build_report(*, config: Mapping[str, Any], figures: Iterable[Mapping[str, An
     text = render_html(context)
     Path(html).parent.mkdir(parents=True, exist_ok=True)
     Path(html).write_text(text)
-    write_pdf(text, pdf)
-    log.info("wrote %s", pdf)
-    write_manifest(manifest, figures, figs, context)
+    layout = write_pdf(text, pdf)
+    log.info("wrote %s: %d pages; %s", pdf, layout["pages"],
+             ", ".join(f"{s['title']} {s['pages']}" for s in layout["sections"]))
+    write_manifest(manifest, figures, figs, context, layout)
     return context
 
 
 def write_manifest(path: str | Path, figures: Iterable[Mapping[str, Any]], matched: list[dict[str, Any]],
-                   context: Mapping[str, Any]) -> None:
-    """``figures.json``: what the PDF shows, for pipeline.reporting.check."""
+                   context: Mapping[str, Any], layout: Mapping[str, Any] | None = None) -> None:
+    """``figures.json``: what the PDF shows, for pipeline.reporting.check (with the PDF's
+    layout record: pages per section, boxes wider than the text block)."""
     patterns = [{"path": f["path"], "category": f["category"],
                  "n_files": sum(m["pattern"] == f["path"] for m in matched)} for f in figures]
     keys = ("path", "pattern", "category", "subcategory", "labels", "kind")
-    fonts = {m["path"]: {"width_mm": m["width_mm"], "font_pt": m["font_pt"]} for m in matched if m["kind"] == "image"}
+    fonts = {m["path"]: {"width_mm": m["width_mm"], "font_pt": m["font_pt"], "layout": m.get("layout")}
+             for m in matched if m["kind"] == "image"}
     Path(path).write_text(json.dumps({
         "studies": [s["name"] for s in context["studies"]], "significant_digits": context["digits"],
         "summaries": [s["name"] for s in context["studies"] if s["summary"]],  # the ones this report shows
-        "patterns": patterns, "figures": [{k: m[k] for k in keys} | fonts.get(m["path"], {}) for m in matched]},
-        indent=2) + "\n")
+        "patterns": patterns, "figures": [{k: m[k] for k in keys} | fonts.get(m["path"], {}) for m in matched],
+        "pdf_layout": dict(layout or {})}, indent=2) + "\n")
