@@ -7,7 +7,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from pipeline.core.plotting import STUDY_COLOURS, plt, save
+from pipeline.core.plotting import FAIL, PASS, STUDY_COLOURS, plt, save
 
 from .settings import DESIGN_NAMES, REGIONS, TaskSpace
 from .summary import PAPER_SWEEP_PEAKS
@@ -174,8 +174,8 @@ def plot_spheres(spheres: pd.DataFrame, sdata, out: str | Path) -> None:
     fig = plt.figure(figsize=(12, 5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     u, ok = sdata.u[k], sdata.reachable[k]
-    ax.scatter(*u[ok].T, s=3, color="g", label=f"reachable ({ok.sum()})")
-    ax.scatter(*u[~ok].T, s=3, color="r", label=f"inaccessible ({(~ok).sum()})")
+    ax.scatter(*u[ok].T, s=3, color=PASS, label=f"reachable ({ok.sum()})")
+    ax.scatter(*u[~ok].T, s=3, color=FAIL, label=f"inaccessible ({(~ok).sum()})")
     ax.quiver(0, 0, 0, *(1.3 * sdata.stem), color="r", lw=2, label="main stem")
     ax.set_xlabel("x [-]"); ax.set_ylabel("y [-]"); ax.set_zlabel("z [-]")
     ax.set_title(f"{spheres.point[k]} at ({spheres.x_mm[k]:.0f}, {spheres.y_mm[k]:.0f}, {spheres.z_mm[k]:.0f}) mm: "
@@ -184,9 +184,10 @@ def plot_spheres(spheres: pd.DataFrame, sdata, out: str | Path) -> None:
     ax = fig.add_subplot(1, 2, 2)
     cols = ["reachability"] + [c for c in spheres.columns if c.startswith("region_")]
     M = 100 * spheres[cols].to_numpy(float)
-    im = ax.imshow(M, cmap="RdYlGn", vmin=0, vmax=100, aspect="auto")
+    im = ax.imshow(M, cmap="viridis", vmin=0, vmax=100, aspect="auto")
     for (i, j), v in np.ndenumerate(M):
-        ax.text(j, i, "-" if np.isnan(v) else f"{v:.0f}", ha="center", va="center", fontsize=7)
+        ax.text(j, i, "-" if np.isnan(v) else f"{v:.0f}", ha="center", va="center", fontsize=7,
+                color="white" if np.isnan(v) or v < 55 else "black")  # legible on viridis
     ax.set_xticks(range(len(cols)), ["all"] + [c.removeprefix("region_") for c in cols[1:]])
     ax.set_yticks(range(len(spheres)), [f"{p} ({x:.0f},{y:.0f},{z:.0f})" for p, x, y, z in
                                         zip(spheres.point, spheres.x_mm, spheres.y_mm, spheres.z_mm)], fontsize=7)
@@ -200,7 +201,7 @@ def plot_traversal(trav: pd.DataFrame, out: str | Path) -> None:
     """Fig. 9: reachability per grid point (our design) and its trends along x, y, z."""
     fig = plt.figure(figsize=(12, 5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
-    sc = ax.scatter(trav.x_mm, trav.y_mm, trav.z_mm, c=100 * trav.reachability_ours, cmap="RdYlBu", vmin=0, vmax=100, s=12)
+    sc = ax.scatter(trav.x_mm, trav.y_mm, trav.z_mm, c=100 * trav.reachability_ours, cmap="viridis", vmin=0, vmax=100, s=12)
     fig.colorbar(sc, ax=ax, label="reachability [%] (our design)", shrink=0.7, pad=0.15)
     ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
     ax.set_title(f"workspace traversal: {len(trav)} crossing points")

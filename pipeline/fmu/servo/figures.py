@@ -9,7 +9,7 @@ import pandas as pd
 from casadi_models import build_kinematics, load_arm
 from pipeline.fmu.servo.model import joint_unit
 from pipeline.fmu.simulate import SimResult
-from pipeline.core.plotting import STUDY_COLOURS, plt, save, set_equal_3d
+from pipeline.core.plotting import FAIL, STUDY_COLOURS, plt, save, set_equal_3d
 from pipeline.toolkit.trajectory import joint_arrays, read_trajectory
 
 
@@ -43,8 +43,8 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
                 ax.plot(sim.t, sim.q[:, i], "-", color=cmap(i), lw=1, label=f"q{i + 1} [{joint_unit(arm, i)}]")
                 err = np.abs(sim.q[:, i] - np.interp(sim.t, t, q[:, i]))
                 ax_e.semilogy(sim.t, np.maximum(err, 1e-12), color=cmap(i), lw=1, label=f"joint {i + 1}")
-        verdict = "PASS" if r["passed"] else "FAIL"
-        ax.set_title(f"{check['study']} / {r['name']}: {verdict}")
+        verdict = "PASS" if r["passed"] else f"FAIL ({r.get('reasons', [r.get('reason', '')])[0][:40]})"
+        ax.set_title(f"{check['study']} / {r['name']}: {verdict}", color="k" if r["passed"] else FAIL)
         ax.set_xlabel("t [s]"); ax.set_ylabel(f"joint position [{unit}]")
         ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:60]}")
         ax_e.set_xlabel("t [s]"); ax_e.set_ylabel(f"error [{unit}]")
@@ -65,30 +65,44 @@ def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) ->
     arm = load_arm(check["arm"])
     kin = build_kinematics(arm)
     p = arm.design_vector(check["design"])
-    fig = plt.figure(figsize=(6.5, 5.5))
+    fig = plt.figure(figsize=(8.5, 5.5))
     ax = fig.add_subplot(projection="3d")
-    cmap, pts = plt.get_cmap("tab10"), []
+    # passed trajectories in blues and greys; a failed one in the failure colour, its largest
+    # tool error marked (planned and simulated points joined, with the error written beside)
+    ok_colours = ["#0072b2", "#56b4e9", "#009e73", "#444444", "#7b3294", "#999999", "#cc79a7", "#8c510a"]
+    pts, n_ok = [], 0
     for k, r in enumerate(check["trajectories"]):
         t, q, _, _ = joint_arrays(read_trajectory(Path(check["manifest"]).parent / r["file"]))
         good = np.all(np.isfinite(q), axis=1)
         P = kin.positions(q[good], p)
-        ax.plot(P[:, 0], P[:, 1], P[:, 2], "--", color=cmap(k), lw=1, label=f"{r['name']} planned")
+        colour = FAIL if not r["passed"] else ok_colours[n_ok % len(ok_colours)]
+        n_ok += bool(r["passed"])
+        tag = "" if r["passed"] else " FAILED"
+        ax.plot(P[:, 0], P[:, 1], P[:, 2], "--", color=colour, lw=1, label=f"{r['name']} planned{tag}")
         pts.append(P)
         sim = sims[r["name"]]
         if sim.ok:
             S = sim.pose[:, :3]
-            ax.plot(S[:, 0], S[:, 1], S[:, 2], "-", color=cmap(k), lw=1.5, label=f"{r['name']} FMU")
+            ax.plot(S[:, 0], S[:, 1], S[:, 2], "-", color=colour, lw=2.0 if not r["passed"] else 1.5,
+                    label=f"{r['name']} FMU{tag}")
             pts.append(S)
+            if not r["passed"]:
+                ref = kin.positions(np.column_stack([np.interp(sim.t, t[good], q[good][:, i]) for i in range(arm.n)]), p)
+                i = int(np.argmax(np.linalg.norm(S - ref, axis=1)))
+                ax.plot(*np.column_stack([ref[i], S[i]]), color=FAIL, lw=2.5)
+                ax.scatter(*S[i], color=FAIL, marker="X", s=70, zorder=5,
+                           label=f"largest error {np.linalg.norm(S[i] - ref[i]):.3g} m")
         for ev in r.get("picks", []):
             qe = np.array([[np.interp(ev["t_s"], t, q[:, i]) for i in range(arm.n)]])
             pe = kin.positions(qe, p)[0]
-            ax.scatter(*pe, color=cmap(k), marker="o", s=20)
-            ax.text(*pe, ev["label"], fontsize=6)
+            ax.scatter(*pe, color=colour, marker="o", s=20)
     if pts:
         set_equal_3d(ax, np.vstack(pts))
     ax.set_xlabel("x [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]")
-    ax.set_title(f"Tool paths, {check['study']} ({arm.name}); dots: pick points")
-    ax.legend(fontsize=6, loc="upper left")
+    n_fail = sum(not r["passed"] for r in check["trajectories"])
+    ax.set_title(f"Tool paths, {check['study']} ({arm.name}); dots: pick points"
+                 + (f"; {n_fail} FAILED" if n_fail else ""), color="k" if not n_fail else FAIL)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     save(fig, out)
 
 
