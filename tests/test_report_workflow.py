@@ -63,7 +63,7 @@ def workflow(tmp_path_factory):
     shutil.copytree(ROOT / "pipeline" / "envs", tmp / "pipeline" / "envs")
     (tmp / "pipeline" / "rules").mkdir()
     (tmp / "pipeline" / "scripts").mkdir()
-    for f in ("rules/common.smk", "rules/report.smk", "rules/tables.smk", "scripts/report_pdf.py",
+    for f in ("rules/common.smk", "rules/report.smk", "rules/report_designs.smk", "rules/tables.smk", "scripts/report_pdf.py",
               "scripts/report_overview.py", "scripts/table_html.py"):
         shutil.copy(ROOT / "pipeline" / f, tmp / "pipeline" / f)
     (tmp / "pipeline" / "rules" / "demo.smk").write_text(DEMO)
@@ -104,10 +104,13 @@ def test_check_fails_when_a_figure_is_missing_from_the_html_report(workflow, tmp
     assert any("results/smoke/demo/prrpr/plot.png is missing" in p for p in problems)
 
 
-def test_front_page_shows_the_verdict_overview(workflow):
+def test_front_page_shows_the_executive_summary_and_the_text(workflow):
     html = (workflow / "results" / "smoke" / "report" / "report.html").read_text()
-    assert "Overview: papers versus ours" in html and "one arm less" not in html  # notes stay in the PDF
-    assert "○ beyond" in html or "? no tolerance" in html
+    assert "Executive summary" in html and "Every headline row, by study" in html
+    assert "one arm less" in html  # the notes are on the front page too, as a table
+    assert "Assumptions stated by the studies" in html and "none really" in html
+    assert "Paper inconsistencies" in html
+    assert "? no tolerance" in html  # the demo row has a published value and no tolerance
 
 
 needs_browser = pytest.mark.skipif(not browser_available(), reason="needs chromium, chromium-driver and selenium")
@@ -118,6 +121,45 @@ def test_every_item_opens_in_a_real_browser(workflow):
     walk = walk_report(workflow / "results" / "smoke" / "report" / "report.html")
     assert walk.problems == []
     assert len(walk.opened) == 3 and walk.categories == ["demo"]
+
+
+@needs_browser
+def test_front_page_title_on_screen_at_both_window_sizes(workflow):
+    from pipeline.reporting.browser import front_page_problems
+
+    assert front_page_problems(workflow / "results" / "smoke" / "report" / "report.html") == []
+
+
+@needs_browser
+def test_a_vertically_centred_front_page_fails(workflow, tmp_path):
+    # the report as Snakemake draws it without the fragment's style: the top cut off
+    from pipeline.reporting.browser import front_page_problems
+
+    html = tmp_path / "report.html"
+    text = (workflow / "results" / "smoke" / "report" / "report.html").read_text()
+    html.write_text(text.replace("align-items: flex-start !important", "align-items: center")
+                    .replace("Executive summary", "Executive summary" + "<p>padding</p>" * 400, 1))
+    problems = front_page_problems(html)
+    assert any("not on screen" in p for p in problems), problems
+
+
+@needs_browser
+def test_a_3d_view_plays_without_console_errors(tmp_path):
+    import numpy as np
+
+    from pipeline.arms.designs import viewer_data, viewer_html
+    from pipeline.reporting.browser import viewer_problems
+
+    t = np.linspace(0, 2, 100)
+    q = np.column_stack([np.sin(t + k) for k in range(7)])
+    data = viewer_data("tomato7", [0.1223, 0.3633, 0.6, 0.287], t, q, np.random.default_rng(0).random((10, 3)),
+                       ghost=[0.1, 0.3, 0.5, 0.4])
+    good, bad = tmp_path / "good.html", tmp_path / "bad.html"
+    good.write_text(viewer_html(data, "demo", "a demo motion"))
+    bad.write_text(viewer_html(data, "demo", "a demo motion").replace("JSON.parse(", "JSON.parse('{' + "))
+    assert viewer_problems([good]) == []
+    problems = viewer_problems([bad])
+    assert any("did not draw" in p for p in problems) and any("console" in p for p in problems)
 
 
 @needs_browser

@@ -272,10 +272,15 @@ def _row(summary: Mapping[str, Any], prefix: str) -> Mapping[str, Any] | None:
     return next((h for h in summary.get("headline", []) if h["quantity"].startswith(prefix)), None)
 
 
-def _num(quantity: str, unit: str, arm_file=None, paper=None, chosen=None, note: str = "") -> dict[str, Any]:
+# Card numbers that mean the same in a study and a codesign case (compared side by side)
+KEYS = {"reachability": "reach", "sigma": "sigma", "total_length": "length"}
+
+
+def _num(quantity: str, unit: str, arm_file=None, paper=None, chosen=None, note: str = "",
+         key: str = "") -> dict[str, Any]:
     f = lambda x: None if x is None else float(x)  # noqa: E731
     return {"quantity": quantity, "unit": unit, "arm_file": f(arm_file), "paper": f(paper), "chosen": f(chosen),
-            "note": note}
+            "note": note, "key": key or KEYS.get(quantity, "")}
 
 
 def fmu_verdict(check: Mapping[str, Any]) -> dict[str, Any]:
@@ -324,13 +329,15 @@ def card_tomato_harvest(arm, optimum: Mapping[str, Any], summary: Mapping[str, A
     reach = {k: _row(summary, f"reachability of {w}") for k, w in
              (("initial", "the initial"), ("paper", "the paper's"), ("ours", "our optimum"))}
     numbers = [
-        _num("reachability (task poses)", "%", reach["initial"] and reach["initial"]["ours"],
-             reach["paper"] and reach["paper"]["paper"], reach["ours"] and reach["ours"]["ours"],
+        _num("reachability (task poses)", "%", key="reach", arm_file=reach["initial"] and reach["initial"]["ours"],
+             paper=reach["paper"] and reach["paper"]["paper"], chosen=reach["ours"] and reach["ours"]["ours"],
+             note=
              "paper: 92.88 % for its own optimum; ours at the paper's optimum: "
              + (f"{reach['paper']['ours']:.2f} %" if reach["paper"] else "–")),
         _num("sigma (Eq. 11)", "deg", ini.get("sigma_deg"), paper.get("sigma"), ch["sigma_deg"],
-             f"ours at the paper's optimum: {pap.get('sigma_deg', float('nan')):.2f} deg"),
-        _num("L = d1 + d3 + d5 + d7", "mm", ini.get("L_mm"), paper.get("L_table4"), ch["L_mm"], "Table 4 sum"),
+             f"ours at the paper's optimum: {pap.get('sigma_deg', float('nan')):.2f} deg", key="sigma"),
+        _num("L = d1 + d3 + d5 + d7", "mm", ini.get("L_mm"), paper.get("L_table4"), ch["L_mm"], "Table 4 sum",
+             key="length"),
     ]
     change = optimum.get("last_change")
     n_gen = optimum["nsga2"]["n_gen"]

@@ -139,16 +139,23 @@ def _text_boxes(fig: plt.Figure) -> list[tuple[str, tuple, object]]:
     for lg in legends:
         out.append((f"legend ({', '.join(_label(t) for t in lg.get_texts()[:3])})", ("legend", id(lg)),
                     lg.get_window_extent(renderer)))
-    ticks = {}
+    ticks, hidden = {}, set()
     for ax in fig.axes:
         for name in ("xaxis", "yaxis", "zaxis"):
             axis = getattr(ax, name, None)
             if axis is None:
                 continue
-            for t in axis.get_ticklabels(which="both"):
-                ticks[id(t)] = (name, id(ax))
+            lo, hi = sorted(axis.get_view_interval())
+            eps = 1e-9 * max(abs(lo), abs(hi), 1.0)
+            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                for t in (tick.label1, tick.label2):
+                    ticks[id(t)] = (name, id(ax))
+                    # a tick outside the view interval is not drawn, though its label is "visible"
+                    if not tick.get_visible() or not (lo - eps <= tick.get_loc() <= hi + eps):
+                        hidden.add(id(t))
     for t in fig.findobj(matplotlib.text.Text):
-        if id(t) in in_legend or not t.get_visible() or not t.get_text().strip() or not _in_figure(t, fig):
+        if id(t) in in_legend or id(t) in hidden or not t.get_visible() or not t.get_text().strip() \
+                or not _in_figure(t, fig):
             continue
         try:
             bb = t.get_window_extent(renderer)

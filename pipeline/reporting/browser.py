@@ -3,7 +3,8 @@
 Opens the report, clicks through every category and subcategory of the menu and opens
 every result with its view ("eye") button, checking that each shows its content (an
 image, or an HTML page such as a rendered table) and that the browser console stays free
-of errors. The one warning Snakemake's own template always prints (Tailwind's
+of errors; opens the front page at 1400 x 1000 and 800 x 600 and finds its title on screen
+(:func:`front_page_problems`); plays every designed arm's 3-D view (:func:`viewer_problems`). The one warning Snakemake's own template always prints (Tailwind's
 "should not be used in production") is not counted.
 
     python -m pipeline.reporting.browser results/<run>/report/report.html
@@ -47,14 +48,14 @@ def browser_available() -> bool:
     return bool(_first(CHROMIUM) and (_first(DRIVER) or shutil.which("chromedriver")))
 
 
-def _driver():
+def _driver(size: tuple[int, int] = (1400, 1000)):
     from selenium import webdriver
     from selenium.webdriver.chrome.options import Options
     from selenium.webdriver.chrome.service import Service
 
     opts = Options()
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1400,1000"):
+              f"--window-size={size[0]},{size[1]}", "--allow-file-access-from-files"):
         opts.add_argument(a)
     opts.binary_location = _first(CHROMIUM)
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
@@ -133,6 +134,95 @@ def walk_report(html: str | Path, timeout_s: float = 5.0) -> Walk:
     return w
 
 
+def _console_errors(d) -> list[str]:
+    return [f"{e['level']}: {e.get('message', '')[:300]}" for e in d.get_log("browser")
+            if e.get("level") in ("SEVERE", "WARNING") and not any(a in e.get("message", "") for a in ALLOWED_CONSOLE)]
+
+
+WINDOW_SIZES = ((1400, 1000), (800, 600))
+FRONT_TITLE = "Agricultural robot arm design workflow"  # the heading of pipeline/reporting/workflow.rst
+
+_FIND_TITLE = """
+const want = arguments[0];
+window.scrollTo(0, 0);
+for (const el of document.querySelectorAll('*')) {
+  if (el.scrollHeight > el.clientHeight + 1) { el.scrollTop = 0; }
+}
+const hits = [...document.querySelectorAll('h1, h2, h3, p, div, span')].filter(
+  e => e.childElementCount === 0 && e.textContent.trim() === want);
+if (!hits.length) return null;
+const r = hits[0].getBoundingClientRect();
+return {top: r.top, bottom: r.bottom, left: r.left, right: r.right, height: window.innerHeight,
+        width: window.innerWidth};
+"""
+
+_WIDE_TABLES = """
+const out = [];
+for (const t of document.querySelectorAll('table')) {
+  const box = t.parentElement; if (!box || !t.offsetWidth) continue;
+  if (t.getBoundingClientRect().width > box.getBoundingClientRect().width + 2)
+    out.push((t.className || 'table') + ' ' + Math.round(t.getBoundingClientRect().width) + ' px in '
+             + Math.round(box.getBoundingClientRect().width) + ' px');
+}
+return out;
+"""
+
+
+def front_page_problems(html: str | Path, title: str = FRONT_TITLE,
+                        sizes: tuple[tuple[int, int], ...] = WINDOW_SIZES) -> list[str]:
+    """The HTML report's front page at each window size: scrolled to the top, its title must be
+    on screen (a vertically centred box taller than the window cuts its top off), and no
+    front-page table may be wider than the column that holds it."""
+    problems = []
+    url = Path(html).resolve().as_uri()
+    for w, h in sizes:
+        d = _driver((w, h))
+        try:
+            d.get(url)
+            time.sleep(1.0)
+            r = d.execute_script(_FIND_TITLE, title)
+            if r is None:
+                problems.append(f"{w}x{h}: title '{title}' not found on the front page")
+            elif r["top"] < 0 or r["bottom"] > r["height"] or r["right"] <= 0 or r["left"] >= r["width"]:
+                problems.append(f"{w}x{h}: title '{title}' not on screen at the top of the page "
+                                f"(at {r['top']:.0f}-{r['bottom']:.0f} px of a {r['height']} px window)")
+            problems += [f"{w}x{h}: front-page table wider than its column: {t}" for t in d.execute_script(_WIDE_TABLES)]
+            problems += [f"{w}x{h}: console: {c}" for c in _console_errors(d)]
+        finally:
+            d.quit()
+    return problems
+
+
+def viewer_problems(pages: list[str | Path], wait_s: float = 1.2) -> list[str]:
+    """Each 3-D view (pipeline/arms/designs.py) in headless Chromium: it draws on its canvas,
+    plays (the frame advances by itself) and leaves the console free of errors."""
+    problems = []
+    if not pages:
+        return problems
+    d = _driver()
+    try:
+        for page in pages:
+            d.get(Path(page).resolve().as_uri())
+            time.sleep(wait_s)
+            a = d.execute_script("return window.viewerState || null")
+            time.sleep(wait_s)
+            b = d.execute_script("return window.viewerState || null")
+            ink = d.execute_script(
+                "const c = document.getElementById('view'); if (!c) return 0;"
+                "const x = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;"
+                "let n = 0; for (let i = 3; i < x.length; i += 4) if (x[i] > 0) n++; return n;")
+            if not a or not a.get("drawn"):
+                problems.append(f"{page}: the 3-D view did not draw")
+            elif not b or b["frame"] == a["frame"]:
+                problems.append(f"{page}: the 3-D view does not play (frame {a['frame']} of {a['frames']} twice)")
+            if not ink:
+                problems.append(f"{page}: the 3-D view's canvas is empty")
+            problems += [f"{page}: console: {c}" for c in _console_errors(d)]
+    finally:
+        d.quit()
+    return problems
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 1:
@@ -142,11 +232,13 @@ def main(argv: list[str] | None = None) -> int:
         print("report_browser: needs chromium, chromium-driver (apt) and selenium (pip)", file=sys.stderr)
         return 2
     w = walk_report(args[0])
-    for p in w.problems:
+    views = sorted(Path(args[0]).resolve().parents[1].glob("designs/*/view3d.html"))
+    problems = w.problems + front_page_problems(args[0]) + viewer_problems(views)
+    for p in problems:
         print(p)
     print(f"[report_browser] {len(w.categories)} categories, {len(w.opened)} results opened, "
-          f"{len(w.problems)} problems")
-    return 1 if w.problems or not w.opened else 0
+          f"front page at {len(WINDOW_SIZES)} window sizes, {len(views)} 3-D views played, {len(problems)} problems")
+    return 1 if problems or not w.opened else 0
 
 
 if __name__ == "__main__":

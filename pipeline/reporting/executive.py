@@ -88,7 +88,7 @@ def grouped_rows(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str
         for h in s.get("headline", []):
             v = row_view(h)
             rows.append({"quantity": h.get("quantity", ""), "unit": h.get("unit", ""), **v,
-                         "primary": bool(h.get("primary")),
+                         "primary": bool(h.get("primary")), "note": " ".join(str(h.get("note", "")).split()),
                          "reason": reason_sentence(h.get("note", "")) if v["verdict"] == "differs" else ""})
         out.append({"name": line["name"], "anchor": line["anchor"], "rows": rows,
                     "rule": (s.get("details") or {}).get("primary_rule", "")})
@@ -142,10 +142,10 @@ def render_html(view: Mapping[str, Any]) -> str:
 def render_grouped_html(groups: list[Mapping[str, Any]]) -> str:
     """Every headline row grouped by study, reason beside each ``differs`` (HTML fragment)."""
     e = html.escape
-    out = ["<div class='exec'><table><colgroup><col style='width:40%'><col style='width:11%'>"
-           "<col style='width:11%'><col style='width:12%'><col style='width:26%'></colgroup>"
+    out = ["<div class='exec'><table><colgroup><col style='width:30%'><col style='width:10%'>"
+           "<col style='width:10%'><col style='width:12%'><col style='width:38%'></colgroup>"
            "<thead><tr><th>quantity</th><th class='num'>paper</th><th class='num'>ours</th><th>verdict</th>"
-           "<th>why it differs</th></tr></thead><tbody>"]
+           "<th>note (why it differs)</th></tr></thead><tbody>"]
     for g in groups:
         rule = f"<div class='reason'>{e(g['rule'])}</div>" if g["rule"] else ""
         out.append(f"<tr><th colspan='5'>{e(g['name'])}{rule}</th></tr>")
@@ -155,6 +155,42 @@ def render_grouped_html(groups: list[Mapping[str, Any]]) -> str:
             tol = f" <span class='reason'>{e(r['tolerance'])}</span>" if r["tolerance"] else ""
             out.append(f"<tr><td>{e(r['quantity'])}{unit}{star}</td><td class='num'>{e(r['paper'])}</td>"
                        f"<td class='num'>{e(r['ours'])}</td><td class='{r['cls']}'>{r['mark']} {e(r['verdict'])}{tol}</td>"
-                       f"<td class='reason'>{e(r['reason'])}</td></tr>")
+                       f"<td class='reason{' differs' if r['reason'] else ''}'>{e(r['note'])}</td></tr>")
     out.append("</tbody></table><p class='reason'>★ primary row (counted in the executive summary).</p></div>")
     return "\n".join(out)
+
+
+# Snakemake's HTML report shows the front page (pipeline/reporting/workflow.rst, with the fragment
+# of rule report_overview) in a box of the window's height that centres its content vertically
+# and horizontally ("flex items-center justify-center h-screen overflow-auto"): content taller
+# than the window overflows above the top, where it cannot be scrolled to. The description
+# column is at most 32 rem wide ("prose max-w-lg"), narrower than the tables. The fragment
+# carries this style, which applies while the front page is shown: the box aligned to its top
+# left (so it scrolls from the title down) and the description column as wide as the page.
+FRONT_PAGE_CSS = """
+div.h-screen.items-center.justify-center { align-items: flex-start !important; justify-content: flex-start !important; }
+div.h-screen.items-center.justify-center > div { flex-wrap: wrap; min-width: 0; }
+div.prose.max-w-lg { max-width: min(100%, 75rem) !important; width: 100%; }
+div.prose.max-w-lg table { display: table; width: 100%; table-layout: fixed; font-size: 90%; }
+div.prose.max-w-lg th, div.prose.max-w-lg td { overflow-wrap: anywhere; }
+div.prose.max-w-lg img { max-width: 100%; height: auto; }
+div.prose.max-w-lg td.num { white-space: normal; }
+"""
+
+
+def render_notes_html(notes: Iterable[Mapping[str, str]]) -> str:
+    """The papers' inconsistencies and how the pipeline handles them (config/paper_notes.yaml)."""
+    e = html.escape
+    rows = "".join(f"<tr><td>{e(n['study'])}</td><td>{e(n['issue'])}</td><td>{e(n['handling'])}</td></tr>" for n in notes)
+    return ("<div class='exec'><table><colgroup><col style='width:14%'><col style='width:43%'><col style='width:43%'>"
+            "</colgroup><thead><tr><th>study</th><th>inconsistency in the paper</th><th>how the pipeline handles it</th>"
+            f"</tr></thead><tbody>{rows}</tbody></table></div>")
+
+
+def render_assumptions_html(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str]) -> str:
+    """Every study's assumptions (summary.json ``assumptions``), one row each."""
+    e = html.escape
+    rows = "".join(f"<tr><td>{e(line['name'])}</td><td>{e(a)}</td></tr>"
+                   for line in executive(summaries, order)["lines"] for a in summaries[line["name"]].get("assumptions", []))
+    return ("<div class='exec'><table><colgroup><col style='width:16%'><col style='width:84%'></colgroup>"
+            f"<thead><tr><th>study</th><th>assumption</th></tr></thead><tbody>{rows}</tbody></table></div>")

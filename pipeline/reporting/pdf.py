@@ -519,9 +519,13 @@ def order_studies(names: Iterable[str], order: Iterable[str]) -> list[str]:
     return [s for s in order if s in names] + sorted(names - set(order))
 
 
+CARDS_CATEGORY = "designed arms"  # category of the figures of rule design_card (pipeline/rules/report_designs.smk)
+
+
 def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
                   summaries: Mapping[str, Mapping[str, Any]], notes: Mapping[str, Any],
-                  runtime: Mapping[str, Any], revision: str, workflow_html: str) -> dict[str, Any]:
+                  runtime: Mapping[str, Any], revision: str, workflow_html: str,
+                  results: str | Path | None = None) -> dict[str, Any]:
     """Everything the template shows, as plain data."""
     from pipeline.reporting.overview import overview
     from pipeline.core.plotting import STUDY_COLOURS
@@ -529,6 +533,9 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
     opts = config["report"]
     digits = opts["significant_digits"]
     appendix = set(opts.get("appendix_categories", []))
+    # the designed-arm cards: their figures go to the cards section, not to a study section
+    card_figs = [f for f in figures if f["category"] == CARDS_CATEGORY]
+    figures = [f for f in figures if f["category"] != CARDS_CATEGORY]
     names = order_studies({f["category"] for f in figures} | set(summaries), opts["study_order"])
     studies = []
     for name in names:
@@ -551,6 +558,12 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         r["anchor"] = r["study"].replace("/", "-")
     from pipeline.reporting.executive import executive, grouped_rows
     from pipeline.reporting.overview import MARKS
+    from pipeline.reporting.cards import comparisons, load_cards
+
+    designs = list(dict.fromkeys(f["wildcards"].get("design", "") for f in card_figs))
+    cards = load_cards(results, designs) if results is not None else []
+    for c in cards:
+        c["figures"] = {f["subcategory"]: f for f in card_figs if f["wildcards"].get("design") == c["design"]}
     assumptions = [(st["name"], a) for st in studies for a in (st["summary"] or {}).get("assumptions", [])]
     return {
         "title": opts["title"], "config_name": config["run_name"], "seed": config["seed"],
@@ -563,6 +576,7 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         "overview": view, "assumptions": assumptions,
         "executive": executive(summaries, opts["study_order"]), "grouped": grouped_rows(summaries, opts["study_order"]),
         "marks": {w: m for m, w in MARKS.values()},
+        "cards": cards, "comparisons": comparisons(cards),
         # the papers' inconsistencies of the studies in this report (all of them in a full run)
         "notes": [n for n in notes["notes"] if n["study"] in set(names) | {m.split("/")[0] for m in names}],
         "workflow_html": workflow_html, "fmt": lambda x: format_number(x, digits),
@@ -666,7 +680,7 @@ def build_report(*, config: Mapping[str, Any], figures: Iterable[Mapping[str, An
     wf = root / workflow_rst if workflow_rst else None
     context = build_context(
         config=config, figures=figs, summaries=summaries, notes=load_paper_notes(paper_notes),
-        runtime=benchmark_runtime(results / "benchmarks"), revision=git_revision(root),
+        runtime=benchmark_runtime(results / "benchmarks"), revision=git_revision(root), results=results,
         workflow_html=render_rst(wf.read_text(), str(workflow_rst), config, whole=True) if wf else "")
     text = render_html(context)
     Path(html).parent.mkdir(parents=True, exist_ok=True)

@@ -13,11 +13,16 @@ localrules:
 rule report_overview:
     input:
         summaries=lambda wildcards: run_summaries(),
+        # the designed-arm cards (pipeline/rules/report_designs.smk, included after this file)
+        cards=lambda wildcards: expand(f"{RESULTS}/designs/{{design}}/{{f}}", design=list(DESIGN_CARDS),
+                                       f=["card.json", "drawing.png", "keyframes.png"]),
+        paper_notes=config["report"]["paper_notes"],
     output:
         page=f"{RESULTS}/report/overview.html",
         fragment=f"{RESULTS}/report/overview_table.html",
     params:
         results=lambda wildcards, output: str(Path(output.page).parents[1]),
+        designs=lambda wildcards: list(DESIGN_CARDS),
     log:
         f"{RESULTS}/logs/report_pdf/report_overview.log",
     benchmark:
