@@ -136,3 +136,17 @@ def test_passed_beside_a_failure_reason_is_not_a_pass(tmp_path):
     rows = read_table(csv)["blocks"][0]["rows"]
     assert [r[1]["cls"] for r in rows] == ["pass", "fail", "fail"]
     assert rows[1][1]["text"] != "True"
+
+
+def test_rule_parameters_printed_as_settings():
+    from pipeline.reporting.html_params import readable, readable_params
+
+    text = "section={'workspace': {'n_samples': 20000, 'span': [1.4, 1.8]}, 'note': \"joint 2's twist\"}, seed=7, " \
+           "source_digest=7e12a3, limit=inf"
+    out = readable(text)
+    assert out == ("section.workspace.n_samples = 20000; section.workspace.span = 1.4, 1.8; "
+                   "section.note = joint 2's twist; seed = 7; source_digest = 7e12a3; limit = inf")
+    html = '{"a": {"params": "seed=7, section={\'x\': [1, 2]}", "x": 1}}'
+    new, n = readable_params(html)
+    assert n == 1 and '"params": "seed = 7; section.x = 1, 2"' in new
+    assert python_reprs(readable("d={'a': 0.30000000000000004}")) == []

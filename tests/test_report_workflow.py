@@ -76,6 +76,10 @@ def workflow(tmp_path_factory):
     rep = subprocess.run(SNAKEMAKE + args + ["--report", "results/smoke/report/report.html"],
                          cwd=tmp, capture_output=True, text=True)
     assert rep.returncode == 0, rep.stderr[-3000:]
+    # as bin/run: the rule parameters as settings (pipeline.reporting.html_params)
+    par = subprocess.run([sys.executable, "-m", "pipeline.reporting.html_params", "results/smoke/report/report.html"],
+                         cwd=tmp, capture_output=True, text=True)
+    assert par.returncode == 0, par.stderr
     return tmp
 
 

@@ -268,6 +268,18 @@ def check_no_repr(pdf: str | Path, html_pages: Iterable[str | Path] = ()) -> lis
     return problems
 
 
+def check_html_params(html: str | Path) -> list[str]:
+    """Problems: rule parameters of Snakemake's HTML report shown as Python reprs (bin/run
+    rewrites them with pipeline.reporting.html_params)."""
+    from pipeline.reporting.html_params import _PARAMS
+
+    text = Path(html).read_text(errors="replace")
+    bad = [json.loads(m.group(1)) for m in _PARAMS.finditer(text)]
+    bad = [b for b in bad if python_reprs(b) or re.search(r"[{\[]\s*'", b)]
+    return [f"{html}: {len(bad)} results show their rule parameters as Python reprs "
+            f"(run python -m pipeline.reporting.html_params): {bad[0][:80]}"] if bad else []
+
+
 def _visible_text(html: str) -> str:
     html = re.sub(r"(?is)<(script|style)[^>]*>.*?</\1>", " ", html)
     return re.sub(r"<[^>]+>", " ", html)
@@ -288,6 +300,7 @@ def check_reports(results: str | Path = "results", digits: int | None = None) ->
             + check_figure_layout(manifest)
             + check_pdf_width(manifest, rep / "report.pdf")
             + check_no_repr(rep / "report.pdf", [p for p in (rep / "overview_table.html",) if p.exists()])
+            + check_html_params(rep / "report.html")
             + check_pdf_pages(rep / "report.pdf"))
 
 
