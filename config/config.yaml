@@ -24,7 +24,7 @@ report:
   title: "Agricultural robot arm design: papers versus ours"
   study_order: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check]
   appendix_categories: [arms]     # printed as a grid of drawings in an appendix
-  significant_digits: 6           # of every number in the report's tables
+  significant_digits: 4           # of every number in the report's tables (headline rows: the paper's precision)
   max_table_rows: 40              # rows of a registered CSV table printed (the file keeps all)
   paper_notes: config/paper_notes.yaml   # papers per study and the inconsistencies found in them
 

@@ -25,8 +25,11 @@ properties:
     type: integer
     minimum: 3
     maximum: 15
-    default: 6
-    description: significant digits of every number printed in the report's tables
+    default: 4
+    description: >-
+      significant digits of every number printed in the report's registered tables and other
+      numbers (the precision a sampled or simulated quantity carries); headline rows print at
+      the paper's own precision
   max_table_rows:
     type: integer
     minimum: 1
