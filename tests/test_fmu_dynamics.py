@@ -251,7 +251,10 @@ def test_torque_check_of_a_manifest_flags_the_fast_trajectory(fmus, tmp_path):
     assert slow["plant_difference_ratio"] < 1e-9
     table = torque_table([rec])
     assert list(table["joint"]) == [1, 2, 1, 2]
-    assert table.loc[(table.trajectory == "fast") & (table.joint == 1), "passed"].item() is False
+    assert table.loc[(table.trajectory == "fast") & (table.joint == 1), "joint_passed"].item() is False
+    # joint 2 of the failed trajectory is within its limits, and says that its trajectory failed
+    fast2 = table[(table.trajectory == "fast") & (table.joint == 2)].iloc[0]
+    assert not fast2["trajectory_passed"] and "joint(s) [1" in fast2["trajectory_reason"]
 
 
 def test_pd_gravity_matches_an_independent_scipy_integration(planar):

@@ -339,19 +339,21 @@ def key_columns(header: list[str], body: list[list[dict[str, str]]]) -> list[int
 
 
 FAILURE_WORDS = re.compile(r"\b(fail\w*|beyond|exceed\w*|violat\w*|above the|over the limit|not met|collision)\b", re.I)
-REASON_COLUMNS = ("reason", "reasons", "why", "note", "status")
+REASON_COLUMNS = ("reason", "reasons", "why", "note", "status", "trajectory_reason")
+VERDICT_COLUMNS = ("passed", "trajectory_passed", "ok", "pass")  # the verdict a reason explains
 
 
 def _mark_contradictions(header: list[str], body: list[list[dict[str, str]]]) -> None:
     # A row whose pass mark says passed while its reason column names a failure: the mark is
     # printed as "passed?" in the failure colour, never as a plain "passed" beside the reason.
     reasons = [j for j, h in enumerate(header) if h.strip().lower() in REASON_COLUMNS]
+    verdicts = [j for j, h in enumerate(header) if h.strip().lower() in VERDICT_COLUMNS]
     for r in body:
         why = " ".join(r[j]["text"] for j in reasons if j < len(r))
         if why and FAILURE_WORDS.search(why) and not re.search(r"\b(ok|none)\b", why, re.I):
-            for c in r:
-                if c["cls"] == "pass":
-                    c["cls"], c["text"] = "fail", f"{c['text']} (but: see reason)"
+            for j in verdicts:
+                if j < len(r) and r[j]["cls"] == "pass":
+                    r[j]["cls"], r[j]["text"] = "fail", f"{r[j]['text']} (but: see reason)"
 
 
 def _cell(text: str, digits: int) -> dict[str, str]:

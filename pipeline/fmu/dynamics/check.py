@@ -191,14 +191,15 @@ def worst_trajectory(check: dict[str, Any]) -> dict[str, Any] | None:
 
 
 def torque_table(checks: list[dict[str, Any]]) -> pd.DataFrame:
-    """One row per (study, trajectory, joint): peak and RMS torque against the motor's limits (SI units)."""
+    """One row per (study, trajectory, joint): peak and RMS torque against the motor's limits (SI units),
+    the joint's verdict and its trajectory's (with the trajectory's reason)."""
     rows = []
     for c in checks:
         arm = load_arm(c["arm"])
         for r in c["trajectories"]:
             if r["status"] != "ok":
                 rows.append({"study": c["study"], "trajectory": r["name"], "arm": c["arm"], "joint": None,
-                             "passed": False, "reason": r["reason"]})
+                             "joint_passed": False, "trajectory_passed": False, "trajectory_reason": r["reason"]})
                 continue
             for i in range(arm.n):
                 rows.append({
@@ -208,8 +209,10 @@ def torque_table(checks: list[dict[str, Any]]) -> pd.DataFrame:
                     "peak_ratio": r["peak_ratio"][i], "rms_torque": r["rms_torque"][i],
                     "rated_torque": r["rated_torque"][i], "rms_ratio": r["rms_ratio"][i],
                     "speed_ratio": r["speed_ratio"][i], "first_saturation_s": r["first_saturation_s"][i],
-                    "passed": r["peak_ratio"][i] <= 1.0 and r["first_speed_limit_s"][i] is None,
-                    "reason": r["reason"],
+                    # the joint's own verdict, beside the trajectory's (a joint within its limits
+                    # on a trajectory that fails at another joint is not "passed" without a word)
+                    "joint_passed": r["peak_ratio"][i] <= 1.0 and r["first_speed_limit_s"][i] is None,
+                    "trajectory_passed": bool(r["passed"]), "trajectory_reason": r["reason"],
                 })
     return pd.DataFrame(rows)
 
