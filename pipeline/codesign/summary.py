@@ -25,6 +25,11 @@ def _reach_note(optimum: Mapping, name: str) -> str:
                    else "; every target settled")
 
 
+def _values(names, values) -> str:
+    """'sigma 6.32, total_length 1373' (objective names and values, printed)."""
+    return ", ".join(f"{n} {v:.4g}" for n, v in zip(names, values))
+
+
 def _start_row(case: Case, optimum: Mapping) -> Headline | None:
     st = optimum.get("start")
     if not st:
@@ -45,7 +50,7 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
         Headline("reachability of the initial design (arm file)", "%", None, 100 * ini["reachability"],
                  _reach_note(optimum, "initial")),
         Headline("reachability of the chosen design", "%", None, 100 * ch["reachability"],
-                 f"weighted sum of normalised objectives, weights {list(case.weights)}; "
+                 f"weighted sum of normalised objectives, weights {', '.join(f'{w:g}' for w in case.weights)}; "
                  + _reach_note(optimum, "chosen")),
     ]
     start = _start_row(case, optimum)
@@ -99,7 +104,7 @@ def primary(optimum: Mapping) -> tuple[str, ...]:
 def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
     e = case.reach.escalation
     out = [f"Task file {case.task}: {task['source']}.",
-           f"Random streams keyed by {list(case.namespace)} (task space, IK restarts, NSGA-II, motion sample).",
+           f"Random streams keyed by {' / '.join(case.namespace)} (task space, IK restarts, NSGA-II, motion sample).",
            "Posture-free reach: a target is solved in the first search band that admits an IK solution; "
            "reached = solved within the task's acceptable bound (pipeline/toolkit/reach.py).",
            f"IK: {case.reach.restarts} seeded restarts, {case.reach.max_iter} iterations, "
@@ -143,12 +148,12 @@ def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[
     st = optimum.get("start")
     if st and not st["front_dominates_or_equals"]:
         out.append("the optimiser lost to the start: no design of the front is at least as good as the arm file's "
-                   f"design in every objective ({dict(zip(st['objectives'], st['initial']))})"
+                   f"design in every objective ({_values(st['objectives'], st['initial'])})"
                    + ("" if st["initial_in_bounds"] else "; the arm file's design lies outside the design bounds "
                       "(its clipped copy entered the first population)"))
     if st and st["chosen_dominated_by_initial"]:
         out.append("the chosen design is dominated by the arm file's design "
-                   f"({dict(zip(st['objectives'], st['chosen']))} against {dict(zip(st['objectives'], st['initial']))})")
+                   f"({_values(st['objectives'], st['chosen'])} against {_values(st['objectives'], st['initial'])})")
     r = optimum.get("reach", {}).get("designs", {}).get("chosen")
     if r and r["unsettled"]:
         out.append(f"reach of the chosen design is a lower bound: {r['unsettled']} targets neither reached nor proven "
@@ -175,6 +180,6 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
                          assumptions=assumptions(case, task, motion), alerts=alerts(case, optimum, motion, fmu),
                          method=(f"Case {case.name}: arm {case.arm} and task {case.task} as data. Seeded targets from "
                                  "the task file; posture-free reachability through the batched IK engine; NSGA-II over "
-                                 f"the arm file's design variables minimising/maximising {list(case.objectives)}; "
+                                 f"the arm file's design variables minimising/maximising {', '.join(case.objectives)}; "
                                  "quintic motions of the chosen design through a seeded sample of reached targets, "
                                  "co-simulated through the arm_servo FMU."))
