@@ -49,20 +49,29 @@ def test_overlapping_texts_fail(tmp_path):
     ax.plot([0, 1], [0, 1])
     ax.set_title("joint speed of the orchard sequence")
     ax.text(0.5, 1.03, "a second title on top of the first", transform=ax.transAxes, ha="center")
-    save(fig, tmp_path / "clash.png")
+    save(fig, tmp_path / "clash.png")  # a text the code put there: no repair moves it
     problems = check_figure_layout(_manifest(tmp_path, [tmp_path / "clash.png"]))
     assert len(problems) == 1 and "texts overlap" in problems[0] and "joint speed" in problems[0]
 
 
-def test_a_legend_over_data_fails(tmp_path):
+def _legend_over_event():
     fig, ax = plt.subplots(figsize=(4, 3))
     ax.plot(np.linspace(0, 1, 40), np.full(40, 0.5), label="speed")
     ax.scatter([0.08], [0.95], color="#d55e00", label="limit exceeded")  # one event, under the legend
     ax.set_ylim(0, 1)
     ax.legend(loc="upper left")
-    save(fig, tmp_path / "legend.png")
+    return fig
+
+
+def test_a_legend_over_data_fails(tmp_path):
+    save(_legend_over_event(), tmp_path / "legend.png", repair=False)
     problems = check_figure_layout(_manifest(tmp_path, [tmp_path / "legend.png"]))
     assert any("legend covers data" in p and "limit exceeded" in p for p in problems), problems
+
+
+def test_save_moves_a_legend_off_the_data(tmp_path):
+    save(_legend_over_event(), tmp_path / "moved.png")
+    assert check_figure_layout(_manifest(tmp_path, [tmp_path / "moved.png"])) == []
 
 
 def test_data_in_a_sliver_of_the_axes_fail(tmp_path):

@@ -94,18 +94,21 @@ def fit_for_print(fig: plt.Figure) -> None:
                     pass
 
 
-def save(fig: plt.Figure, path: str | Path) -> None:
+def save(fig: plt.Figure, path: str | Path, repair: bool = True) -> None:
     """Save a figure at the report's resolution and close it.
 
     The figure is first fitted to the printed page (:func:`fit_for_print`); PNGs carry
     their smallest font size (``MIN_FONT_KEY``) so the report checks legibility at print size,
     and their layout record (``LAYOUT_KEY``, :func:`layout_record`: overlapping texts, legends
     over data, data in a sliver of its axes) so the report check fails on a colliding figure.
+    With ``repair`` (the default) :func:`repair_layout` first fixes what it can.
     """
     import json
 
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fit_for_print(fig)
+    if repair:
+        repair_layout(fig)
     meta = None
     if str(path).lower().endswith(".png"):
         meta = {MIN_FONT_KEY: f"{min_font_pt(fig):.2f}", LAYOUT_KEY: json.dumps(layout_record(fig))}
@@ -280,6 +283,127 @@ def _spans_3d(ax) -> list[float]:
     xyz = np.vstack(pts)
     lims = [ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()]
     return [float(np.ptp(xyz[:, k]) / abs(hi - lo)) if hi != lo else 1.0 for k, (lo, hi) in enumerate(lims)]
+
+
+LEGEND_PLACES = ("upper right", "upper left", "lower left", "lower right", "center right", "center left",
+                 "lower center", "upper center", "center")
+
+
+def _hidden_points(ax, lg, renderer) -> int:
+    box, frame = lg.get_window_extent(renderer), ax.get_window_extent(renderer)
+    n = 0
+    for _, xy in _data_points(ax):
+        inside = (xy[:, 0] >= frame.x0) & (xy[:, 0] <= frame.x1) & (xy[:, 1] >= frame.y0) & (xy[:, 1] <= frame.y1)
+        pts = xy[inside]
+        n += int(((pts[:, 0] > box.x0) & (pts[:, 0] < box.x1) & (pts[:, 1] > box.y0) & (pts[:, 1] < box.y1)).sum())
+    return n
+
+
+def _place_legends(fig: plt.Figure) -> None:
+    # A legend inside its axes that hides data moves to the free corner; where there is none,
+    # outside the axes to the right (the tight bounding box grows to hold it).
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        lg = ax.get_legend()
+        if lg is None or not lg.get_visible() or ax.name == "3d" or getattr(lg, "_bbox_to_anchor", None) is not None \
+                and lg.get_bbox_to_anchor().bounds != ax.bbox.bounds:
+            continue
+        if not legends_over_data_of(ax, renderer):
+            continue
+        best = None
+        for place in LEGEND_PLACES:
+            lg.set_loc(place)
+            fig.canvas.draw()
+            n = _hidden_points(ax, lg, renderer)
+            if n == 0:
+                best = place
+                break
+        if best is None:
+            lg.set_loc("upper left")
+            lg.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
+        fig.canvas.draw()
+
+
+def legends_over_data_of(ax, renderer) -> bool:
+    lg = ax.get_legend()
+    box, frame = lg.get_window_extent(renderer), ax.get_window_extent(renderer)
+    for _, xy in _data_points(ax):
+        inside = (xy[:, 0] >= frame.x0) & (xy[:, 0] <= frame.x1) & (xy[:, 1] >= frame.y0) & (xy[:, 1] <= frame.y1)
+        pts = xy[inside]
+        if not len(pts):
+            continue
+        hidden = ((pts[:, 0] > box.x0) & (pts[:, 0] < box.x1) & (pts[:, 1] > box.y0) & (pts[:, 1] < box.y1)).sum()
+        if hidden and (len(pts) <= FEW_POINTS or hidden >= LEGEND_HIDES_SHARE * len(pts)):
+            return True
+    return False
+
+
+def _pad_3d_labels(fig: plt.Figure) -> bool:
+    # A 3-D axis label on its own tick labels moves out, a few points at a time.
+    renderer = fig.canvas.get_renderer()
+    moved = False
+    for ax in fig.axes:
+        if ax.name != "3d":
+            continue
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            lab = axis.label
+            if not lab.get_visible() or not lab.get_text().strip():
+                continue
+            bb = lab.get_window_extent(renderer)
+            ticks = [t.get_window_extent(renderer) for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+            if any(_overlap(bb, t) > OVERLAP_SHARE for t in ticks):
+                axis.labelpad = axis.labelpad + 6
+                moved = True
+    return moved
+
+
+def _thin_ticks(fig: plt.Figure) -> bool:
+    # Tick labels of a 2-D axis that collide with each other: fewer ticks.
+    from matplotlib.ticker import MaxNLocator
+
+    renderer = fig.canvas.get_renderer()
+    changed = False
+    for ax in fig.axes:
+        if ax.name == "3d":
+            continue
+        for axis in (ax.xaxis, ax.yaxis):
+            if axis.get_scale() != "linear":
+                continue
+            lo, hi = sorted(axis.get_view_interval())
+            boxes = [t.get_window_extent(renderer) for t in axis.get_ticklabels()
+                     if t.get_visible() and t.get_text().strip()]
+            if any(_overlap(a, b) > OVERLAP_SHARE for i, a in enumerate(boxes) for b in boxes[i + 1:]):
+                axis.set_major_locator(MaxNLocator(nbins=max(2, len(boxes) // 2)))
+                changed = True
+    return changed
+
+
+def repair_layout(fig: plt.Figure, rounds: int = 4) -> None:
+    """Fix the collisions a figure's code can leave at print size, before its layout record is
+    taken: legends moved off the data, 3-D axis labels off their ticks, crowded ticks thinned,
+    and the subplots laid out again (tight layout, room kept for a suptitle). What still
+    collides after this is recorded and fails the report check."""
+    import warnings
+
+    fig.canvas.draw()
+    for _ in range(rounds):
+        before = layout_record(fig)
+        if not any(before.values()):
+            return
+        if before["overlaps"] and fig.get_layout_engine() is None:
+            top = 0.95 if fig._suptitle is not None else 1.0
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                try:
+                    fig.tight_layout(rect=(0, 0, 1, top))
+                except (ValueError, RuntimeError):
+                    pass
+        _place_legends(fig)
+        _pad_3d_labels(fig)
+        _thin_ticks(fig)
+        fig.canvas.draw()
+        if layout_record(fig) == before:
+            return
 
 
 def layout_record(fig: plt.Figure) -> dict[str, list[str]]:

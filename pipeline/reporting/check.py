@@ -243,8 +243,11 @@ def words_past_margin(pdf: str | Path) -> list[str]:
 
 
 # Python reprs that must never reach a page: float noise, dicts, numpy scalars and arrays.
+FLOAT_NOISE_DIGITS = 16  # significant digits of a float's repr noise (55.50000000000001: 16)
 REPR_PATTERNS = {
-    "float noise": re.compile(r"\d\.\d*?(?:0{7,}[1-9]|9{7,}\d)\b"),
+    # a float printed with its binary noise: 16-17 significant digits with a run of 0s or 9s
+    # (a number deliberately printed to 15 digits, 0.500000000000001, is not noise)
+    "float noise": re.compile(r"(?<![\d.])(?=(?:0\.0*)?[1-9](?:\.?\d){15})\d+\.\d*?(?:0{6,}[1-9]|9{6,}\d)\d?\b"),
     "dict": re.compile(r"\{\s*'[^'\n]{1,60}'\s*:"),
     "numpy": re.compile(r"\b(?:np\.\w+\(|array\(\[|float64\()"),
 }

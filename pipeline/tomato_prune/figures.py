@@ -164,12 +164,16 @@ def plot_sensitivity(rows: list[Mapping[str, Any]], paper: Mapping[str, float], 
     a1.set_yticks(y, names, fontsize=8)
     a1.set_xlabel("reachability v at the paper's design [%]"); a1.set_xlim(0, 100)
     a1.legend(fontsize=7, loc="lower left")
+    # readings that give the same design share one point and one label (no labels on top of each other)
+    same: dict[tuple[float, float], list[str]] = {}
     for r in rows:
         if not np.isfinite(r["design_d1max_m"]):
             continue                                   # a reading that reaches nothing has no design
-        a2.plot(1e3 * r["design_d1max_m"], 1e3 * r["design_d4max_m"], "o", color=C, ms=5)
-        a2.annotate(r["reading"], (1e3 * r["design_d1max_m"], 1e3 * r["design_d4max_m"]), fontsize=6,
-                    xytext=(3, 2), textcoords="offset points")
+        same.setdefault((round(1e3 * r["design_d1max_m"]), round(1e3 * r["design_d4max_m"])), []).append(r["reading"])
+    for k, ((d1, d4), names_k) in enumerate(sorted(same.items())):
+        a2.plot(d1, d4, "o", color=C, ms=5)
+        a2.annotate(", ".join(names_k), (d1, d4), fontsize=7, xytext=(4, -10 if k % 2 else 3),
+                    textcoords="offset points")
     a2.plot(paper["d1max_mm"], paper["d4max_mm"], "k*", ms=11, label="paper")
     a2.set_xlabel("designed d1max [mm]"); a2.set_ylabel("designed d4max [mm]")
     a2.set_title("designed lengths per reading", fontsize=9); a2.legend(fontsize=7)

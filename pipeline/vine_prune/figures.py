@@ -144,7 +144,7 @@ def plot_planning(table: list, rows: list, result: Mapping, path) -> None:
     rk = result["ranking"]
     order = rk["order"]
     t = {r["planner"]: r for r in table}
-    names = [f"{n}\n#{rk['rank'][n]}" for n in order]
+    names = [f"{n} #{rk['rank'][n]}" for n in order]
     x = np.arange(len(order))
     fig, axes = plt.subplots(2, 2, figsize=(6.6, 7.0))  # one column of the printed page
     axes = axes.ravel()
@@ -154,7 +154,7 @@ def plot_planning(table: list, rows: list, result: Mapping, path) -> None:
         paper = [np.nan if t[n][f"paper_{key}_success_pct"] is None else t[n][f"paper_{key}_success_pct"] for n in order]
         ax.bar(x - 0.2, ours, 0.4, color=C, label=f"ours (OMPL {result['ompl_version']}, C++)")
         ax.bar(x + 0.2, paper, 0.4, color="grey", label="paper (text)")
-        ax.set_xticks(x, names, rotation=45, ha="right", fontsize=7); ax.set_ylim(0, 105)
+        ax.set_xticks(x, names, rotation=90, ha="center", fontsize=7); ax.set_ylim(0, 105)
         ax.set_ylabel("success rate [%]"); ax.set_title(title, fontsize=8); ax.legend(fontsize=7, loc="lower left")
     term = result["termination"]
     for ax, key, label, title in (
@@ -162,7 +162,7 @@ def plot_planning(table: list, rows: list, result: Mapping, path) -> None:
             (axes[3], "wall_time_s", "phase-1 planner time [s]", "Fig. 16: Test 2 planner time")):
         data = [[q[key] for q in rows if q["planner"] == n and q["test"] == 2] for n in order]
         ax.boxplot(data, positions=x, widths=0.5)
-        ax.set_xticks(x, names, rotation=45, ha="right", fontsize=7); ax.set_yscale("log")
+        ax.set_xticks(x, names, rotation=90, ha="center", fontsize=7); ax.set_yscale("log")
         ax.set_ylabel(label); ax.set_title(title, fontsize=8)
     axes[3].axhline(5, color="grey", ls="--", lw=0.8)
     axes[3].axhline(15, color="grey", ls=":", lw=0.8)

@@ -33,7 +33,7 @@ def assumptions(section: Mapping[str, Any]) -> list[str]:
         f"World model: trunk at the origin, shoulder R = {e['R_m']} m in front at h1 = {e['shoulder_height_m']} m, "
         "base on the platform wall l1 behind the shoulder, z0 towards the vine.",
         f"Cut-points (Fig. 12 is not in the text): {e['n_vines']} seeded vines with "
-        f"{e['cut_points_per_vine']} trunk/head/cane points; trunk radius {e['trunk_radius_m']} m, head box "
+        f"{_counts(e['cut_points_per_vine'])} points; trunk radius {e['trunk_radius_m']} m, head box "
         f"+-{e['head_size_m']} m, kept canes of length B leaning up to {e['cane_lean_deg']} deg.",
         f"A cut-point counts as reached if the tool point reaches it with the tool axis within "
         f"{e['approach_cone_deg']} deg of the horizontal towards the vine and the straight retreat to the "
@@ -153,6 +153,11 @@ def readings_headline(ix: dict, opt: dict, rev: dict, paper_a: float, paper_b: f
     return out
 
 
+def _counts(kinds: Mapping[str, int]) -> str:
+    """'trunk 2, head 3, cane 2' (counts per kind, printed)."""
+    return ", ".join(f"{k} {v}" for k, v in kinds.items())
+
+
 def planning_assumptions(section: Mapping[str, Any]) -> list[str]:
     """The readings behind the planner comparison (Section 10-11)."""
     c = section["planning"]
@@ -169,7 +174,7 @@ def planning_assumptions(section: Mapping[str, Any]) -> list[str]:
         "Touching counts as free. The paper used meshes of SolidWorks models (not available).",
         "Self-collision of non-adjacent links is part of the validity check (the paper did not avoid it but "
         "repeated a run in which it happened)." if c["self_collision"] else "Self-collision is not checked.",
-        f"Cut-points per side {c['cut_points']} (paper: 7 left, 4 right; Fig. 12 is not in the text): seeded trunk "
+        f"Cut-points per side: {'; '.join(f'{side} {_counts(k)}' for side, k in c['cut_points'].items())} (paper: 7 left, 4 right; Fig. 12 is not in the text): seeded trunk "
         "and head points as in the evaluation step, cane points at the kept canes' ends; both sides planned with the "
         "same robot placement (the world model is symmetric about the row plane).",
         f"Test 2 start: the tool at {c['home_point_m']} m (world), 0.5 m in front of the vine plane, tool axis towards "
