@@ -102,7 +102,7 @@ def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) ->
     n_fail = sum(not r["passed"] for r in check["trajectories"])
     ax.set_title(f"Tool paths, {check['study']} ({arm.name}); dots: pick points"
                  + (f"; {n_fail} FAILED" if n_fail else ""), color="k" if not n_fail else FAIL)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.15, 1.0))  # clear of the z tick labels
     save(fig, out)
 
 
