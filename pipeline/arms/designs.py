@@ -210,14 +210,14 @@ VIEWER_JS = r"""
     slider.value = frame;
     window.viewerState = {frame: frame, frames: D.frames.length, playing: playing, drawn: true};
   }
+  let clock = null;  // motion time shown [s]: advances with the wall clock while playing
   function tick(ts) {
     if (playing) {
-      if (last === null) last = ts;
-      const dt = (ts - last) / 1000;
-      const target = D.t[frame] + dt;
-      while (frame + 1 < D.t.length && D.t[frame + 1] <= target) frame++;
-      if (frame + 1 >= D.t.length) frame = 0;
-      last = ts; draw();
+      if (last === null || clock === null) { last = ts; clock = D.t[frame]; }
+      clock += (ts - last) / 1000; last = ts;
+      while (frame + 1 < D.t.length && D.t[frame + 1] <= clock) frame++;
+      if (frame + 1 >= D.t.length && clock > D.t[D.t.length - 1]) { frame = 0; clock = D.t[0]; }
+      draw();
     }
     requestAnimationFrame(tick);
   }
@@ -230,8 +230,8 @@ VIEWER_JS = r"""
   });
   cv.addEventListener('wheel', e => { e.preventDefault(); zoom *= e.deltaY < 0 ? 1.1 : 1 / 1.1; draw(); },
                       {passive: false});
-  slider.addEventListener('input', () => { frame = +slider.value; playing = false; play.textContent = 'play'; draw(); });
-  play.addEventListener('click', () => { playing = !playing; last = null; play.textContent = playing ? 'pause' : 'play'; });
+  slider.addEventListener('input', () => { frame = +slider.value; clock = null; playing = false; play.textContent = 'play'; draw(); });
+  play.addEventListener('click', () => { playing = !playing; last = null; clock = null; play.textContent = playing ? 'pause' : 'play'; });
   draw(); requestAnimationFrame(tick);
 })();
 """
