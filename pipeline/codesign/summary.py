@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from pipeline.core.summary import Headline, write_summary
+from pipeline.core.summary import Headline, with_primary, write_summary
 
 from .settings import Case
 
@@ -23,6 +23,11 @@ def _reach_note(optimum: Mapping, name: str) -> str:
             f"{r['excluded']} proven unreachable")
     return note + (f"; {r['unsettled']} unsettled at the budget: a lower bound" if r["unsettled"]
                    else "; every target settled")
+
+
+def _values(names, values) -> str:
+    """'sigma 6.32, total_length 1373' (objective names and values, printed)."""
+    return ", ".join(f"{n} {v:.4g}" for n, v in zip(names, values))
 
 
 def _start_row(case: Case, optimum: Mapping) -> Headline | None:
@@ -45,7 +50,7 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
         Headline("reachability of the initial design (arm file)", "%", None, 100 * ini["reachability"],
                  _reach_note(optimum, "initial")),
         Headline("reachability of the chosen design", "%", None, 100 * ch["reachability"],
-                 f"weighted sum of normalised objectives, weights {list(case.weights)}; "
+                 f"weighted sum of normalised objectives, weights {', '.join(f'{w:g}' for w in case.weights)}; "
                  + _reach_note(optimum, "chosen")),
     ]
     for label, name, d in (("initial design (arm file)", "initial", ini), ("chosen design", "chosen", ch)):
@@ -103,10 +108,23 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
     return rows
 
 
+PRIMARY_RULE = ("Primary: the reachability of the arm file's design and of the chosen design, the chosen design's "
+                "objectives, its torque margin and the FMU verdict of its motion. Not primary: the target count "
+                "(an input), the start comparison, the generation count, the motion's duration and energy.")
+
+
+def primary(optimum: Mapping) -> tuple[str, ...]:
+    """Primary rows of a case, most important first (pipeline.core.summary.with_primary)."""
+    return ("reachability of the initial design", "reachability of the chosen design",
+            *(f"{n} of the chosen design" for n in optimum["objectives"]),
+            "peak torque / motor limit of the chosen design's motion set", "peak joint torque of the motion",
+            "FMU co-simulated trajectories passed")
+
+
 def assumptions(case: Case, task: Mapping, motion: Mapping) -> list[str]:
     e = case.reach.escalation
     out = [f"Task file {case.task}: {task['source']}.",
-           f"Random streams keyed by {list(case.namespace)} (task space, IK restarts, NSGA-II, motion sample).",
+           f"Random streams keyed by {' / '.join(case.namespace)} (task space, IK restarts, NSGA-II, motion sample).",
            "Posture-free reach: a target is solved in the first search band that admits an IK solution; "
            "reached = solved within the task's acceptable bound (pipeline/toolkit/reach.py).",
            f"IK: {case.reach.restarts} seeded restarts, {case.reach.max_iter} iterations, "
@@ -176,12 +194,12 @@ def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[
     st = optimum.get("start")
     if st and not st["front_dominates_or_equals"]:
         out.append("the optimiser lost to the start: no design of the front is at least as good as the arm file's "
-                   f"design in every objective ({dict(zip(st['objectives'], st['initial']))})"
+                   f"design in every objective ({_values(st['objectives'], st['initial'])})"
                    + ("" if st["initial_in_bounds"] else "; the arm file's design lies outside the design bounds "
                       "(its clipped copy entered the first population)"))
     if st and st["chosen_dominated_by_initial"]:
         out.append("the chosen design is dominated by the arm file's design "
-                   f"({dict(zip(st['objectives'], st['chosen']))} against {dict(zip(st['objectives'], st['initial']))})")
+                   f"({_values(st['objectives'], st['chosen'])} against {_values(st['objectives'], st['initial'])})")
     r = optimum.get("reach", {}).get("designs", {}).get("chosen")
     if r and r["unsettled"]:
         out.append(f"reach of the chosen design is a lower bound: {r['unsettled']} targets neither reached nor proven "
@@ -204,10 +222,12 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
     if case.sweep:  # a case of a design sweep: where its derived files come from
         details["sweep"] = case.sweep
     return write_summary(path, study=STUDY, config_name=run_name, seed=seed, runtime_s=runtime,
-                         headline=headline(case, task, optimum, motion, fmu), details=details,
+                         headline=with_primary(headline(case, task, optimum, motion, fmu), primary(optimum),
+                                               strict=False),
+                         primary_rule=PRIMARY_RULE, details=details,
                          assumptions=assumptions(case, task, motion), alerts=alerts(case, optimum, motion, fmu),
                          method=(f"Case {case.name}: arm {case.arm} and task {case.task} as data. Seeded targets from "
                                  "the task file; posture-free reachability through the batched IK engine; NSGA-II over "
-                                 f"the arm file's design variables minimising/maximising {list(case.objectives)}; "
+                                 f"the arm file's design variables minimising/maximising {', '.join(case.objectives)}; "
                                  "quintic motions of the chosen design through a seeded sample of reached targets, "
                                  "co-simulated through the arm_servo FMU."))
