@@ -181,3 +181,45 @@ def test_bad_config_values_are_named():
         section_with_defaults({"optimisation": {"design_bounds_m": [1.3, 0.1]}})
     with pytest.raises(ValueError, match="breakpoints_deg.4"):
         section_with_defaults({"indices": {"breakpoints_deg": {"4": [90, -90]}}})
+
+
+@pytest.mark.parametrize("twist_deg", [None, 90.0])
+def test_affine_basis_equals_the_casadi_gram(twist_deg):
+    """The affine-basis path (J_T = J_T(q, 0) + sum p_k dJ_T/dp_k, NumPy per design) gives the
+    CasADi Function's det, trace and volume element, and the same global indices, to round-off."""
+    data = yaml.safe_load(open(arm_path("prubot7")))
+    if twist_deg is not None:
+        data["joints"][1][2] = twist_deg
+    kin = build_kinematics(section_view(parse_arm(data), 4, "next_d", {4: np.pi / 2}))
+    fast, ref = ix.Evaluator(kin), ix.Evaluator(kin, affine=False)
+    assert fast.basis_fn is not None and ref.basis_fn is None
+    lo, hi = kin.arm.joint_limits()
+    g = ix.gauss_legendre_grid(lo, hi, (1, 2, 3), 6, {"2": [0], "3": [-90, 90], "4": [-90, 90]})
+    for p in [(0.7, 0.7), (0.1, 1.3), (1.3, 0.1)]:
+        A, B = fast.evaluate(g.Q, p), ref.evaluate(g.Q, p)
+        np.testing.assert_allclose(A, B, rtol=1e-12, atol=1e-14 * np.abs(B).max())
+        a, b = ix.global_indices(fast, g, p), ix.global_indices(ref, g, p)
+        assert a.keys() == b.keys()
+        for k in a:
+            assert a[k] == pytest.approx(b[k], rel=1e-12), k
+    assert fast.basis(g.Q)[0] is fast.basis(g.Q)[0]  # one basis per grid, reused for every design
+
+
+def test_affine_basis_refuses_a_design_that_enters_nonlinearly():
+    """A design entering J_T nonlinearly (here a 2R arm whose second link is p^2) gets the CasADi path."""
+    import casadi as ca
+    from types import SimpleNamespace
+
+    q, p = ca.SX.sym("q", 2), ca.SX.sym("p", 1)
+    pos = ca.vertcat(ca.cos(q[0]) + p**2 * ca.cos(q[0] + q[1]), ca.sin(q[0]) + p**2 * ca.sin(q[0] + q[1]), 0)
+    J = ca.vertcat(ca.jacobian(pos, q), ca.SX.zeros(3, 2))
+    kin = SimpleNamespace(q=q, p=p, n=2, arm=SimpleNamespace(name="two_link"),
+                          jac_fn=ca.Function("J", [q, p], [J]))
+    ev = ix.Evaluator(kin, joints=(0, 1))
+    assert ix.affine_basis_fn(kin) is None and ev.basis_fn is None
+    Q = RNG.uniform(-3, 3, (30, 2))
+    det, tr = ev.det_trace(Q, [1.3])
+    Jn = np.array([[[-np.sin(a) - 1.69 * np.sin(a + b), -1.69 * np.sin(a + b)],
+                    [np.cos(a) + 1.69 * np.cos(a + b), 1.69 * np.cos(a + b)]] for a, b in Q])
+    np.testing.assert_allclose(tr, np.einsum("nij,nij->n", Jn, Jn), rtol=1e-12)
+    np.testing.assert_allclose(det, 0.0, atol=1e-12)  # rank 2 in 3-D: det(J J^T) = 0

@@ -11,6 +11,8 @@ The slide position found is substituted into the closed form (Eq. 8/10) for the 
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.optimize import minimize
 
@@ -19,19 +21,26 @@ from .geometry import PrrprGeometry, posture_family
 
 def _penalised(x: np.ndarray, g: PrrprGeometry, D: np.ndarray, l: np.ndarray, d1max: float, d4max: float,
                mu: float) -> float:
-    d1, t2, t3 = x
-    c2, s2, c3, s3 = np.cos(t2), np.sin(t2), np.cos(t3), np.sin(t3)
-    o4 = np.array([0.0, d1, g.d2]) + g.d3 * np.array([-s2, c2, 0.0]) + g.a3 * np.array([c3 * c2, c3 * s2, -s3])
-    v = D - o4
-    dist = np.linalg.norm(v)
-    Z = v / dist
-    beta = np.pi / 2 - np.arccos(min(1.0, abs(float(Z @ l))))
-    z4 = np.array([s3 * c2, s3 * s2, c3])
+    """f = -beta + mu * sum(violations^2) at x = (d1, theta2, theta3) [m, rad].
+
+    Scalar arithmetic (``math``): Powell calls this millions of times, and NumPy's per-call
+    overhead on 3-vectors was 3-4 times the arithmetic (tests/test_tomato_prune.py checks it
+    against the vector form to round-off).
+    """
+    d1, t2, t3 = float(x[0]), float(x[1]), float(x[2])
+    c2, s2, c3, s3 = math.cos(t2), math.sin(t2), math.cos(t3), math.sin(t3)
+    v0 = D[0] - (g.d3 * -s2 + g.a3 * (c3 * c2))                       # v = D - O4'
+    v1 = D[1] - ((d1 + g.d3 * c2) + g.a3 * (c3 * s2))
+    v2 = D[2] - (g.d2 + g.a3 * -s3)
+    dist = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+    Z0, Z1, Z2 = v0 / dist, v1 / dist, v2 / dist
+    beta = math.pi / 2 - math.acos(min(1.0, abs(Z0 * l[0] + Z1 * l[1] + Z2 * l[2])))
+    e0, e1, e2 = s3 * c2 - Z0, s3 * s2 - Z1, c3 - Z2                   # z4 - Z
     d4 = dist - g.d5
-    viol = [np.sum((z4 - Z) ** 2), max(0.0, -d1), max(0.0, d1 - d1max), max(0.0, g.theta2[0] - t2),
+    viol = (e0 * e0 + e1 * e1 + e2 * e2, max(0.0, -d1), max(0.0, d1 - d1max), max(0.0, g.theta2[0] - t2),
             max(0.0, t2 - g.theta2[1]), max(0.0, g.theta3[0] - t3), max(0.0, t3 - g.theta3[1]),
-            max(0.0, -d4), max(0.0, d4 - d4max)]
-    return -beta + mu * float(np.sum(np.square(viol)))
+            max(0.0, -d4), max(0.0, d4 - d4max))
+    return -beta + mu * sum(v * v for v in viol)
 
 
 def _on_family(d1: float, g: PrrprGeometry, D: np.ndarray) -> np.ndarray:
@@ -74,8 +83,10 @@ def _golden(phi, a: float, b: float, tol: float) -> tuple[float, float]:
 def paper_posture(g: PrrprGeometry, D: np.ndarray, l: np.ndarray, d1max: float, d4max: float,
                   mu: float = 1e3, tol: float = 1e-4) -> float:
     """Slide position d1 [m] chosen by the paper's method for one form (D [m], unit l)."""
+    Dt, lt = tuple(map(float, D)), tuple(map(float, l))   # Python floats: scalar arithmetic without NumPy
+
     def f(x):
-        return _penalised(x, g, D, l, d1max, d4max, mu)
+        return _penalised(x, g, Dt, lt, d1max, d4max, mu)
 
     def phi(d1):
         return f(_on_family(d1, g, D))

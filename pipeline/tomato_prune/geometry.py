@@ -53,8 +53,8 @@ def prrpr_geometry(arm: Arm) -> PrrprGeometry:
     lo, hi = arm.joint_limits()
     j = arm.joints
     return PrrprGeometry(d2=arm.resolve(j[1].d), d3=arm.resolve(j[2].d), a3=arm.resolve(j[3].a),
-                         d5=arm.resolve(j[4].d), theta2=(lo[1], hi[1]), theta3=(lo[2], hi[2]),
-                         theta5=(lo[4], hi[4]))
+                         d5=arm.resolve(j[4].d), theta2=(float(lo[1]), float(hi[1])),
+                         theta3=(float(lo[2]), float(hi[2])), theta5=(float(lo[4]), float(hi[4])))
 
 
 @dataclass(frozen=True)

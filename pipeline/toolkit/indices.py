@@ -46,27 +46,91 @@ def gram_fn(kin: Kinematics, joints: Sequence[int] = (1, 2, 3)) -> ca.Function:
                        ["q", "p"], ["det_trace_vol"])
 
 
+def affine_basis_fn(kin: Kinematics) -> ca.Function | None:
+    """CasADi Function q -> [J_T(q, 0), dJ_T/dp] when J_T is affine in the design vector p, else None.
+
+    Lengths enter a DH table linearly, so J_T(q, p) = J_T(q, 0) + sum_k p_k dJ_T/dp_k exactly (up to
+    round-off) for an arm whose design variables are lengths: one evaluation of the basis per
+    posture then serves every design (:class:`Evaluator`).
+    """
+    JT = translational_jacobian_fn(kin)(kin.q, kin.p)
+    H = ca.jacobian(ca.vec(JT), kin.p)                          # (3n, m), column-major vec of J_T
+    if ca.depends_on(H, kin.p):
+        return None
+    J0 = ca.substitute(ca.vec(JT), kin.p, ca.DM.zeros(kin.p.shape))
+    return ca.Function(f"{kin.arm.name}_JT_basis", [kin.q], [J0, ca.vec(H)], ["q"], ["J0", "H"])
+
+
+def _det3(a, b, c, d, e, f, g, h, i):
+    """Determinant of [[a, b, c], [d, e, f], [g, h, i]] (element arrays)."""
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+
+
 @dataclass
 class Evaluator:
-    """Batched det/trace of J_T J_T^T and the volume element of one arm (one mapped Function per batch size)."""
+    """Batched det/trace of J_T J_T^T and the volume element of one arm at many postures and designs.
+
+    When J_T is affine in the design (:func:`affine_basis_fn`), the basis is evaluated once per
+    posture set (cached per grid array) and each design costs a few NumPy passes; otherwise one
+    mapped Function per batch size evaluates :func:`gram_fn` (``affine=False`` forces that path).
+    """
 
     kin: Kinematics
     joints: tuple[int, ...] = (1, 2, 3)
+    affine: bool = True
 
     def __post_init__(self):
         self.fn = gram_fn(self.kin, self.joints)
         self._maps: dict[int, ca.Function] = {}
+        self.basis_fn = affine_basis_fn(self.kin) if self.affine else None
+        self._bases: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    def _mapped(self, fn: ca.Function, N: int) -> ca.Function:
+        key = (fn.name(), N)
+        if key not in self._maps:
+            self._maps[key] = fn.map(N)
+        return self._maps[key]
+
+    def basis(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """J_T(q, 0) as (3, n, N) and dJ_T/dp as (m, 3, n, N) at postures Q (N, n), cached per array Q."""
+        hit = self._bases.get(id(Q))
+        if hit is not None and hit[0] is Q:          # the array itself is kept, so its id is not reused
+            return hit[1], hit[2]
+        n, m, N = self.kin.n, self.kin.p.numel(), len(Q)
+        J0, H = np.empty((3 * n, N)), np.empty((3 * n * m, N))
+        for s in range(0, N, CHUNK):
+            Qc = Q[s:s + CHUNK]
+            j0, h = self._mapped(self.basis_fn, len(Qc))(Qc.T)
+            J0[:, s:s + len(Qc)], H[:, s:s + len(Qc)] = np.asarray(j0), np.asarray(h)
+        # vec is column-major: entry (i, k) of J_T at row i + 3 k; H's columns are stacked per design variable
+        J0 = J0.reshape(n, 3, N).transpose(1, 0, 2).copy()
+        H = H.reshape(m, n, 3, N).transpose(0, 2, 1, 3).copy()
+        self._bases[id(Q)] = (Q, J0, H)
+        return J0, H
 
     def evaluate(self, Q: np.ndarray, p: Sequence[float]) -> np.ndarray:
         """(3, N): det(J J^T) [m^6], trace(J J^T) [m^2], det J_T[:, joints] [m^3] at postures Q (N, n)."""
-        p = np.asarray(p, dtype=float).reshape(-1, 1)
+        p = np.asarray(p, dtype=float).reshape(-1)
+        if self.basis_fn is None:
+            return self._evaluate_casadi(Q, p)
+        J0, H = self.basis(Q)
+        J = J0 + np.tensordot(p, H, axes=1) if len(p) else J0   # (3, n, N)
+        M = {(i, j): np.einsum("kn,kn->n", J[i], J[j]) for i in range(3) for j in range(i, 3)}
+        det = _det3(M[0, 0], M[0, 1], M[0, 2], M[0, 1], M[1, 1], M[1, 2], M[0, 2], M[1, 2], M[2, 2])
+        tr = M[0, 0] + M[1, 1] + M[2, 2]
+        if len(self.joints) == 3:
+            a, b, c = self.joints
+            vol = _det3(J[0, a], J[0, b], J[0, c], J[1, a], J[1, b], J[1, c], J[2, a], J[2, b], J[2, c])
+        else:
+            vol = np.zeros(len(Q))
+        return np.stack([det, tr, vol])
+
+    def _evaluate_casadi(self, Q: np.ndarray, p: np.ndarray) -> np.ndarray:
+        p = p.reshape(-1, 1)
         out = []
         for s in range(0, len(Q), CHUNK):
             Qc = Q[s:s + CHUNK]
-            N = len(Qc)
-            if N not in self._maps:
-                self._maps[N] = self.fn.map(N)
-            out.append(np.asarray(self._maps[N](Qc.T, p)))
+            out.append(np.asarray(self._mapped(self.fn, len(Qc))(Qc.T, p)))
         return np.concatenate(out, axis=1)
 
     def det_trace(self, Q: np.ndarray, p: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:

@@ -54,6 +54,7 @@ from pipeline.toolkit.indices import (  # noqa: F401  the shared index code, und
     _intervals,
     CHUNK,
     Evaluator,
+    affine_basis_fn,
     Grid,
     gauss_legendre_grid,
     global_indices,
