@@ -34,9 +34,16 @@ report:
 ik:
   arms: [tomato7, apple6]
   n_targets: 1000
+  # The per-pose baselines exist for a speed ratio and a success rate: each solves a seeded pilot
+  # of the first targets, then as many as these intervals need, at most its cap below (issue 26).
   pso_targets: 1000
   ipopt_targets: 1000
   rtb_targets: 1000
+  sizing:
+    confidence: 0.95
+    ratio_rel_halfwidth: 0.05    # the speed ratio to +-5 % (the baseline's median solve time)
+    success_halfwidth: 0.02      # the success rate to +-2 percentage points (Wilson)
+    pilot: 50
   repeats: 5
   tol_pos_m: 1.0e-5      # 0.01 mm
   tol_rot_rad: 1.0e-5

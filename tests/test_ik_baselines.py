@@ -1,5 +1,6 @@
 """IK baselines (Peng et al.'s PSO, per-pose IPOPT, roboticstoolbox) and the benchmark writer."""
 import json
+import time
 
 import numpy as np
 import pytest
@@ -90,3 +91,38 @@ def test_benchmark_writes_tables_and_summary(tmp_path):
     eng = [r for r in result["rows"] if r["method"].startswith("engine")]
     assert all(r["success_rate"] == 1.0 for r in eng)
     assert [r["max_iterations"] for r in result["table3"]] == [50, 200]
+
+
+def test_wilson_interval_matches_scipy():
+    from scipy.stats import binomtest
+
+    from pipeline.ik.baselines import wilson_interval
+
+    for k, n in [(0, 93), (65, 100), (993, 1000), (50, 50)]:
+        ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+        assert wilson_interval(k, n, 1.959963984540054) == pytest.approx((ci.low, ci.high), abs=1e-12)
+
+
+def test_baseline_sizing_runs_as_many_targets_as_the_intervals_need():
+    from pipeline.ik.baselines import Sizing, needed_targets, sized_run
+
+    rng = np.random.default_rng(2)
+    times = iter(rng.lognormal(-3, 0.5, 5000))
+
+    def solve(k):          # a stand-in solve: its "time" is spent, its success is every third target
+        t = next(times)
+        end = time.perf_counter() + t / 100
+        while time.perf_counter() < end:
+            pass
+        return k % 3 == 0
+
+    wide = Sizing(ratio_rel_halfwidth=0.5, success_halfwidth=0.4, pilot=20)
+    out, secs, size = sized_run(solve, lambda o: np.array(o), 400, wide)
+    assert size["n"] == len(out) == len(secs) == 20 and size["needed"] <= 20      # the pilot is enough
+    tight = Sizing(success_halfwidth=0.02, pilot=20)
+    out, secs, size = sized_run(solve, lambda o: np.array(o), 400, tight)
+    assert size["needed"] > 400 and size["n"] == 400 == len(out)                    # capped, and says so
+    assert size["success_halfwidth"] > 0.02 and size["success_interval"][0] < 1 / 3 < size["success_interval"][1]
+    # the Wilson half-width at p = 1/3 reaches 2 pp near n = 2130; a perfect record near n = 93
+    assert 2000 < needed_targets(np.ones(50), 17, Sizing()) < 2300
+    assert 85 < needed_targets(np.ones(50), 50, Sizing()) < 100

@@ -21,19 +21,53 @@ properties:
     minimum: 1
     maximum: 100000
     default: 1000
-    description: first targets also solved by the PSO baseline (about 50 ms each)
+    description: "at most this many of the first targets solved by the PSO baseline (about 100 ms each); fewer when `sizing` needs fewer"
   ipopt_targets:
     type: integer
     minimum: 1
     maximum: 100000
     default: 1000
-    description: first targets also solved by per-pose IPOPT (about 10 ms each)
+    description: "at most this many of the first targets solved by per-pose IPOPT (about 10-50 ms each); fewer when `sizing` needs fewer"
   rtb_targets:
     type: integer
     minimum: 0
     maximum: 1000000
     default: 1000
-    description: first targets also solved by roboticstoolbox ik_LM (0 = skip the peer)
+    description: "at most this many of the first targets solved by roboticstoolbox ik_LM (0 = skip the peer); fewer when `sizing` needs fewer"
+  sizing:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      How many targets each per-pose baseline (PSO, IPOPT, roboticstoolbox) solves: a seeded pilot of the
+      first targets, then as many as the stated intervals need (at most the `*_targets` cap). The intervals
+      (of the median solve time, which the speed ratio divides by, and the Wilson interval of the success
+      rate) are reported beside the values in benchmark.csv and the summary's notes.
+    properties:
+      confidence:
+        type: number
+        exclusiveMinimum: 0.5
+        exclusiveMaximum: 1
+        default: 0.95
+        description: confidence level of both intervals
+      ratio_rel_halfwidth:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.05
+        description: relative half-width of the baseline's median solve time interval (the speed ratio to +-5 %)
+      success_halfwidth:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.02
+        description: half-width of the success rate's Wilson interval (0.02 = +-2 percentage points)
+      pilot:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 50
+        description: seeded pilot targets per baseline, from which the number needed is computed
   repeats:
     type: integer
     minimum: 1

@@ -243,9 +243,93 @@ def _timed_each(fn, T: np.ndarray) -> tuple[list, np.ndarray]:
     return out, np.array(times)
 
 
+@dataclass(frozen=True)
+class Sizing:
+    """How many targets a baseline solves: enough for the intervals it has to give (config ``ik.sizing``).
+
+    A baseline is run on a seeded ``pilot`` of the targets first; from the pilot's spread the
+    number needed for a ``ratio_rel_halfwidth`` (relative half-width of the distribution-free
+    interval of its median solve time, which the speed ratio divides by) and a
+    ``success_halfwidth`` (Wilson interval of its success rate) at ``confidence`` is computed,
+    and the baseline runs on that many of the same seeded targets (at most its cap, e.g.
+    ``ik.pso_targets``). The final intervals come from all solves and are reported beside the values.
+    """
+
+    confidence: float = 0.95
+    ratio_rel_halfwidth: float = 0.05
+    success_halfwidth: float = 0.02
+    pilot: int = 50
+
+    @property
+    def z(self) -> float:
+        from statistics import NormalDist
+
+        return NormalDist().inv_cdf(0.5 + self.confidence / 2)
+
+
+def wilson_interval(k: int, n: int, z: float) -> tuple[float, float]:
+    """Wilson score interval of a success rate k / n (n > 0)."""
+    p, d = k / n, 1 + z * z / n
+    c, h = (p + z * z / (2 * n)) / d, z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return float(max(0.0, c - h)), float(min(1.0, c + h))
+
+
+def median_interval(x: np.ndarray, z: float) -> tuple[float, float]:
+    """Distribution-free interval of the median (order statistics at n/2 -+ z sqrt(n)/2)."""
+    x, n = np.sort(np.asarray(x, dtype=float)), len(x)
+    j = int(np.clip(np.floor(n / 2 - z * np.sqrt(n) / 2), 0, n - 1))
+    k = int(np.clip(np.ceil(n / 2 + z * np.sqrt(n) / 2), 0, n - 1))
+    return float(x[j]), float(x[k])
+
+
+def needed_targets(seconds: np.ndarray, k: int, sz: Sizing) -> int:
+    """Targets needed for both half-widths, from a pilot's solve times and its k successes."""
+    n0 = len(seconds)
+    lo, hi = median_interval(seconds, sz.z)
+    rel = (hi - lo) / 2 / float(np.median(seconds))
+    n_time = int(np.ceil(n0 * (rel / sz.ratio_rel_halfwidth) ** 2))   # half-width ~ 1/sqrt(n)
+    p = k / n0
+
+    def wide(n: int) -> bool:                                         # the Wilson half-width at the pilot's rate
+        lo_s, hi_s = wilson_interval(round(p * n), n, sz.z)
+        return (hi_s - lo_s) / 2 > sz.success_halfwidth
+
+    lo, hi = n0, n0
+    while wide(hi) and hi < 10**7:
+        lo, hi = hi, 2 * hi
+    while hi - lo > 1:                                                # smallest n narrow enough
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if wide(mid) else (lo, mid)
+    return max(n0, n_time, hi if wide(lo) else lo)
+
+
+def sized_run(solve, success, cap: int, sz: Sizing) -> tuple[list, np.ndarray, dict]:
+    """Solve targets 0, 1, ... (``solve(k)``, timed each) as many as :class:`Sizing` needs, at most ``cap``.
+
+    ``success(outputs)`` gives the success flags of solved outputs. Returns the outputs, the
+    seconds per solve and the sizing record (pilot, needed, run, intervals).
+    """
+    pilot = min(cap, sz.pilot)
+    out, secs = _timed_each(solve, np.arange(pilot))
+    need = needed_targets(secs, int(np.sum(success(out))), sz)
+    n = min(cap, need)
+    if n > pilot:
+        more, more_secs = _timed_each(lambda k: solve(pilot + k), np.arange(n - pilot))
+        out, secs = out + more, np.concatenate([secs, more_secs])
+    k = int(np.sum(success(out)))
+    t_lo, t_hi = median_interval(secs, sz.z)
+    s_lo, s_hi = wilson_interval(k, n, sz.z)
+    return out, secs, {"pilot": pilot, "needed": int(need), "cap": int(cap), "n": int(n), "confidence": sz.confidence,
+                       "median_s_interval": [t_lo, t_hi], "median_s_rel_halfwidth": (t_hi - t_lo) / 2 / float(np.median(secs)),
+                       "success_interval": [s_lo, s_hi], "success_halfwidth": (s_hi - s_lo) / 2,
+                       "target_ratio_rel_halfwidth": sz.ratio_rel_halfwidth, "target_success_halfwidth": sz.success_halfwidth}
+
+
 def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *, pso_targets: int,
-                  ipopt_targets: int, rtb_targets: int, repeats: int, log=print) -> list[dict]:
-    """Every method on the same reachable targets of one arm; one row per method."""
+                  ipopt_targets: int, rtb_targets: int, repeats: int, log=print,
+                  sizing: Sizing | None = None) -> list[dict]:
+    """Every method on the same reachable targets of one arm; one row per method. The per-pose
+    baselines run on the first targets, as many as ``sizing`` needs (the ``*_targets`` are caps)."""
     arm = kin.arm.name
     T, _ = reachable_targets(kin, n_targets, seed)
     rows = []
@@ -253,36 +337,64 @@ def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *
         o = replace(opts, threads=threads)
         res, secs = time_engine(kin, T, seed, o, repeats)
         used = threads_for(threads, len(T))
-        rows.append(_row(arm, "engine (C LM)", used, res, secs, len(T)))
+        rows.append({**_row(arm, "engine (C LM)", used, res, secs, len(T)),
+                     "solves_per_s_range": [len(T) / float(secs.max()), len(T) / float(secs.min())]})
         log(f"{arm}: engine threads={used}: {rows[-1]['solves_per_s']:.0f} solves/s, "
             f"success {rows[-1]['success_rate']:.4f}")
+    sz = sizing or Sizing()
+    ok = lambda Q, its, Tk: _result(kin, Tk, kin.arm.p0, Q, its, opts).success  # noqa: E731
     pso = PSOOptions()
     Tp = T[:pso_targets]
-    out, secs = _timed_each(lambda k: pso_single(kin, Tp[k], kin.arm.p0, rng_from(seed, "pso", k), pso), Tp)
-    res = _result(kin, Tp, kin.arm.p0, np.array([o[0] for o in out]), np.array([o[2] for o in out]), opts)
-    rows.append(_row(arm, "PSO", 1, res, secs, 1))
-    log(f"{arm}: PSO on {len(Tp)} targets: {rows[-1]['median_us']:.0f} us per solve")
+    out, secs, size = sized_run(lambda k: pso_single(kin, Tp[k], kin.arm.p0, rng_from(seed, "pso", k), pso),
+                                lambda o: ok(np.array([x[0] for x in o]), [x[2] for x in o], Tp[:len(o)]), len(Tp), sz)
+    res = _result(kin, Tp[:len(out)], kin.arm.p0, np.array([o[0] for o in out]), np.array([o[2] for o in out]), opts)
+    rows.append({**_row(arm, "PSO", 1, res, secs, 1), "sizing": size})
+    log(f"{arm}: PSO on {len(out)} targets (pilot {size['pilot']}, needed {size['needed']}): "
+        f"{rows[-1]['median_us']:.0f} us per solve")
     ip = IpoptSolver(kin)
     Ti = T[:ipopt_targets]
-    out, secs = _timed_each(lambda k: ip.solve(Ti[k:k + 1], tol=opts), Ti)
-    res = _result(kin, Ti, kin.arm.p0, np.concatenate([o.q for o in out]),
+    out, secs, size = sized_run(lambda k: ip.solve(Ti[k:k + 1], tol=opts),
+                                lambda o: np.concatenate([x.success for x in o]), len(Ti), sz)
+    res = _result(kin, Ti[:len(out)], kin.arm.p0, np.concatenate([o.q for o in out]),
                   np.concatenate([o.iterations for o in out]), opts)
-    rows.append(_row(arm, "IPOPT (casadi.nlpsol)", 1, res, secs, 1))
-    log(f"{arm}: IPOPT on {len(Ti)} targets: {rows[-1]['median_us']:.0f} us per solve")
+    rows.append({**_row(arm, "IPOPT (casadi.nlpsol)", 1, res, secs, 1), "sizing": size})
+    log(f"{arm}: IPOPT on {len(out)} targets (pilot {size['pilot']}, needed {size['needed']}): "
+        f"{rows[-1]['median_us']:.0f} us per solve")
     if rtb_targets and rtb_available():
         Tr = T[:rtb_targets]
         ets = rtb_robot(kin).ets()
         lo, hi = kin.arm.joint_limits()
-        out, secs = _timed_each(lambda k: ets.ik_LM(Tr[k], q0=(lo + hi) / 2, ilimit=30, slimit=100,
-                                                    tol=1e-12, joint_limits=True), Tr)
-        res = _result(kin, Tr, kin.arm.p0, np.array([s.q for s in out]), np.array([s.iterations for s in out]), opts)
-        rows.append(_row(arm, "roboticstoolbox ik_LM (C++)", 1, res, secs, 1))
-        log(f"{arm}: rtb ik_LM on {len(Tr)} targets: {rows[-1]['median_us']:.0f} us per solve")
-    by = {r["method"]: r["solves_per_s"] for r in rows}
+        out, secs, size = sized_run(lambda k: ets.ik_LM(Tr[k], q0=(lo + hi) / 2, ilimit=30, slimit=100, tol=1e-12,
+                                                        joint_limits=True),
+                                    lambda o: ok(np.array([x.q for x in o]), [x.iterations for x in o], Tr[:len(o)]),
+                                    len(Tr), sz)
+        res = _result(kin, Tr[:len(out)], kin.arm.p0, np.array([s.q for s in out]),
+                      np.array([s.iterations for s in out]), opts)
+        rows.append({**_row(arm, "roboticstoolbox ik_LM (C++)", 1, res, secs, 1), "sizing": size})
+        log(f"{arm}: rtb ik_LM on {len(out)} targets: {rows[-1]['median_us']:.0f} us per solve")
+    by = {r["method"]: r for r in rows}
     for r in rows:
-        r["ratio_vs_pso"] = r["solves_per_s"] / by["PSO"]
-        r["ratio_vs_ipopt"] = r["solves_per_s"] / by["IPOPT (casadi.nlpsol)"]
+        for key, base in (("pso", by["PSO"]), ("ipopt", by["IPOPT (casadi.nlpsol)"])):
+            r[f"ratio_vs_{key}"] = r["solves_per_s"] / base["solves_per_s"]
+            r[f"ratio_vs_{key}_interval"] = ratio_interval(r, base)
     return rows
+
+
+def ratio_interval(r: dict, base: dict) -> list[float] | None:
+    """Interval of the speed ratio r / base: the baseline's median-time interval (its sizing) and,
+    for a batched engine row, the spread (min, max) of its timed repeats; None without a sizing."""
+    size = base.get("sizing")
+    if size is None:
+        return None
+    t_lo, t_hi = size["median_s_interval"]
+    lo, hi = r.get("solves_per_s_range", [r["solves_per_s"]] * 2)
+    if r is base:
+        return [1.0, 1.0]
+    mine = r.get("sizing")
+    if mine is not None:                      # a per-pose method: its own median-time interval
+        m_lo, m_hi = mine["median_s_interval"]
+        lo, hi = 1.0 / m_hi, 1.0 / m_lo
+    return [lo * t_lo, hi * t_hi]
 
 
 def _cores() -> int:
@@ -379,11 +491,12 @@ def run_benchmark(arms: list[str], cfg: dict, seed: int, log=print) -> dict:
     opts = IKOptions(tol_pos_m=cfg["tol_pos_m"], tol_rot_rad=cfg["tol_rot_rad"], max_iter=cfg["max_iter"],
                      restarts=cfg["restarts"])
     load_before = load_average()
+    sz = Sizing(**cfg.get("sizing", {}))
     rows = []
     for arm in arms:
         rows += benchmark_arm(kinematics(arm), cfg["n_targets"], seed, opts, pso_targets=cfg["pso_targets"],
                               ipopt_targets=cfg["ipopt_targets"], rtb_targets=cfg["rtb_targets"],
-                              repeats=cfg["repeats"], log=log)
+                              repeats=cfg["repeats"], log=log, sizing=sz)
     t3 = table3(kinematics("tomato7"), cfg["table3_poses"], cfg["table3_iterations"], seed, log=log)
     pc = cfg.get("table3_path")
     t3p = [r for start in (pc["starts"] if pc else [])
@@ -480,6 +593,27 @@ def cap_time_ratio(t3: dict[int, dict], cap: int) -> tuple[int, float, float] | 
     return base, ours, t3[cap]["paper_duration_s"] / t3[base]["paper_duration_s"]
 
 
+def ratio_note(e: dict, base: dict | None, key: str) -> str:
+    """The speed ratio's interval and the baseline's sample size, for a headline note."""
+    ci, size = e.get(f"{key}_interval"), (base or {}).get("sizing")
+    if not ci or not size:
+        return ""
+    return (f"{100 * size['confidence']:.0f} % interval [{ci[0]:.4g}, {ci[1]:.4g}] (baseline's median solve time "
+            f"+-{100 * size['median_s_rel_halfwidth']:.1f} % on {size['n']} seeded targets: pilot {size['pilot']}, "
+            f"needed {size['needed']} for +-{100 * size['target_ratio_rel_halfwidth']:g} %, cap {size['cap']}; "
+            "engine: range of its timed repeats)")
+
+
+def success_note(base: dict) -> str:
+    """The Wilson interval of a baseline's success rate, for a headline note."""
+    size = base.get("sizing")
+    if not size:
+        return ""
+    lo, hi = size["success_interval"]
+    return (f"{100 * size['confidence']:.0f} % Wilson interval [{lo:.4f}, {hi:.4f}] on {size['n']} targets "
+            f"(+-{100 * size['success_halfwidth']:.1f} pp; target +-{100 * size['target_success_halfwidth']:g} pp)")
+
+
 def headlines(result: dict) -> list:
     """Headline rows of results/ik/summary.json."""
     from pipeline.core.summary import Headline
@@ -529,9 +663,12 @@ def headlines(result: dict) -> list:
             Headline(f"engine full-pose solves per second ({arm}, {e['threads']} threads)", "1/s", None,
                      e["solves_per_s"], f"load average before the run {result['load_before']}"),
             Headline(f"engine full-pose solves per second ({arm}, 1 thread)", "1/s", None, e1["solves_per_s"], ""),
-            Headline(f"PSO success rate ({arm}, same tolerance)", "-", None, pso["success_rate"], ""),
-            Headline(f"engine speed-up over Peng et al.'s PSO ({arm})", "-", None, e["ratio_vs_pso"], ""),
-            Headline(f"engine speed-up over per-pose IPOPT ({arm})", "-", None, e["ratio_vs_ipopt"], ""),
+            Headline(f"PSO success rate ({arm}, same tolerance)", "-", None, pso["success_rate"],
+                     success_note(pso)),
+            Headline(f"engine speed-up over Peng et al.'s PSO ({arm})", "-", None, e["ratio_vs_pso"],
+                     ratio_note(e, pso, "ratio_vs_pso")),
+            Headline(f"engine speed-up over per-pose IPOPT ({arm})", "-", None, e["ratio_vs_ipopt"],
+                     ratio_note(e, _find(rows, arm, "IPOPT"), "ratio_vs_ipopt")),
         ]
         if rtb is not None:
             out.append(Headline(f"engine speed-up over roboticstoolbox ik_LM ({arm})", "-", None,
@@ -552,6 +689,21 @@ IK_TOLERANCES = {
 }
 
 
+def csv_row(r: dict) -> dict:
+    """A benchmark row flattened for the CSV: intervals as lo/hi columns, the sizing as its numbers."""
+    out = {k: v for k, v in r.items() if not isinstance(v, (dict, list))}
+    for k, v in r.items():
+        if isinstance(v, list) and len(v) == 2:
+            out[f"{k}_lo"], out[f"{k}_hi"] = v
+    size = r.get("sizing") or {}
+    for k in ("pilot", "needed", "cap", "median_s_rel_halfwidth", "success_halfwidth"):
+        if k in size:
+            out[f"sizing_{k}"] = size[k]
+    if "success_interval" in size:
+        out["success_rate_lo"], out["success_rate_hi"] = size["success_interval"]
+    return out
+
+
 def write_benchmark(result: dict, csv_path, json_path, table3_path, summary_path, *, config_name: str,
                     seed: int, runtime_s: float, table3_path_csv=None) -> None:
     """benchmark.csv / .json, table3.csv, table3_path.csv (Table 3 along a path) and the ik summary.json."""
@@ -561,7 +713,7 @@ def write_benchmark(result: dict, csv_path, json_path, table3_path, summary_path
 
     from pipeline.core.summary import write_summary
 
-    pd.DataFrame(result["rows"]).to_csv(csv_path, index=False)
+    pd.DataFrame([csv_row(r) for r in result["rows"]]).to_csv(csv_path, index=False)
     pd.DataFrame([{k: v for k, v in r.items() if k != "cpu_s_per_pose"} for r in result["table3"]]).to_csv(
         table3_path, index=False)
     if table3_path_csv is not None:
