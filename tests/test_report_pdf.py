@@ -65,7 +65,7 @@ def _project(tmp: Path) -> list[dict]:
     (captions / "checks.rst").write_text("FMU checks of run {{ snakemake.config.run_name }}.\n")
     bench = tmp / "results" / "benchmarks" / "fk_check"
     bench.mkdir(parents=True)
-    (bench / "prrpr.tsv").write_text("s\th:m:s\n2.5\t0:00:02\n")
+    (bench / "prrpr.tsv").write_text("s\th:m:s\tcpu_time\n2.5\t0:00:02\t1.75\n")
     return [dict(path="results/apple_pick/{arm}/speed.png", caption="pipeline/reporting/captions/speed.rst",
                  category="apple_pick", subcategory="trajectories", labels={"arm": "{arm}"}),
             dict(path="results/fmu_check/checks.csv", caption="pipeline/reporting/captions/checks.rst",
@@ -228,7 +228,8 @@ def test_summary_of_another_run_is_flagged(built):
     from pipeline.reporting.pdf import build_context
     other = {"apple_pick": dict(summaries["apple_pick"], config="full")}
     ctx = build_context(config=config, figures=[], summaries=other, notes={"studies": {}, "notes": []},
-                        runtime={"total_s": 0.0, "n_jobs": 0, "per_rule": {}}, revision="x", workflow_html="")
+                        runtime={"total_s": 0.0, "n_jobs": 0, "per_rule": {}, "cpu_total_s": 0.0,
+                                 "cpu_per_rule": {}}, revision="x", workflow_html="")
     assert [s["stale"] for s in ctx["studies"]] == [True]
     assert [s["stale"] for s in context["studies"]] == [False, False]
 
@@ -248,3 +249,17 @@ def test_wide_tables_fit_the_page(tmp_path):
     assert [b["columns"][0] for b in t["blocks"]] == ["c0", "c0"]  # first column repeated per group
     assert sum(len(b["columns"]) - 1 for b in t["blocks"]) == 11 and max(len(b["columns"]) for b in t["blocks"]) <= 8
     assert t["n_rows"] == 50 and t["n_shown"] == 40 and all(len(b["rows"]) == 40 for b in t["blocks"])
+
+
+def test_run_facts_give_wall_and_cpu_time_per_rule(built, tmp_path):
+    from pipeline.reporting.pdf import benchmark_runtime
+    tmp, out, context, summaries, config = built
+    assert context["runtime"]["cpu_per_rule"] == {"fk_check": 1.75}
+    text = " ".join(pdf_text(out / "report.pdf").split())
+    assert "fk_check 2.5 s (CPU 1.75 s)" in text and "CPU time 1.75 s over all jobs" in text
+    b = tmp_path / "benchmarks" / "r"
+    b.mkdir(parents=True)
+    (b / "a.tsv").write_text("s\tcpu_time\n3.0\t2.0\n")
+    (b / "b.tsv").write_text("s\tcpu_time\n1.0\tNA\n")       # a job Snakemake measured no CPU time of
+    rt = benchmark_runtime(tmp_path / "benchmarks")
+    assert rt["per_rule"] == {"r": 4.0} and rt["cpu_per_rule"] == {"r": 2.0} and rt["cpu_total_s"] == 2.0

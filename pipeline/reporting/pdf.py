@@ -373,8 +373,10 @@ def load_paper_notes(path: str | Path) -> dict[str, Any]:
 
 
 def benchmark_runtime(benchmarks: str | Path, exclude: Iterable[str] = ("report_pdf",)) -> dict[str, Any]:
-    """Wall-clock time of every job from its Snakemake benchmark file [s], per rule."""
+    """Wall-clock and CPU time of every job from its Snakemake benchmark file [s], per rule
+    (columns ``s`` and ``cpu_time``; a job without a CPU time, "NA", counts 0 CPU seconds)."""
     per_rule: dict[str, float] = {}
+    cpu_rule: dict[str, float] = {}
     n_jobs = 0
     for f in sorted(Path(benchmarks).rglob("*.tsv")):
         rule = f.relative_to(benchmarks).parts[0]
@@ -383,8 +385,17 @@ def benchmark_runtime(benchmarks: str | Path, exclude: Iterable[str] = ("report_
         with f.open(newline="") as fh:
             for row in csv.DictReader(fh, delimiter="\t"):
                 per_rule[rule] = per_rule.get(rule, 0.0) + float(row["s"])
+                cpu_rule[rule] = cpu_rule.get(rule, 0.0) + _seconds(row.get("cpu_time"))
                 n_jobs += 1
-    return {"total_s": sum(per_rule.values()), "n_jobs": n_jobs, "per_rule": per_rule}
+    return {"total_s": sum(per_rule.values()), "n_jobs": n_jobs, "per_rule": per_rule,
+            "cpu_total_s": sum(cpu_rule.values()), "cpu_per_rule": cpu_rule}
+
+
+def _seconds(value: str | None) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return 0.0
 
 
 def git_revision(root: str | Path) -> str:
