@@ -197,3 +197,17 @@ def test_paper_penalty_scalar_form_equals_the_vector_form():
         active += b > 10.0
     assert worst < 1e-14
     assert active > 100  # the limit terms were exercised, not only the angle
+
+
+def test_grid_cost_shares_the_family_of_a_cut_point_and_equals_axis_cost(task):
+    """The slide-grid cost computed once per distinct cut point equals the per-form cost bitwise."""
+    from pipeline.tomato_prune.posture import d1_grid, grid_cost
+
+    g = prrpr_geometry(load_arm("prrpr"))
+    D, l = forms(task)
+    D, l = D[:900], l[:900]                       # several cut points, 210 directions each
+    grid = d1_grid(0.95, 0.01)
+    a = grid_cost(g, D, l, grid, 0.63)
+    b = axis_cost(g, D[:, None, :], l[:, None, :], grid[None, :], 0.63)
+    assert a.shape == (900, grid.size) and np.array_equal(a, b)
+    assert (a < 2.0).any() and (a == 2.0).any()   # feasible and infeasible postures both occur

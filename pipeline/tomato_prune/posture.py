@@ -53,6 +53,21 @@ def axis_cost(g: PrrprGeometry, D: np.ndarray, l: np.ndarray, d1: np.ndarray, d4
     return np.where(f.ok & (f.d4 <= d4max), c, INFEASIBLE)
 
 
+def grid_cost(g: PrrprGeometry, D: np.ndarray, l: np.ndarray, grid: np.ndarray, d4max: float) -> np.ndarray:
+    """:func:`axis_cost` of every form (N) at every slide position of ``grid`` (G): (N, G).
+
+    The posture at (D, d1) does not depend on the branch direction, and the forms of one cut
+    point share it (210 directions per point), so the family is computed once per distinct
+    point and gathered: the same numbers as ``axis_cost(g, D[:, None], l[:, None], grid, d4max)``.
+    """
+    P, inv = np.unique(D, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    f = posture_family(g, P[:, None, :], grid[None, :])                 # (u, G)
+    ok = f.ok & (f.d4 <= d4max)
+    c = np.abs(np.sum(f.axis[inv] * l[:, None, :], axis=-1))
+    return np.where(ok[inv], c, INFEASIBLE)
+
+
 def golden_refine(g: PrrprGeometry, D: np.ndarray, l: np.ndarray, a: np.ndarray, b: np.ndarray,
                   d4max: float, iterations: int) -> tuple[np.ndarray, np.ndarray]:
     """Vectorised golden-section minimum of :func:`axis_cost` on [a, b] per form.
@@ -90,7 +105,7 @@ def solve_posture(g: PrrprGeometry, D: np.ndarray, l: np.ndarray, d1max: float, 
 
 def _solve_chunk(g, D, l, d1max, d4max, alpha_band, d1_step, iterations) -> PostureResult:
     grid = d1_grid(d1max, d1_step)
-    cost = axis_cost(g, D[:, None, :], l[:, None, :], grid[None, :], d4max)
+    cost = grid_cost(g, D, l, grid, d4max)
     i = np.argmin(cost, axis=1)
     c_grid = cost[np.arange(len(D)), i]
     h = grid[1] - grid[0] if grid.size > 1 else 0.0
