@@ -252,7 +252,7 @@ class Sizing:
     interval of its median solve time, which the speed ratio divides by) and a
     ``success_halfwidth`` (Wilson interval of its success rate) at ``confidence`` is computed,
     and the baseline runs on that many of the same seeded targets (at most its cap, e.g.
-    ``ik.pso_targets``). The final intervals come from all solves and are reported beside the values.
+    ``ik.pso_targets``), re-estimating from all its solves until the number is reached. The final intervals come from all solves and are reported beside the values.
     """
 
     confidence: float = 0.95
@@ -304,7 +304,8 @@ def needed_targets(seconds: np.ndarray, k: int, sz: Sizing) -> int:
 
 
 def sized_run(solve, success, cap: int, sz: Sizing) -> tuple[list, np.ndarray, dict]:
-    """Solve targets 0, 1, ... (``solve(k)``, timed each) as many as :class:`Sizing` needs, at most ``cap``.
+    """Solve targets 0, 1, ... (``solve(k)``, timed each) as many as :class:`Sizing` needs, at most ``cap``;
+    the number needed is re-estimated from all solves each time it is reached (it never shrinks).
 
     ``success(outputs)`` gives the success flags of solved outputs. Returns the outputs, the
     seconds per solve and the sizing record (pilot, needed, run, intervals).
@@ -312,10 +313,12 @@ def sized_run(solve, success, cap: int, sz: Sizing) -> tuple[list, np.ndarray, d
     pilot = min(cap, sz.pilot)
     out, secs = _timed_each(solve, np.arange(pilot))
     need = needed_targets(secs, int(np.sum(success(out))), sz)
-    n = min(cap, need)
-    if n > pilot:
-        more, more_secs = _timed_each(lambda k: solve(pilot + k), np.arange(n - pilot))
+    while len(out) < min(cap, need):          # re-estimated from all solves so far: a load change shows
+        start = len(out)
+        more, more_secs = _timed_each(lambda k: solve(start + k), np.arange(min(cap, need) - start))
         out, secs = out + more, np.concatenate([secs, more_secs])
+        need = max(need, needed_targets(secs, int(np.sum(success(out))), sz))
+    n = len(out)
     k = int(np.sum(success(out)))
     t_lo, t_hi = median_interval(secs, sz.z)
     s_lo, s_hi = wilson_interval(k, n, sz.z)
