@@ -221,7 +221,8 @@ def dry_run(tmp_path: Path, *configs: dict | str) -> list[dict]:
     return jobs
 
 
-CASE_RULES = {"codesign_task", "codesign_optimise", "codesign_motion", "codesign_summary", "codesign_urdf"}
+CASE_RULES = {"codesign_task", "codesign_optimise", "codesign_motion", "codesign_summary", "codesign_urdf",
+              "design_card"}
 FMU_RULES = {"fmu_codegen", "fmu_build", "fmu_build_fmi3", "fmu_verify", "fmu_check", "fmu_summary"}
 REPORT_RULES = {"report_overview", "report_pdf", "all"}
 
@@ -237,7 +238,7 @@ def test_codesign_only_config_plans_only_its_cases(tmp_path):
     assert rules["fmu_build"] == rules["fmu_build_fmi3"] == rules["fmu_verify"] == 1
     built = [j["output"] for j in jobs if j["rule"] == "fmu_build"]
     assert built == [f"results/_build/fmus/arm_servo_{ARM}.fmu"]
-    assert sum(rules.values()) == 22
+    assert sum(rules.values()) == 24  # 2 cases x 6 (a designed-arm card each), 6 FMU, 2 tables, 3 report
 
 
 def test_codesign_only_with_a_dynamics_arm_adds_that_arms_torque_check(tmp_path):

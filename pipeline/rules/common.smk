@@ -21,6 +21,7 @@ STUDIES = selected_studies(config)
 # check that run.
 FIGURE_VALUES = {}
 FMU_PARTS = None
+DESIGN_CARDS = {}  # designed-arm cards (report_designs.smk): none unless that rule file finds designs
 
 # Every figure and table registered for the reports: path pattern (may hold wildcards),
 # caption file (relative to the workflow root), category (study) and subcategory (step).
