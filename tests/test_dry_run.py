@@ -1,5 +1,7 @@
 """Dry runs are dry: ``bin/run smoke -n`` (and the other calls that run no job) changes no file
-under results/, builds no report, and exits with Snakemake's own status.
+under results/, builds no report, and exits with Snakemake's own status. The one thing reading
+the config writes is a design sweep's derived task and arm files (content-keyed, in the build
+cache): they are the inputs of the DAG Snakemake plans.
 
 bin/run runs in a copy of the workflow; its results/ holds this checkout's smoke outputs when
 there are any (a real run's files, reports included), else a stand-in run folder with a report
@@ -77,13 +79,23 @@ def test_a_dry_run_prints_the_cost_estimate(workflow):
     assert "[run] cost estimate:" in r.stdout + r.stderr
 
 
+def _derived_inputs(tree: dict[str, str]) -> dict[str, str]:
+    """The design sweeps' derived task and arm files of a tree (pipeline/workflow/sweeps.py)."""
+    return {k: v for k, v in tree.items() if k.startswith(("_build/tasks", "_build/arms")) or k == "_build"}
+
+
 def test_a_failing_dry_run_exits_with_snakemakes_status_and_writes_nothing(workflow):
     before = _tree(workflow / "results")
     bad = "results/smoke/no_rule_makes_this.txt"
     want = _snakemake(workflow, "-n", bad).returncode
     r = _bin_run(workflow, "-n", bad)
     assert want != 0 and r.returncode == want
-    assert _tree(workflow / "results") == before
+    after = _tree(workflow / "results")
+    # Snakemake without bin/run's build cache: the smoke sweep's derived task files, content-keyed,
+    # land in results/_build (the DAG's inputs, written when the config is read); nothing else
+    new = {k: v for k, v in after.items() if k not in before}
+    assert new == _derived_inputs(new) and any(k.startswith("_build/tasks/") for k in new)
+    assert {k: v for k, v in after.items() if k in before} == before
 
 
 # --- which calls run jobs (Snakemake's own argument parser) ---------------------------------
