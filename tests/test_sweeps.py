@@ -225,7 +225,9 @@ def _summary(name, arm, reach, length, d5, fmu_ok=True, alerts=()):
     if alerts:
         details["alerts"] = list(alerts)
     return {"study": "codesign", "details": details,
-            "headline": [{"quantity": "unreachability of the chosen design", "unit": "-"},
+            "headline": [{"quantity": "reachability of the chosen design", "unit": "%"},
+                         {"quantity": "collision-free reachability of the chosen design", "unit": "%"},
+                         {"quantity": "unreachability of the chosen design", "unit": "-"},
                          {"quantity": "total_length of the chosen design", "unit": "mm"}]}
 
 

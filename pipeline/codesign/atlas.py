@@ -180,8 +180,13 @@ def plot_fronts(spec: Mapping[str, Any], fronts: Mapping[str, pd.DataFrame], sum
                 path: str | Path) -> None:
     """Every case's final front on its first two objectives, overlaid, the chosen design starred."""
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    objs = [h["quantity"][: -len(" of the chosen design")] for h in next(iter(summaries.values()))["headline"]
-            if h["quantity"].endswith(" of the chosen design") and not h["quantity"].startswith("reachability")]
+    # the objectives: headline rows "<objective> of the chosen design" whose objective is a value of
+    # the chosen design (not the reachability rows, not their collision-free twins)
+    first = next(iter(summaries.values()))
+    chosen = first["details"]["chosen"]
+    objs = [q for q in (h["quantity"][: -len(" of the chosen design")] for h in first["headline"]
+                        if h["quantity"].endswith(" of the chosen design"))
+            if q in chosen and q not in ("reachability", "collision_free_reachability")]
     a, b = (objs + objs)[:2] if objs else ("reachability", "reachability")
     cmap = plt.get_cmap("viridis")
     n = len(spec["cases"])
