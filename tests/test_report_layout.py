@@ -159,3 +159,33 @@ def test_rule_parameters_printed_as_settings():
     new, n = readable_params(html)
     assert n == 1 and '"params": "seed = 7; section.x = 1, 2"' in new
     assert python_reprs(readable("d={'a': 0.30000000000000004}")) == []
+
+
+@needs_poppler
+def test_an_executive_summary_off_page_2_or_over_two_pages_fails(tmp_path):
+    from pipeline.reporting.check import check_executive_page
+
+    brk = "<div style='page-break-after: always'></div>"
+    exec_page = "<p>Executive summary</p><p>one line per study</p>"
+    good = write_pdf(_page("<p>Title page</p>" + brk + exec_page + brk + "<p>Tomato harvesting</p>"),
+                     tmp_path / "good.pdf")
+    assert good is not None and check_executive_page(tmp_path / "good.pdf") == []
+    write_pdf(_page("<p>Title page</p>" + brk + "<p>Contents, continued</p>" + brk + exec_page + brk + exec_page),
+              tmp_path / "bad.pdf")
+    problems = check_executive_page(tmp_path / "bad.pdf")
+    assert len(problems) == 2 and "starts on page 3" in problems[0] and "over 2 pages" in problems[1]
+
+
+def test_save_moves_3d_axis_labels_off_their_tick_labels(tmp_path):
+    """A 3-D axes at print size whose y label sits on a tick label: save() pads it clear (the
+    labels and ticks of a 3-D axes are placed only when it is drawn)."""
+    from PIL import Image
+
+    fig = plt.figure(figsize=(3.2, 3.2))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot([-0.8, 0.0], [-0.4, 0.4], [0.0, 0.6])
+    ax.set_xlabel("x [m]"), ax.set_ylabel("y [m]"), ax.set_zlabel("z [m]")
+    ax.yaxis.labelpad = -6  # on its tick labels
+    save(fig, tmp_path / "arm3d.png")
+    record = json.loads(Image.open(tmp_path / "arm3d.png").info["agri:layout"])
+    assert record["overlaps"] == []

@@ -67,6 +67,36 @@ PRINT_HEIGHT_IN = 205.0 / 25.4
 MIN_PRINT_FONT_PT = 7.0
 
 
+def _wrap_titles(fig: plt.Figure) -> bool:
+    """Titles (axes titles, the suptitle) wider than what they title, wrapped onto more lines:
+    a long title cannot shrink with the figure, and would make it print smaller. True if any
+    was wrapped."""
+    import textwrap
+
+    renderer = fig.canvas.get_renderer()
+    items = [(ax.title, ax.get_window_extent(renderer).width) for ax in fig.axes if ax.get_title()]
+    items += [(t, ax.get_window_extent(renderer).width) for ax in fig.axes
+              for t in (ax._left_title, ax._right_title) if t.get_text()]
+    if fig._suptitle is not None and fig._suptitle.get_text():
+        items.append((fig._suptitle, fig.bbox.width))
+    wrapped = False
+    for t, room in items:
+        width = t.get_window_extent(renderer).width
+        text = t.get_text()
+        if width <= 1.05 * room or room <= 0 or "$" in text:
+            continue
+        lines = text.split("\n")
+        longest = max(len(ln) for ln in lines)
+        chars = max(12, int(longest * room / width))
+        new = "\n".join(textwrap.fill(ln, chars, break_on_hyphens=False) for ln in lines)
+        if new != text:
+            t.set_text(new)
+            wrapped = True
+    if wrapped:
+        fig.canvas.draw()
+    return wrapped
+
+
 def fit_for_print(fig: plt.Figure) -> None:
     """Make ``fig`` print legibly: no wider (tight box) than the report's text width and no
     taller than a page's figure height, fonts kept at their size (at least
@@ -78,6 +108,7 @@ def fit_for_print(fig: plt.Figure) -> None:
             t.set_fontsize(MIN_PRINT_FONT_PT)
     for _ in range(6):
         fig.canvas.draw()
+        _wrap_titles(fig)
         box = fig.get_tightbbox(fig.canvas.get_renderer())
         pad = 2 * plt.rcParams["savefig.pad_inches"] + 0.08  # bbox_inches="tight" adds the pad
         k = min((PRINT_WIDTH_IN - pad) / box.width, (PRINT_HEIGHT_IN - pad) / box.height)
@@ -109,6 +140,7 @@ def save(fig: plt.Figure, path: str | Path, repair: bool = True) -> None:
     fit_for_print(fig)
     if repair:
         repair_layout(fig)
+        fit_for_print(fig)  # a legend the repair moved out of its axes widens the figure: fit it again
     meta = None
     if str(path).lower().endswith(".png"):
         meta = {MIN_FONT_KEY: f"{min_font_pt(fig):.2f}", LAYOUT_KEY: json.dumps(layout_record(fig))}
@@ -150,7 +182,7 @@ def _text_boxes(fig: plt.Figure) -> list[tuple[str, tuple, object]]:
                 continue
             lo, hi = sorted(axis.get_view_interval())
             eps = 1e-9 * max(abs(lo), abs(hi), 1.0)
-            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+            for tick in _drawn_ticks(axis):
                 for t in (tick.label1, tick.label2):
                     ticks[id(t)] = (name, id(ax))
                     # a tick outside the view interval is not drawn, though its label is "visible"
@@ -256,7 +288,7 @@ def near_empty_axes(fig: plt.Figure) -> list[str]:
             spans = _spans_3d(ax)
         else:
             pts = [xy for _, xy in _data_points(ax)]
-            if not pts:
+            if not pts or sum(len(p) for p in pts) < 3:  # one or two points have no spread to judge
                 continue
             xy = np.vstack(pts)
             frame = ax.get_window_extent()
@@ -338,8 +370,42 @@ def legends_over_data_of(ax, renderer) -> bool:
     return False
 
 
+def _drawn_ticks(axis, minor: bool = True) -> list:
+    """The tick objects an axis draws now: as many as its locators give (an axis keeps tick
+    objects of earlier locations, with stale labels, beyond those)."""
+    try:  # the ticks the axis draws: inside its view interval, with current labels
+        drawn = axis._update_ticks()
+        if minor:
+            return list(drawn)
+        major = {id(t) for t in axis.get_major_ticks(len(axis.get_majorticklocs()))}
+        return [t for t in drawn if id(t) in major]
+    except (AttributeError, TypeError):  # a Matplotlib without the private helper
+        ticks = axis.get_major_ticks(len(axis.get_majorticklocs()))
+        if minor:
+            ticks = ticks + axis.get_minor_ticks(len(axis.get_minorticklocs()))
+        return ticks
+
+
+def _tick_label_boxes(axis, renderer) -> list:
+    """Boxes of the tick labels an axis draws (those of its ticks inside the view interval: the
+    tick objects the layout record judges, not ``get_ticklabels()``, which a 3-D axis positions
+    differently)."""
+    lo, hi = sorted(axis.get_view_interval())
+    eps = 1e-9 * max(abs(lo), abs(hi), 1.0)
+    out = []
+    for tick in _drawn_ticks(axis, minor=False):
+        if not tick.get_visible() or not (lo - eps <= tick.get_loc() <= hi + eps):
+            continue
+        for t in (tick.label1, tick.label2):
+            if t.get_visible() and t.get_text().strip():
+                out.append(t.get_window_extent(renderer))
+    return out
+
+
 def _pad_3d_labels(fig: plt.Figure) -> bool:
-    # A 3-D axis label on its own tick labels moves out, a few points at a time.
+    # A 3-D axis label on its own tick labels moves out, a few points at a time (measured after
+    # a draw: a 3-D axes places its labels and ticks only when drawn).
+    fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     moved = False
     for ax in fig.axes:
@@ -350,8 +416,7 @@ def _pad_3d_labels(fig: plt.Figure) -> bool:
             if not lab.get_visible() or not lab.get_text().strip():
                 continue
             bb = lab.get_window_extent(renderer)
-            ticks = [t.get_window_extent(renderer) for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
-            if any(_overlap(bb, t) > OVERLAP_SHARE for t in ticks):
+            if any(_overlap(bb, t) > OVERLAP_SHARE for t in _tick_label_boxes(axis, renderer)):
                 axis.labelpad = axis.labelpad + 6
                 moved = True
     return moved
@@ -361,6 +426,7 @@ def _thin_ticks(fig: plt.Figure) -> bool:
     # Tick labels of a 2-D axis that collide with each other: fewer ticks.
     from matplotlib.ticker import MaxNLocator
 
+    fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     changed = False
     for ax in fig.axes:
@@ -378,7 +444,37 @@ def _thin_ticks(fig: plt.Figure) -> bool:
     return changed
 
 
-def repair_layout(fig: plt.Figure, rounds: int = 4) -> None:
+def _try_constrained(fig: plt.Figure) -> None:
+    # A grid of 2-D subplots laid out by hand or by tight_layout whose texts collide: constrained
+    # layout (titles, labels, suptitle, colorbars kept apart) where it collides less; else as it was.
+    import warnings
+
+    if fig.get_layout_engine() is not None or not fig.axes or any(ax.name == "3d" for ax in fig.axes):
+        return
+    before = text_overlaps(fig)
+    if not before:
+        return
+    pos = [ax.get_position() for ax in fig.axes]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            fig.set_layout_engine("constrained")
+            fig.canvas.draw()
+        except (ValueError, RuntimeError):
+            fig.set_layout_engine(None)
+            return
+    if len(text_overlaps(fig)) < len(before):
+        return
+    try:
+        fig.set_layout_engine(None)
+    except RuntimeError:  # a colorbar made under one engine refuses another: keep constrained
+        return
+    for ax, p in zip(fig.axes, pos):
+        ax.set_position(p)
+    fig.canvas.draw()
+
+
+def repair_layout(fig: plt.Figure, rounds: int = 8) -> None:
     """Fix the collisions a figure's code can leave at print size, before its layout record is
     taken: legends moved off the data, 3-D axis labels off their ticks, crowded ticks thinned,
     and the subplots laid out again (tight layout, room kept for a suptitle). What still
@@ -386,6 +482,7 @@ def repair_layout(fig: plt.Figure, rounds: int = 4) -> None:
     import warnings
 
     fig.canvas.draw()
+    _try_constrained(fig)
     for _ in range(rounds):
         before = layout_record(fig)
         if not any(before.values()):
@@ -399,10 +496,11 @@ def repair_layout(fig: plt.Figure, rounds: int = 4) -> None:
                 except (ValueError, RuntimeError):
                     pass
         _place_legends(fig)
-        _pad_3d_labels(fig)
-        _thin_ticks(fig)
+        moved = _pad_3d_labels(fig)
+        thinned = _thin_ticks(fig)
         fig.canvas.draw()
-        if layout_record(fig) == before:
+        # a 3-D label moves a few points per round: its description stays the same until it is clear
+        if layout_record(fig) == before and not (moved or thinned):
             return
 
 
