@@ -339,3 +339,25 @@ def test_sweep_error_names_the_config_field():
     with pytest.raises(SweepError) as info:
         expand(_smoke() | {"codesign": {"cases": [], "sweeps": [dict(_sweep(), design={"kind": "lhs", "seed": 0})]}})
     assert info.value.field.startswith("codesign.sweeps[0]")
+
+
+def test_executive_summary_gives_a_sweep_one_line_with_its_range():
+    """The cases of a sweep share one line of the executive summary: verdicts summed, the chosen
+    design's reachability as lowest ... highest of the cases; other cases keep their own line."""
+    from pipeline.reporting.executive import executive, grouped_rows
+
+    def summary(reach, sweep):
+        return {"study": "codesign", "details": {"sweep": {"name": sweep} if sweep else None},
+                "headline": [{"quantity": "reachability of the initial design (arm file)", "unit": "%",
+                              "paper": None, "ours": 100.0, "primary": True, "rank": 1},
+                             {"quantity": "reachability of the chosen design", "unit": "%", "paper": None,
+                              "ours": reach, "primary": True, "rank": 2}]}
+    S = {"codesign/pep__z_800": summary(83.33, "pep"), "codesign/pep__z_1000": summary(100.0, "pep"),
+         "codesign/mine": summary(90.0, None)}
+    lines = executive(S, ["codesign"])["lines"]
+    assert [line["name"] for line in lines] == ["codesign/mine", "codesign/sweeps/pep"]
+    pep = lines[1]
+    assert pep["counts"]["beyond"] == 4 and pep["cases"] == ["codesign/pep__z_1000", "codesign/pep__z_800"]
+    assert pep["keys"][0]["quantity"].startswith("reachability of the chosen design, lowest and highest of 2")
+    assert pep["keys"][0]["values"]["ours"] == [83.33, 100.0]
+    assert [g["name"] for g in grouped_rows(S, ["codesign"])] == list(sorted(S))  # the appendix keeps every case

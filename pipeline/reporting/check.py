@@ -193,6 +193,26 @@ def check_pdf_pages(pdf: str | Path, min_ink: float = MIN_INK_FRACTION) -> list[
             for i, s in enumerate(page_ink(pdf)) if s < min_ink]
 
 
+EXEC_TITLE = "Executive summary"
+
+
+def check_executive_page(pdf: str | Path) -> list[str]:
+    """Problems: the executive summary not on page 2, or running over more than that page (the
+    pages whose running header names it; pdftotext, one page at a time)."""
+    text = pdf_text(pdf)
+    pages = text.split("\f")
+    heads = [next((ln.strip() for ln in page.splitlines() if ln.strip()), "") for page in pages]
+    on = [i + 1 for i, h in enumerate(heads) if h == EXEC_TITLE]
+    if not on:
+        return [f"{pdf}: no page headed '{EXEC_TITLE}'"]
+    problems = []
+    if on[0] != 2:
+        problems.append(f"{pdf}: the executive summary starts on page {on[0]}, not page 2 (the title page runs over)")
+    if len(on) > 1:
+        problems.append(f"{pdf}: the executive summary runs over {len(on)} pages ({on[0]}-{on[-1]}); it must fit one")
+    return problems
+
+
 def check_figure_layout(manifest: str | Path) -> list[str]:
     """Problems: printed figures whose texts overlap, whose legend hides data, or whose data
     fill a sliver of the axes (the layout record pipeline.core.plotting.save stores in the PNG)."""
@@ -307,6 +327,7 @@ def check_reports(results: str | Path = "results", digits: int | None = None) ->
             + check_no_repr(rep / "report.pdf", [p for p in (rep / "overview_table.html",) if p.exists()])
             + check_html_params(rep / "report.html")
             + check_pdf_pages(rep / "report.pdf")
+            + check_executive_page(rep / "report.pdf")
             + check_run_atlases(results))  # each design sweep's atlas against its cases' summaries
 
 

@@ -64,14 +64,65 @@ def study_line(name: str, summary: Mapping[str, Any], n_key: int = N_KEY) -> dic
             "n_alerts": len(alerts), "alert": reason_sentence(alerts[0], 140) if alerts else ""}
 
 
-def executive(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str]) -> dict[str, Any]:
-    """Lines of every study (in ``order``, then the rest; codesign cases after their study)
-    and the verdict counts over all primary rows."""
+def ordered_names(summaries: Mapping[str, Any], order: Iterable[str]) -> list[str]:
+    """Summary names by study (in ``order``, then the rest), a study's codesign cases after it."""
     order = list(order)
     base = {n.split("/")[0] for n in summaries}
     studies = [s for s in order if s in base] + sorted(base - set(order))
-    names = [n for s in studies for n in sorted(k for k in summaries if k == s or k.startswith(f"{s}/"))]
-    lines = [study_line(n, summaries[n]) for n in names]
+    return [n for s in studies for n in sorted(k for k in summaries if k == s or k.startswith(f"{s}/"))]
+
+
+def sweep_line(sweep: str, cases: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
+    """One line for the cases of a design sweep: verdicts summed over them, their first primary
+    row about the chosen design as its range over the cases (lowest and highest, each printed as in its own row), and the
+    first alert of any case."""
+    lines = [study_line(n, s, N_KEY) for n, s in cases.items()]
+    counts = {w: sum(line["counts"][w] for line in lines) for _, w in MARKS.values()}
+    # the first key number about the chosen design (what the sweep varies), else the first
+    keys = [next((k for k in line["keys"] if "chosen design" in k["quantity"]), line["keys"][0])
+            for line in lines if line["keys"]]
+    out_keys = []
+    if keys:
+        q = keys[0]["quantity"]
+        same = [k for k in keys if k["quantity"] == q and isinstance(k["values"]["ours"], (int, float))]
+        if same:
+            lo = min(same, key=lambda k: k["values"]["ours"])
+            hi = max(same, key=lambda k: k["values"]["ours"])
+            out_keys.append({**lo, "quantity": f"{q}, lowest and highest of {len(cases)} cases",
+                             "ours": lo["ours"] if lo is hi else f"{lo['ours']} … {hi['ours']}",
+                             "values": {"paper": lo["values"]["paper"], "ours": [lo["values"]["ours"], hi["values"]["ours"]]}})
+    alerts = [line for line in lines if line["alert"]]
+    first = next(iter(cases))
+    return {"name": f"{first.split('/')[0]}/sweeps/{sweep}", "anchor": f"{first.split('/')[0]}-sweeps-{sweep}",
+            "counts": counts, "n_primary": sum(line["n_primary"] for line in lines),
+            "n_rows": sum(line["n_rows"] for line in lines), "keys": out_keys, "reason": "", "reason_of": "",
+            "n_alerts": sum(line["n_alerts"] for line in lines),
+            "alert": f"{alerts[0]['name'].split('/')[-1]}: {alerts[0]['alert']}" if alerts else "",
+            "cases": [line["name"] for line in lines]}
+
+
+def executive(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str]) -> dict[str, Any]:
+    """Lines of every study (in ``order``, then the rest; codesign cases after their study)
+    and the verdict counts over all primary rows."""
+    names = ordered_names(summaries, order)
+    # The cases of a design sweep share one line (its atlas, a section of its own, compares them),
+    # so a sweep of many cases still fits the page; with many lines a codesign case shows two keys.
+    sweeps: dict[str, list[str]] = {}
+    for n in names:
+        sw = (summaries[n].get("details") or {}).get("sweep")
+        if sw:
+            sweeps.setdefault(str(sw.get("name", "sweep")), []).append(n)
+    many = len(names) - sum(len(v) for v in sweeps.values()) + len(sweeps) > 9
+    lines, done = [], set()
+    for n in names:
+        sw = (summaries[n].get("details") or {}).get("sweep")
+        if sw:
+            name = str(sw.get("name", "sweep"))
+            if name not in done:
+                done.add(name)
+                lines.append(sweep_line(name, {c: summaries[c] for c in sweeps[name]}))
+            continue
+        lines.append(study_line(n, summaries[n], 2 if many and n.startswith("codesign/") else N_KEY))
     total = {w: sum(line["counts"][w] for line in lines) for _, w in MARKS.values()}
     return {"lines": lines, "counts": total, "n_primary": sum(line["n_primary"] for line in lines),
             "n_rows": sum(line["n_rows"] for line in lines)}
@@ -82,15 +133,15 @@ def grouped_rows(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str
     study's primary rule and its rows, each with its printed cells and, for ``differs``, its
     one-sentence reason."""
     out = []
-    for line in executive(summaries, order)["lines"]:
-        s = summaries[line["name"]]
+    for name in ordered_names(summaries, order):
+        s = summaries[name]
         rows = []
         for h in s.get("headline", []):
             v = row_view(h)
             rows.append({"quantity": h.get("quantity", ""), "unit": h.get("unit", ""), **v,
                          "primary": bool(h.get("primary")), "note": " ".join(str(h.get("note", "")).split()),
                          "reason": reason_sentence(h.get("note", "")) if v["verdict"] == "differs" else ""})
-        out.append({"name": line["name"], "anchor": line["anchor"], "rows": rows,
+        out.append({"name": name, "anchor": name.replace("/", "-"), "rows": rows,
                     "rule": (s.get("details") or {}).get("primary_rule", "")})
     return out
 
@@ -190,7 +241,7 @@ def render_notes_html(notes: Iterable[Mapping[str, str]]) -> str:
 def render_assumptions_html(summaries: Mapping[str, Mapping[str, Any]], order: Iterable[str]) -> str:
     """Every study's assumptions (summary.json ``assumptions``), one row each."""
     e = html.escape
-    rows = "".join(f"<tr><td>{e(line['name'])}</td><td>{e(a)}</td></tr>"
-                   for line in executive(summaries, order)["lines"] for a in summaries[line["name"]].get("assumptions", []))
+    rows = "".join(f"<tr><td>{e(name)}</td><td>{e(a)}</td></tr>"
+                   for name in ordered_names(summaries, order) for a in summaries[name].get("assumptions", []))
     return ("<div class='exec'><table><colgroup><col style='width:16%'><col style='width:84%'></colgroup>"
             f"<thead><tr><th>study</th><th>assumption</th></tr></thead><tbody>{rows}</tbody></table></div>")
