@@ -98,8 +98,8 @@ def plot_dexterous(data, res: dict, base_height: float, out: str | Path) -> None
     """Fig. 6: dexterous cells (world frame) with the orchard target volume and the crown."""
     lift = np.array([0.0, 0.0, base_height])
     dex = data.grid[data.counts >= data.k] + lift
-    fig = plt.figure(figsize=(12, 5.5))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    fig = plt.figure(figsize=(6.7, 7.2))  # one above the other at the printed width
+    ax = fig.add_subplot(2, 1, 1, projection="3d")
     ax.scatter(dex[:, 0], dex[:, 1], dex[:, 2], s=2, color=C, alpha=0.5, label="dexterous cells")
     _box_edges(ax, data.target_lo + lift, data.target_hi + lift, "#d7301f", "orchard target volume")
     _box_edges(ax, data.canopy_lo + lift, data.canopy_hi + lift, "#238b45", "crown (one sample)")
@@ -107,10 +107,10 @@ def plot_dexterous(data, res: dict, base_height: float, out: str | Path) -> None
     set_equal_3d(ax, np.vstack([dex, data.target_lo + lift, data.target_hi + lift]) if len(dex) else
                  np.vstack([data.target_lo, data.target_hi]) + lift)
     ax.set_xlabel("x along row [m]"); ax.set_ylabel("y across row [m]"); ax.set_zlabel("height [m]")
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.05, 1.0))
     d = res["dexterous"]
     ax.set_title(f"dexterous volume {d['volume_m3']:.3f} m$^3$\n(>= {d['min_directions']} of {d['n_directions']} directions)")
-    ax2 = fig.add_subplot(1, 2, 2)
+    ax2 = fig.add_subplot(2, 1, 2)
     y_mid = (data.target_lo[1] + data.target_hi[1]) / 2
     ys = np.unique(data.grid[:, 1])
     y0 = ys[np.argmin(np.abs(ys - y_mid))]
@@ -147,24 +147,26 @@ def plot_ik_branches(arm_kin, ex: dict, out: str | Path) -> None:
 
 def plot_ik_check(res: dict, out: str | Path) -> None:
     """Branch-count histograms and numeric-vs-analytic distances."""
-    fig, axs = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, axs = plt.subplots(2, 1, figsize=(6.7, 6.4), layout="constrained")
     rt = res["round_trip"]
     k = np.arange(9)
     axs[0].bar(k - 0.2, rt["existing_branches_histogram"], 0.4, label="branches that exist", color="#9ecae1")
     axs[0].bar(k + 0.2, rt["admissible_branches_histogram"], 0.4, label="within Table 2 ranges", color=C)
     axs[0].set_xlabel("closed-form solutions per pose [-]"); axs[0].set_ylabel("poses [-]"); axs[0].legend()
-    axs[0].set_title(f"{rt['n_poses']} random reachable poses; max FK error {rt['max_position_error_m']:.1e} m")
+    axs[0].set_title(f"{rt['n_poses']} random reachable poses; max FK error {rt['max_position_error_m']:.1e} m",
+                     fontsize=9)
     nm = res["numeric"]
     d = np.maximum(np.asarray(nm["distances_rad"]), 1e-16)
     axs[1].hist(np.log10(d), bins=30, color=C)
     axs[1].axvline(np.log10(nm["match_tolerance_rad"]), color="k", ls="--", label="match tolerance")
     axs[1].set_xlabel("log10 distance numeric IK to nearest admissible branch [rad]"); axs[1].set_ylabel("targets [-]")
-    axs[1].set_title(f"numeric IK: {nm['n_matching_branch']}/{nm['n_success']} successes match a branch")
+    axs[1].set_title(f"numeric IK: {nm['n_matching_branch']}/{nm['n_success']} successes match a branch", fontsize=9)
     axs[1].legend()
     save(fig, out)
 
 
-def _qplots(axs, df, events: list[dict] | None = None, segments: list[dict] | None = None) -> None:
+def _qplots(axs, df, events: list[dict] | None = None, segments: list[dict] | None = None,
+            legend_below: bool = False) -> None:
     from pipeline.toolkit.trajectory import joint_arrays
 
     t, q, qd, qdd = joint_arrays(df)
@@ -177,7 +179,10 @@ def _qplots(axs, df, events: list[dict] | None = None, segments: list[dict] | No
         for e in events or []:
             ax.axvline(e["t"], color="#d7301f", lw=1, ls="--")
     axs[-1].set_xlabel("t [s]")
-    axs[0].legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.35))
+    if legend_below:  # under the last plot: above the first one sits the figure's own drawing
+        axs[-1].legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.45))
+    else:
+        axs[0].legend(ncol=6, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.35))
 
 
 def plot_segment(df, entry: dict, out: str | Path) -> None:
@@ -203,24 +208,26 @@ def _scene3d(ax, scene, kin, via_q: list, P: np.ndarray) -> None:
 def plot_sequence(df, entry: dict, scene, kin, P: np.ndarray, apples, out: str | Path, title: str,
                   draw_labels: tuple[str, ...] | None = None) -> None:
     """Fig. 9 style: joint curves beside the arm drawn at key via points in the orchard scene."""
-    fig = plt.figure(figsize=(13, 7))
-    axs = [fig.add_subplot(3, 2, 2 * k + 1) for k in range(3)]
-    _qplots(axs, df, entry["events"], entry["segments"])
-    ax = fig.add_subplot(1, 2, 2, projection="3d")
+    # the scene on top, the joint curves below it, at the printed width
+    fig = plt.figure(figsize=(6.7, 7.2))
+    gs = fig.add_gridspec(4, 1, height_ratios=[2.2, 1, 1, 1], hspace=0.35)
+    axs = [fig.add_subplot(gs[k + 1, 0]) for k in range(3)]
+    _qplots(axs, df, entry["events"], entry["segments"], legend_below=True)
+    ax = fig.add_subplot(gs[0, 0], projection="3d")
     vias = [(v["label"], np.asarray(v["q"])) for v in entry["via_points"]]
     if draw_labels is not None:
         vias = [v for v in vias if v[0] in draw_labels]
     _scene3d(ax, scene, kin, vias, P)
     A = np.array([a.position for a in apples])
     ax.scatter(A[:, 0], A[:, 1], A[:, 2], color="#d7301f", s=30, label="apples")
-    ax.legend(fontsize=6, loc="upper left")
-    fig.suptitle(title)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle(title, fontsize=9)
     save(fig, out)
 
 
 def plot_checks(per: dict, limits: dict, motion: dict, out: str | Path) -> None:
     """Peak joint speed and acceleration against the limits; keep-out depth over time."""
-    fig, axs = plt.subplots(1, 3, figsize=(14, 4))
+    fig, axs = plt.subplots(3, 1, figsize=(6.7, 7.2), layout="constrained")  # stacked at the printed width
     j = np.arange(1, 7)
     w = 0.8 / len(per)
     for k, (name, p) in enumerate(per.items()):
@@ -231,12 +238,12 @@ def plot_checks(per: dict, limits: dict, motion: dict, out: str | Path) -> None:
         ax.set_xticks(j + 0.4, [str(k) for k in j])
     axs[0].set_ylabel("peak |qd| [rad/s]"); axs[1].set_ylabel("peak |qdd| [rad/s$^2$]")
     for ax in axs[:2]:
-        ax.set_xlabel("joint [-]"); ax.legend(fontsize=7)
+        ax.set_xlabel("joint [-]"); ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     m = motion["orchard"]
     axs[2].plot(m["t"], -m["depth"], color=C, lw=1, label="distance outside keep-out box")
     axs[2].fill_between(m["t"], 0, 1, where=m["transfer"], transform=axs[2].get_xaxis_transform(),
                         color="0.9", label="transfer segments (Pr <-> H)")
     axs[2].axhline(0, color="#d7301f", lw=1)
-    axs[2].set_xlabel("t [s]"); axs[2].set_ylabel("tool clearance to keep-out box [m] (< 0 inside)")
-    axs[2].set_title("orchard sequence"); axs[2].legend(fontsize=7)
+    axs[2].set_xlabel("t [s]"); axs[2].set_ylabel("tool clearance to\nkeep-out box [m]\n(< 0 inside)")
+    axs[2].set_title("orchard sequence"); axs[2].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     save(fig, out)

@@ -64,7 +64,13 @@ def plot_apple(result: Mapping[str, Any], data: Mapping[str, Any], path: str | P
     """Reachable share [%] per arm and the apples (x, z) each arm reaches."""
     rows, colour = result["rows"], STUDY_COLOURS["apple_pick"]
     arms = list(data["reachable"])
-    fig, axs = plt.subplots(1, 1 + len(arms), figsize=(4.2 * (1 + len(arms)), 4.2))
+    # a grid two wide at the printed width: the bars, then one scatter per arm
+    ncol = 2
+    nrow = (len(arms) + 2) // ncol
+    fig, grid = plt.subplots(nrow, ncol, figsize=(6.7, min(3.0 * nrow + 0.6, 7.2)), squeeze=False, layout="constrained")
+    axs = list(grid.ravel())
+    for ax in axs[1 + len(arms):]:
+        ax.set_visible(False)
     _bars(axs[0], rows, "reachability_pct", colour, "apples reachable (pick + pre-pick) [%]")
     axs[0].set_ylim(0, 105)
     P = data["apples"]
@@ -77,8 +83,8 @@ def plot_apple(result: Mapping[str, Any], data: Mapping[str, Any], path: str | P
         ax.set_ylabel("height above ground z [m]")
         ax.set_title(f"{arm}: {100 * ok.mean():.1f} % of {ok.size} apples", fontsize=9)
         ax.set_aspect("equal")
-        ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+    handles, labels = axs[1].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, ncol=3, loc="outside lower center")  # the same three in every scatter
     save(fig, path)
 
 

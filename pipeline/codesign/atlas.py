@@ -16,6 +16,8 @@ variables, objectives and reachability from ``summary.json`` (``details.chosen``
 """
 from __future__ import annotations
 
+import textwrap
+
 import json
 from pathlib import Path
 from typing import Any, Mapping
@@ -132,6 +134,10 @@ def _unit(q: str, summaries: Mapping[str, Mapping[str, Any]]) -> str:
         return "share"
     if q.endswith("_mm"):
         return "mm"
+    if q.endswith("_m"):
+        return "m"
+    if q == "collision_free_reachability":
+        return "share"
     for s in summaries.values():
         for h in s.get("headline", []):
             if h["quantity"] == f"{q} of the chosen design":
@@ -145,7 +151,7 @@ def plot_vs_axes(spec: Mapping[str, Any], table: pd.DataFrame, summaries: Mappin
     the other axes' values joined by a line; cases failing a check drawn as red crosses."""
     labels = [a["label"] for a in spec["axes"]]
     qcols = [c for c in table.columns if c.startswith("chosen.")]
-    fig, axes = plt.subplots(len(qcols), len(labels), figsize=(3.3 * len(labels), 1.9 * len(qcols)),
+    fig, axes = plt.subplots(len(qcols), len(labels), figsize=(min(3.3 * len(labels), 6.7), min(1.5 * len(qcols), 7.2)),
                              squeeze=False, layout="constrained")
     for j, lab in enumerate(labels):
         others = [o for o in labels if o != lab]
@@ -160,8 +166,9 @@ def plot_vs_axes(spec: Mapping[str, Any], table: pd.DataFrame, summaries: Mappin
                 key = key if isinstance(key, tuple) else (key,)
                 ax.plot(g[lab].map(x_of), g[q], "o-", ms=4, lw=1, alpha=0.8,
                         label=", ".join(f"{o} {v}" for o, v in zip(others, key)) if i == 0 else None)
-            if i == 0 and others:
-                ax.legend(fontsize=7, title="other axes", title_fontsize=7)
+            if i == 0 and others:  # above its column: the lines fill the axes
+                ax.legend(fontsize=7, title="other axes", title_fontsize=7, loc="lower center",
+                          bbox_to_anchor=(0.5, 1.02), ncol=2)
             bad = table[table["n_failed"] > 0]
             ax.plot(bad[lab].map(x_of), bad[q], "x", color="r", ms=8, mew=1.5)
             if not numeric:
@@ -169,7 +176,8 @@ def plot_vs_axes(spec: Mapping[str, Any], table: pd.DataFrame, summaries: Mappin
             if i == len(qcols) - 1:
                 ax.set_xlabel(lab, fontsize=8)
             if j == 0:
-                ax.set_ylabel(f"{q[len('chosen.'):]}\n[{_unit(q[len('chosen.'):], summaries)}]", fontsize=8)
+                name = q[len('chosen.'):]
+                ax.set_ylabel(textwrap.fill(name.replace("_", " "), 14) + f"\n[{_unit(name, summaries)}]", fontsize=7)
             ax.tick_params(labelsize=7)
     fig.suptitle(f"sweep {spec['name']}: chosen design vs each axis\n({len(table)} cases; red x: fails a check)",
                  fontsize=9)

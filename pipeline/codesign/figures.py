@@ -96,7 +96,7 @@ def plot_convergence(history: pd.DataFrame, optimum: Mapping[str, Any], path: st
 def plot_motion(df: pd.DataFrame, motion: Mapping[str, Any], fmu: Mapping[str, Any] | None, path: str | Path) -> None:
     """Planned joint positions over time; FMU verdict in the title."""
     n = sum(1 for c in df.columns if c.startswith("q") and c[1:].isdigit())
-    fig, ax = plt.subplots(figsize=(7, 3.4))
+    fig, ax = plt.subplots(figsize=(6.7, 3.8), layout="constrained")
     for i in range(n):
         ax.plot(df.t, df[f"q{i + 1}"], lw=1, label=f"q{i + 1}")
     ax.set_xlabel("t [s]"), ax.set_ylabel("joint position [rad or m]")
@@ -108,8 +108,8 @@ def plot_motion(df: pd.DataFrame, motion: Mapping[str, Any], fmu: Mapping[str, A
         tr = fmu["trajectories"][0]
         verdict = f"; FMU: {'PASS' if tr['passed'] else 'FAIL'} ({tr['reason'][:60]})"
     ax.set_title(f"{motion['case']}: {motion['n_targets']} targets, {motion['duration_s']:.1f} s{verdict}", fontsize=8)
-    if n and len(df):
-        ax.legend(ncol=4, fontsize=7)
+    if n and len(df):  # below the axes: the joint curves fill them
+        fig.legend(ncol=min(n, 8), fontsize=7, loc="outside lower center")
     save(fig, path)
 
 

@@ -515,7 +515,7 @@ def plot_table3(rows: list[dict], path: str | Path, path_rows: list[dict] | None
     from pipeline.core.plotting import STUDY_COLOURS, plt, save
 
     it = [r["max_iterations"] for r in rows]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(6.7, 4.4), layout="constrained")
     a1.loglog(it, [r["duration_s"] for r in rows], "o-", color=STUDY_COLOURS["ik"], label="ours")
     a2.loglog(it, [r["fitness_mean"] for r in rows], "o-", color=STUDY_COLOURS["ik"], label="ours (mean)")
     a2.loglog(it, [r["fitness_min"] for r in rows], "^--", color=STUDY_COLOURS["ik"], alpha=0.6, label="ours (best pose)")
@@ -535,8 +535,11 @@ def plot_table3(rows: list[dict], path: str | Path, path_rows: list[dict] | None
     for ax in (a1, a2):
         ax.set_xticks(it, [str(m) for m in it])
         ax.minorticks_off()
-    a1.legend(), a2.legend(fontsize=7)
-    fig.tight_layout()
+    handles, labels = a2.get_legend_handles_labels()
+    h1, l1 = a1.get_legend_handles_labels()
+    extra = [(h, lab) for h, lab in zip(h1, l1) if lab not in labels]
+    fig.legend(handles + [h for h, _ in extra], labels + [lab for _, lab in extra], fontsize=7, ncol=2,
+               loc="outside lower center")  # one legend below both: the series are the same
     save(fig, path)
 
 

@@ -27,8 +27,9 @@ def plot_bunch(table: pd.DataFrame, ts: TaskSpace, seed_rng: np.random.Generator
     u_all = u_all[candidate_mask(A, s, u_all, ts)]
     reg = classify(u_all, s)
     mm = 1e3
-    fig = plt.figure(figsize=(12, 5.5))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    # one above the other at the printed width: side by side, the 3-D view and its legend crowd
+    fig = plt.figure(figsize=(6.7, 7.2))
+    ax = fig.add_subplot(2, 1, 1, projection="3d")
     r_end = ts.pick_offset + ts.peduncle_len
     for g in range(1, 5):
         P = (A + r_end * u_all[reg == g]) * mm
@@ -44,8 +45,8 @@ def plot_bunch(table: pd.DataFrame, ts: TaskSpace, seed_rng: np.random.Generator
     ax.scatter(*(A * mm), color="r", s=40)
     ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
     ax.set_title(f"bunch 1: stem {b.stem_angle_deg.iloc[0]:.1f} deg to +X, {len(U)} peduncles")
-    ax.legend(fontsize=6, loc="upper left")
-    ax = fig.add_subplot(1, 2, 2)
+    ax.legend(fontsize=7, loc="upper left")
+    ax = fig.add_subplot(2, 1, 2)
     for g in range(1, 5):
         t = table[table.region == g]
         ax.scatter(t.O_x * mm, t.O_z * mm, s=5, color=REGION_COLOURS[g - 1], label=f"{REGIONS[g - 1]} ({len(t)})")
@@ -54,7 +55,8 @@ def plot_bunch(table: pd.DataFrame, ts: TaskSpace, seed_rng: np.random.Generator
     ax.set_xlabel("x [mm]"); ax.set_ylabel("z [mm] (base frame)")
     ax.set_title(f"all {len(table)} picking points ({table.model.nunique()} bunches), side view;\n"
                  "z + 653 mm = height above the ground")
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.subplots_adjust(hspace=0.3)
     save(fig, out)
 
 
@@ -199,19 +201,21 @@ def plot_spheres(spheres: pd.DataFrame, sdata, out: str | Path) -> None:
 
 def plot_traversal(trav: pd.DataFrame, out: str | Path) -> None:
     """Fig. 9: reachability per grid point (our design) and its trends along x, y, z."""
-    fig = plt.figure(figsize=(12, 5))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    # the 3-D view on top, the three trends in a row below it, at the printed width
+    fig = plt.figure(figsize=(6.7, 7.4))
+    gs = fig.add_gridspec(2, 3, height_ratios=[1.6, 1.0], hspace=0.35, wspace=0.45)
+    ax = fig.add_subplot(gs[0, :], projection="3d")
     sc = ax.scatter(trav.x_mm, trav.y_mm, trav.z_mm, c=100 * trav.reachability_ours, cmap="viridis", vmin=0, vmax=100, s=12)
-    fig.colorbar(sc, ax=ax, label="reachability [%] (our design)", shrink=0.7, pad=0.15)
+    fig.colorbar(sc, ax=ax, label="reachability [%]\n(our design)", shrink=0.7, pad=0.12)
     ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.set_zlabel("z [mm]")
     ax.set_title(f"workspace traversal: {len(trav)} crossing points")
     for i, a in enumerate(("x", "y", "z")):
-        axm = fig.add_subplot(3, 2, 2 * (i + 1))
+        axm = fig.add_subplot(gs[1, i])
         for c, colour in (("reachability_ours", C), ("reachability_paper_optimum", "b"), ("reachability_initial", "k")):
             g = trav.groupby(f"{a}_mm")[c].mean()
             axm.plot(g.index, 100 * g.values, "o-", ms=3, color=colour, label=c.removeprefix("reachability_"))
-        axm.set_xlabel(f"{a} [mm]", labelpad=0); axm.set_ylabel(f"mean over\n{a} = const [%]", fontsize=7)
-        if i == 0:
-            axm.legend(fontsize=6, ncol=3)
-    fig.subplots_adjust(hspace=0.55)
+        axm.set_xlabel(f"{a} [mm]"); axm.set_ylabel(f"mean over {a} = const [%]" if i == 0 else "")
+        axm.set_ylim(-5, 105)
+    handles, labels = axm.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, bbox_to_anchor=(0.5, -0.02))
     save(fig, out)

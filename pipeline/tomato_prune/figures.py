@@ -58,21 +58,21 @@ def plot_posture(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], ba
 
 def plot_sweeps(rm: ReachMap, opt: Mapping[str, Any], paper: Mapping[str, float], out: str) -> None:
     """Fig. 6 (d4max varied at d1max = 953.149 mm) and Fig. 7 (d1max varied at d4max = 632.320 mm)."""
-    fig, (a6, a7) = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, (a6, a7) = plt.subplots(1, 2, figsize=(6.7, 3.8), layout="constrained")
     j = int(np.searchsorted(rm.d1, paper["d1max_mm"] * 1e-3 + 1e-12, side="right")) - 1
     a6.plot(rm.d4 * 1e3, 100 * rm.v[j], color=C, label="v (exact)")
     a6.plot(rm.d4 * 1e3, 100 * rm.v_cum[j], color=C, ls=":", label="v_cum (optimal posture at bounds)")
     a6.axhline(paper["v_pct"], color="k", ls="--", lw=1, label=f"paper plateau {paper['v_pct']} %")
     a6.axvline(paper["d4max_mm"], color="grey", lw=1)
-    a6.set_xlabel(f"d4max [mm] (d1max = {paper['d1max_mm']} mm)"); a6.set_ylabel("reachability v [%]")
-    a6.set_title("Fig. 6"); a6.legend(loc="lower right")
+    a6.set_xlabel(f"d4max [mm]\n(d1max = {paper['d1max_mm']} mm)"); a6.set_ylabel("reachability v [%]")
+    a6.set_title("Fig. 6"); a6.legend(loc="upper center", bbox_to_anchor=(0.5, -0.32), fontsize=7)
     k = int(np.searchsorted(rm.d4, paper["d4max_mm"] * 1e-3 + 1e-12, side="right")) - 1
     a7.plot(rm.d1 * 1e3, 100 * rm.v_d4_fixed, color=C, label="v (exact)")
     a7.plot(rm.d1 * 1e3, 100 * rm.v_cum[:, k], color=C, ls=":", label="v_cum")
     a7.axhline(paper["fig7_plateau_pct"], color="k", ls="--", lw=1, label=f"paper plateau {paper['fig7_plateau_pct']} %")
     a7.axvspan(paper["fig7_plateau_from_mm"], paper["fig7_plateau_to_mm"], color="grey", alpha=0.2)
-    a7.set_xlabel(f"d1max [mm] (d4max = {paper['d4max_mm']} mm)"); a7.set_ylabel("reachability v [%]")
-    a7.set_title("Fig. 7"); a7.legend(loc="lower right")
+    a7.set_xlabel(f"d1max [mm]\n(d4max = {paper['d4max_mm']} mm)"); a7.set_ylabel("reachability v [%]")
+    a7.set_title("Fig. 7"); a7.legend(loc="upper center", bbox_to_anchor=(0.5, -0.32), fontsize=7)
     save(fig, out)
 
 
@@ -121,7 +121,7 @@ def plot_optimisation(rm: ReachMap, opt: Mapping[str, Any], paper: Mapping[str, 
 def plot_casadi(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], opt: Mapping[str, Any],
                 paper: Mapping[str, float], out: str, max_points: int = 20000) -> None:
     """Issue 15: the posture NLP against the closed form; the minimax designs beside the paper's."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.7, 6.4), layout="constrained")  # stacked at the printed width
     bc, bn = arrays["beta_closed_form"], arrays["beta_nlp"]
     step = max(1, len(bc) // max_points)
     a1.scatter(bc[::step], bn[::step], s=3, color=C, alpha=0.4)
@@ -149,32 +149,38 @@ def plot_casadi(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], opt
     a2.plot(paper["d1max_mm"], paper["d4max_mm"], "k*", ms=11, label="paper")
     a2.set_xlabel("d1max, slide travel [mm]"); a2.set_ylabel("d4max, telescope extension [mm]")
     a2.set_title(f"minimax over {m['n_forms']} seeded forms", fontsize=9)
-    a2.legend(fontsize=6.5, loc="best")
+    a2.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.15), ncol=1)  # below: nine markers
     save(fig, out)
 
 
 def plot_sensitivity(rows: list[Mapping[str, Any]], paper: Mapping[str, float], out: str) -> None:
     """Issue 13 item 5: v at the paper's design and the designed lengths under each reading."""
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 0.32 * len(rows) + 2.2))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(6.7, 0.22 * len(rows) + 2.4), layout="constrained")
     y = np.arange(len(rows))[::-1]
     names = [r["reading"] for r in rows]
     a1.barh(y, [100 * r["v_paper_design"] for r in rows], color=C, alpha=0.7, label="exact map (closed form)")
     a1.plot([100 * r["v_paper_solver_subsample"] for r in rows], y, "kx", label="paper's solver (subsample)")
     a1.axvline(paper["v_pct"], color="k", ls="--", lw=1, label=f"paper {paper['v_pct']} %")
-    a1.set_yticks(y, names, fontsize=8)
-    a1.set_xlabel("reachability v at the paper's design [%]"); a1.set_xlim(0, 100)
-    a1.legend(fontsize=7, loc="lower left")
+    a1.set_yticks(y, names, fontsize=7)
+    a1.set_xlabel("reachability v at the\npaper's design [%]"); a1.set_xlim(0, 100)
+    a1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.25 if len(rows) < 8 else -0.12), ncol=1)
     # readings that give the same design share one point and one label (no labels on top of each other)
     same: dict[tuple[float, float], list[str]] = {}
     for r in rows:
         if not np.isfinite(r["design_d1max_m"]):
             continue                                   # a reading that reaches nothing has no design
         same.setdefault((round(1e3 * r["design_d1max_m"]), round(1e3 * r["design_d4max_m"])), []).append(r["reading"])
-    for k, ((d1, d4), names_k) in enumerate(sorted(same.items())):
+    # each distinct design numbered at its point; the readings behind each number in a key below
+    # (names written beside close points would sit on each other)
+    key = []
+    for k, ((d1, d4), names_k) in enumerate(sorted(same.items()), start=1):
         a2.plot(d1, d4, "o", color=C, ms=5)
-        a2.annotate(", ".join(names_k), (d1, d4), fontsize=7, xytext=(4, -10 if k % 2 else 3),
-                    textcoords="offset points")
+        a2.annotate(str(k), (d1, d4), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        key.append(f"{k}: {', '.join(names_k)}")
     a2.plot(paper["d1max_mm"], paper["d4max_mm"], "k*", ms=11, label="paper")
     a2.set_xlabel("designed d1max [mm]"); a2.set_ylabel("designed d4max [mm]")
-    a2.set_title("designed lengths per reading", fontsize=9); a2.legend(fontsize=7)
+    a2.set_title("designed lengths per reading (numbers: key below)", fontsize=9)
+    a2.legend(fontsize=7, loc="best")
+    if key:
+        fig.text(0.01, 0.0, "designs: " + "; ".join(key), fontsize=7, va="top", ha="left", wrap=True)
     save(fig, out)

@@ -52,8 +52,10 @@ def plot_clearance(robot: RobotModel, scene: Scene, t: np.ndarray, Q: np.ndarray
     d = closest(robot, scene, Q, p, bool(robot.self_pairs))
     c = d["clearance"]
     k = int(np.argmin(c))
-    fig = plt.figure(figsize=(11, 4.6))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    # the scene on top, the clearance below it, at the printed width
+    fig = plt.figure(figsize=(6.7, 7.2))
+    gs = fig.add_gridspec(2, 1, height_ratios=[1.8, 1.0], hspace=0.3)
+    ax = fig.add_subplot(gs[0, 0], projection="3d")
     draw_scene(ax, scene, G)
     a, b = robot.capsules(Q[k:k + 1], p)
     for i in range(a.shape[1]):
@@ -69,13 +71,13 @@ def plot_clearance(robot: RobotModel, scene: Scene, t: np.ndarray, Q: np.ndarray
     ax.set_ylim((mid[1] - span / 2) * 1e3, (mid[1] + span / 2) * 1e3)
     ax.set_zlim((mid[2] - span / 2) * 1e3, (mid[2] + span / 2) * 1e3)
     ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]"), ax.set_zlabel("z [mm]")
-    ax.set_title(f"closest approach, t = {t[k]:.2f} s: {d['body'][k]} - {d['obstacle'][k]}", fontsize=9)
-    ax2 = fig.add_subplot(1, 2, 2)
+    ax.set_title(f"closest approach, t = {t[k]:.2f} s: {d['body'][k]} - {d['obstacle'][k]}", fontsize=8)
+    ax2 = fig.add_subplot(gs[1, 0])
     ax2.plot(t, c * 1e3, color="#6a3d9a")
     ax2.axhline(0.0, color="r", lw=0.8, ls="--", label="obstacle margin reached")
     ax2.plot([t[k]], [c[k] * 1e3], "o", color="k", label=f"minimum {c[k] * 1e3:.1f} mm")
     ax2.set_xlabel("t [s]"), ax2.set_ylabel("clearance [mm]" + (f" ({margins_of})" if margins_of else ""))
     ax2.legend(fontsize=8)
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(title, fontsize=9)
     save(fig, path)
     return {"t_s": float(t[k]), "clearance_m": float(c[k]), "body": str(d["body"][k]), "obstacle": str(d["obstacle"][k])}

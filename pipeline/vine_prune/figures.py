@@ -16,7 +16,7 @@ C = STUDY_COLOURS["vine_prune"]
 def plot_indices(result: Mapping, table: Mapping[str, np.ndarray], path) -> None:
     """Eq. 15 surface (ours vs printed a, b) and Eq. 16: global isotropy against l3/l2."""
     fit, paper = result["eq15_fit"], result["paper"]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(6.7, 4.6), layout="constrained")
     l3 = np.linspace(0.1, 1.3, 200)
     for l2, ls in ((0.4, ":"), (0.7, "-"), (1.0, "--")):
         a1.plot(l3, ix.eq15(fit["a"], fit["b"], l2, l3), ls, color=C, label=f"ours, l2 = {l2} m")
@@ -24,8 +24,9 @@ def plot_indices(result: Mapping, table: Mapping[str, np.ndarray], path) -> None
     pts = np.array(fit["points"])
     a1.plot(pts[:, 1], pts[:, 2], "k.", ms=4, label="quadrature points of the fit")
     a1.set_yscale("log"); a1.set_xlabel("l3 [m]"); a1.set_ylabel("w'_T,Global [m^6]")
-    a1.set_title(f"Eq. 15: a = {fit['a']:.4f} (paper {paper['a']:.4f}), b = {fit['b']:.4f} (paper {paper['b']:.4f})")
-    a1.legend(fontsize=6, ncol=2)
+    a1.set_title(f"Eq. 15: a = {fit['a']:.4f} (paper {paper['a']:.4f}),\nb = {fit['b']:.4f} (paper {paper['b']:.4f})",
+                 fontsize=8)
+    a1.legend(fontsize=7, ncol=1, loc="upper center", bbox_to_anchor=(0.5, -0.18))  # below: the curves fill the axes
     r = table["ratio"]
     a2.plot(r, table["iso_volume"], color=C, label="volume-weighted (Eq. 12-14)")
     a2.plot(r, table["iso_uniform"], color=C, ls="--", label="joint-box mean")
@@ -33,9 +34,8 @@ def plot_indices(result: Mapping, table: Mapping[str, np.ndarray], path) -> None
     a2.plot([chk["ratio"]] * len(chk["scales"]), chk["iso_volume"], "ko", mfc="none",
             label=f"l2 scaled by {chk['scales']}")
     a2.set_xscale("log"); a2.set_xlabel("l3 / l2 [-]"); a2.set_ylabel("Delta'_T,Global [-]")
-    a2.set_title("Eq. 16: global isotropy depends on l3/l2 only")
-    a2.legend()
-    fig.tight_layout()
+    a2.set_title("Eq. 16: global isotropy\ndepends on l3/l2 only", fontsize=8)
+    a2.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.18))
     save(fig, path)
 
 
@@ -44,7 +44,7 @@ def plot_feasible(data: Mapping, result: Mapping, path, path_zoom, n_plot: int) 
     F = data["feasible_F"]
     idx = np.random.default_rng(0).permutation(len(F))[:n_plot]  # display subsample only
     for out, zoom in ((path, False), (path_zoom, True)):
-        fig, ax = plt.subplots(figsize=(6, 4.5))
+        fig, ax = plt.subplots(figsize=(6.4, 4.5))
         ax.scatter(F[idx, 0], F[idx, 1], s=1, color="#bdbdbd", rasterized=True,
                    label=f"{len(F):,} feasible random (l2, l3) ({len(idx):,} drawn)")
         ax.scatter(data["front_F"][:, 0], data["front_F"][:, 1], s=8, color=C, label="NSGA-II Pareto front")
@@ -62,7 +62,7 @@ def plot_feasible(data: Mapping, result: Mapping, path, path_zoom, n_plot: int) 
 def plot_front(data: Mapping, result: Mapping, path) -> None:
     """Fig. 7: the Pareto front in objective and design space, extremes beside the paper's."""
     X, F = data["front_X"], data["front_F"]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(6.7, 5.2), layout="constrained")
     a1.scatter(F[:, 0], F[:, 1], s=10, color=C)
     a1.set_xlabel("Objective 1 = exp(-w'_T,Global) [-]"); a1.set_ylabel("Objective 2 = -Delta'_T,Global [-]")
     a1.set_title(f"Fig. 7: Pareto front ({len(X)} feasible non-dominated of {result['n_population']})")
@@ -85,8 +85,7 @@ def plot_front(data: Mapping, result: Mapping, path) -> None:
                                label=f"within {tol} m of (0.7, 0.7): {result['n_near_design']} members"))
     a2.set_xlim(0.45, 0.95); a2.set_ylim(0.45, 0.95)
     a2.set_xlabel("l2 [m]"); a2.set_ylabel("l3 [m]"); a2.set_title("front in design space (dotted: Eq. 19)")
-    a2.legend(fontsize=6, loc="lower left")
-    fig.tight_layout()
+    a2.legend(fontsize=7, loc="upper right", bbox_to_anchor=(1.0, -0.15), ncol=1)  # below both: many markers
     save(fig, path)
 
 

@@ -31,7 +31,10 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
         return
     arm = load_arm(check["arm"])
     rows = check["trajectories"]
-    fig, axes = plt.subplots(len(rows), 2, figsize=(10, 2.6 * len(rows) + 0.4), squeeze=False)
+    # drawn at the printed width (170 mm), each row tall enough for its title, tick labels and
+    # x label; constrained layout keeps titles, labels and the suptitle apart
+    fig, axes = plt.subplots(len(rows), 2, figsize=(6.7, min(1.9 * len(rows) + 0.9, 7.4)), squeeze=False,
+                             layout="constrained")
     cmap = plt.get_cmap("tab10")
     unit = {"R": "rad", "P": "m"}.get(arm.joint_types[0], "") if len(set(arm.joint_types)) == 1 else "rad or m"
     for (ax, ax_e), r in zip(axes, rows):
@@ -43,21 +46,22 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
                 ax.plot(sim.t, sim.q[:, i], "-", color=cmap(i), lw=1, label=f"q{i + 1} [{joint_unit(arm, i)}]")
                 err = np.abs(sim.q[:, i] - np.interp(sim.t, t, q[:, i]))
                 ax_e.semilogy(sim.t, np.maximum(err, 1e-12), color=cmap(i), lw=1, label=f"joint {i + 1}")
-        verdict = "PASS" if r["passed"] else f"FAIL ({r.get('reasons', [r.get('reason', '')])[0][:40]})"
-        # a design sweep's case names are long: the title on two lines keeps the figure's print width
-        title = (f"{check['study']} /\n{r['name']}: {verdict}" if len(check["study"]) + len(r["name"]) > 50
-                 else f"{check['study']} / {r['name']}: {verdict}")
-        ax.set_title(title, color="k" if r["passed"] else FAIL)
+        why = str((r.get("reasons") or [r.get("reason") or ""])[0])
+        verdict = "PASS" if r["passed"] else f"FAIL ({why if len(why) <= 40 else why[:39].rstrip(' ,([') + '…'})"
+        # the study is in the suptitle; a long case name or reason goes on a second line
+        title = f"{r['name']}: {verdict}" if len(r["name"]) + len(verdict) <= 40 else f"{r['name']}:\n{verdict}"
+        ax.set_title(title, color="k" if r["passed"] else FAIL, fontsize=8)
         ax.set_xlabel("t [s]"); ax.set_ylabel(f"joint position [{unit}]")
-        ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:60]}")
+        ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:40]}", fontsize=8)
         ax_e.set_xlabel("t [s]"); ax_e.set_ylabel(f"error [{unit}]")
         for ev in r.get("picks", []):
             for a in (ax, ax_e):
                 a.axvline(ev["t_s"], color="0.5", lw=0.6, ls=":")
-    axes[0, 0].legend(ncol=3, fontsize=6, loc="best")
-    axes[0, 0].plot([], [], "k--", lw=1, label="reference (dashed)")
-    fig.suptitle(f"Reference (dashed) vs FMU (solid), arm {arm.name}, step {check['communication_step_s']} s")
-    fig.tight_layout()
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if handles:  # one legend for the figure, below the rows (the joints' colours are the same in every row)
+        fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 7), fontsize=7)
+    fig.suptitle(f"{check['study']}: reference (dashed) vs FMU (solid), arm {arm.name}, "
+                 f"step {check['communication_step_s']} s", fontsize=9)
     save(fig, out)
 
 
@@ -68,7 +72,7 @@ def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) ->
     arm = load_arm(check["arm"])
     kin = build_kinematics(arm)
     p = arm.design_vector(check["design"])
-    fig = plt.figure(figsize=(8.5, 5.5))
+    fig = plt.figure(figsize=(6.7, 6.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     # passed trajectories in blues and greys; a failed one in the failure colour, its largest
     # tool error marked (planned and simulated points joined, with the error written beside)
@@ -105,14 +109,14 @@ def plot_tool_paths(check: dict, sims: dict[str, SimResult], out: str | Path) ->
     n_fail = sum(not r["passed"] for r in check["trajectories"])
     ax.set_title(f"Tool paths, {check['study']}\n({arm.name}); dots: pick points"
                  + (f"; {n_fail} FAILED" if n_fail else ""), color="k" if not n_fail else FAIL)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.15, 1.0))  # clear of the z tick labels
+    fig.legend(fontsize=7, loc="outside lower center", ncol=2)  # below the view: clear of the axes' labels
     save(fig, out)
 
 
 def plot_reference(ref: pd.DataFrame, sim: pd.DataFrame, out: str | Path) -> None:
     """Stored scipy reference vs FMU on the reference case: joints and velocities, with differences."""
     n = sum(1 for c in ref.columns if c.startswith("q") and c[1:].isdigit())
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    fig, axes = plt.subplots(2, 2, figsize=(6.7, 5.4), sharex=True, layout="constrained")
     cmap = plt.get_cmap("tab10")
     for i in range(n):
         for row, v, unit in ((0, "q", "rad"), (1, "qd", "rad/s")):
@@ -122,13 +126,14 @@ def plot_reference(ref: pd.DataFrame, sim: pd.DataFrame, out: str | Path) -> Non
             axes[row, 0].set_ylabel(f"{v} [{unit}]")
             axes[row, 1].semilogy(sim["time"], np.maximum(np.abs(sim[c] - ref[c]), 1e-16), color=cmap(i), lw=1)
             axes[row, 1].set_ylabel(f"|{v} FMU - {v} scipy| [{unit}]")
-    axes[0, 0].legend(fontsize=6, ncol=2)
-    axes[0, 0].set_title("scipy reference (colour) and FMU (dotted)")
-    axes[0, 1].set_title("difference FMU - scipy")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, ncol=min(len(labels), 7), loc="outside lower center")
+    axes[0, 0].set_title("scipy reference (colour)\nand FMU (dotted)", fontsize=8)
+    axes[0, 1].set_title("difference FMU - scipy", fontsize=8)
     for ax in axes[1]:
         ax.set_xlabel("t [s]")
-    fig.suptitle("arm_servo reference result (fmus/arm_servo/arm_servo_ref.csv)", color=STUDY_COLOURS["fmu_check"])
-    fig.tight_layout()
+    fig.suptitle("arm_servo reference result (fmus/arm_servo/arm_servo_ref.csv)", color=STUDY_COLOURS["fmu_check"],
+                 fontsize=9)
     save(fig, out)
 
 
@@ -140,7 +145,7 @@ def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
     """
     from pipeline.fmu.dynamics.check import worst_trajectory
 
-    fig, ax = plt.subplots(figsize=(9, 4.4))
+    fig, ax = plt.subplots(figsize=(6.7, 4.4), layout="constrained")
     worst = worst_trajectory(check)
     if worst is None:
         ax.text(0.5, 0.5, "no trajectory co-simulated without an FMU error", ha="center", va="center",
@@ -163,16 +168,16 @@ def plot_torque_ratio(check: dict, sims: dict, out: str | Path) -> None:
         ax.plot([], [], "k-.", lw=0.8, label="first speed beyond max")
         why = "PASS" if worst["passed"] else "FAIL (" + "; ".join(
             ("torque" if w.startswith("torque") else "speed") for w in worst["reasons"]) + ")"
-        ax.set_title(f"{check['study']} / {worst['name']} (worst of {len(check['trajectories'])}): {why}\n"
-                     f"max {worst['max_peak_ratio']:.3g} x peak torque, {worst['max_speed_ratio']:.3g} x max speed")
+        ax.set_title(f"{worst['name']} (worst of {len(check['trajectories'])}): {why}\n"
+                     f"max {worst['max_peak_ratio']:.3g} x peak torque, {worst['max_speed_ratio']:.3g} x max speed",
+                     fontsize=8)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("|tau_cmd| / tau_peak [-]")
         ax.set_ylim(bottom=0.0, top=max(1.1, 1.05 * float(load.max())))
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        fig.legend(fontsize=7, loc="outside lower center", ncol=2)  # below: the curves fill the axes
     controller = check["controller"].replace("_", " ")
-    fig.suptitle(f"Torque demand of the arm_dynamics FMU, arm {check['arm']}, {controller} control",
-                 color=STUDY_COLOURS["fmu_check"])
-    fig.tight_layout(rect=(0, 0, 1, 0.94))  # room for the suptitle
+    fig.suptitle(f"{check['study']}: torque demand of the arm_dynamics FMU,\narm {check['arm']}, {controller} control",
+                 color=STUDY_COLOURS["fmu_check"], fontsize=9)
     save(fig, out)
 
 
@@ -206,5 +211,5 @@ def plot_clearance(check: dict, sims: dict[str, SimResult], manifest: dict, out:
     ax.axhline(0.0, color="r", ls="--", lw=0.8)
     ax.set_xlabel("t [s]"), ax.set_ylabel("clearance less margin [mm]")
     ax.set_title(f"{check['study']}: clearance along the co-simulated paths", fontsize=10)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.2))  # below: one line per trajectory
     save(fig, out)
