@@ -278,3 +278,10 @@ def test_run_facts_give_wall_and_cpu_time_per_rule(built, tmp_path):
     (b / "b.tsv").write_text("s\tcpu_time\n1.0\tNA\n")       # a job Snakemake measured no CPU time of
     rt = benchmark_runtime(tmp_path / "benchmarks")
     assert rt["per_rule"] == {"r": 4.0} and rt["cpu_per_rule"] == {"r": 2.0} and rt["cpu_total_s"] == 2.0
+
+
+def test_a_count_prints_as_a_whole_number():
+    from pipeline.reporting.overview import row_view
+
+    assert row_view({"quantity": "trajectories passed", "unit": "count", "paper": None, "ours": 14.0})["ours"] == "14"
+    assert row_view({"quantity": "mean error", "unit": "m", "paper": None, "ours": 14.0})["ours"] == "14.00"

@@ -99,7 +99,8 @@ def plot_dexterous(data, res: dict, base_height: float, out: str | Path) -> None
     lift = np.array([0.0, 0.0, base_height])
     dex = data.grid[data.counts >= data.k] + lift
     fig = plt.figure(figsize=(6.7, 7.2))  # one above the other at the printed width
-    ax = fig.add_subplot(2, 1, 1, projection="3d")
+    gs = fig.add_gridspec(2, 1, height_ratios=[1.3, 1.0], hspace=0.45)
+    ax = fig.add_subplot(gs[0, 0], projection="3d")
     ax.scatter(dex[:, 0], dex[:, 1], dex[:, 2], s=2, color=C, alpha=0.5, label="dexterous cells")
     _box_edges(ax, data.target_lo + lift, data.target_hi + lift, "#d7301f", "orchard target volume")
     _box_edges(ax, data.canopy_lo + lift, data.canopy_hi + lift, "#238b45", "crown (one sample)")
@@ -110,7 +111,7 @@ def plot_dexterous(data, res: dict, base_height: float, out: str | Path) -> None
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.05, 1.0))
     d = res["dexterous"]
     ax.set_title(f"dexterous volume {d['volume_m3']:.3f} m$^3$\n(>= {d['min_directions']} of {d['n_directions']} directions)")
-    ax2 = fig.add_subplot(2, 1, 2)
+    ax2 = fig.add_subplot(gs[1, 0])
     y_mid = (data.target_lo[1] + data.target_hi[1]) / 2
     ys = np.unique(data.grid[:, 1])
     y0 = ys[np.argmin(np.abs(ys - y_mid))]

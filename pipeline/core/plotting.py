@@ -141,6 +141,7 @@ def save(fig: plt.Figure, path: str | Path, repair: bool = True) -> None:
     if repair:
         repair_layout(fig)
         fit_for_print(fig)  # a legend the repair moved out of its axes widens the figure: fit it again
+        repair_layout(fig)  # and the smaller figure may crowd its ticks again
     meta = None
     if str(path).lower().endswith(".png"):
         meta = {MIN_FONT_KEY: f"{min_font_pt(fig):.2f}", LAYOUT_KEY: json.dumps(layout_record(fig))}
@@ -180,13 +181,11 @@ def _text_boxes(fig: plt.Figure) -> list[tuple[str, tuple, object]]:
             axis = getattr(ax, name, None)
             if axis is None:
                 continue
-            lo, hi = sorted(axis.get_view_interval())
-            eps = 1e-9 * max(abs(lo), abs(hi), 1.0)
             for tick in _drawn_ticks(axis):
                 for t in (tick.label1, tick.label2):
                     ticks[id(t)] = (name, id(ax))
                     # a tick outside the view interval is not drawn, though its label is "visible"
-                    if not tick.get_visible() or not (lo - eps <= tick.get_loc() <= hi + eps):
+                    if not tick.get_visible() or not _in_view(axis, tick.get_loc()):
                         hidden.add(id(t))
     for t in fig.findobj(matplotlib.text.Text):
         if id(t) in in_legend or id(t) in hidden or not t.get_visible() or not t.get_text().strip() \
@@ -370,31 +369,32 @@ def legends_over_data_of(ax, renderer) -> bool:
     return False
 
 
+def _in_view(axis, loc: float) -> bool:
+    """Whether a tick at ``loc`` lies in the axis's view interval (relative slack: on a log axis
+    an absolute one would take in every decade below 1)."""
+    lo, hi = sorted(axis.get_view_interval())
+    if axis.get_scale() == "log" and lo > 0:
+        return lo * (1 - 1e-9) <= loc <= hi * (1 + 1e-9)
+    eps = 1e-9 * max(abs(hi - lo), 1e-300)
+    return lo - eps <= loc <= hi + eps
+
+
 def _drawn_ticks(axis, minor: bool = True) -> list:
     """The tick objects an axis draws now: as many as its locators give (an axis keeps tick
     objects of earlier locations, with stale labels, beyond those)."""
-    try:  # the ticks the axis draws: inside its view interval, with current labels
-        drawn = axis._update_ticks()
-        if minor:
-            return list(drawn)
-        major = {id(t) for t in axis.get_major_ticks(len(axis.get_majorticklocs()))}
-        return [t for t in drawn if id(t) in major]
-    except (AttributeError, TypeError):  # a Matplotlib without the private helper
-        ticks = axis.get_major_ticks(len(axis.get_majorticklocs()))
-        if minor:
-            ticks = ticks + axis.get_minor_ticks(len(axis.get_minorticklocs()))
-        return ticks
+    ticks = axis.get_major_ticks(len(axis.get_majorticklocs()))
+    if minor:
+        ticks = ticks + axis.get_minor_ticks(len(axis.get_minorticklocs()))
+    return ticks
 
 
 def _tick_label_boxes(axis, renderer) -> list:
     """Boxes of the tick labels an axis draws (those of its ticks inside the view interval: the
     tick objects the layout record judges, not ``get_ticklabels()``, which a 3-D axis positions
     differently)."""
-    lo, hi = sorted(axis.get_view_interval())
-    eps = 1e-9 * max(abs(lo), abs(hi), 1.0)
     out = []
     for tick in _drawn_ticks(axis, minor=False):
-        if not tick.get_visible() or not (lo - eps <= tick.get_loc() <= hi + eps):
+        if not tick.get_visible() or not _in_view(axis, tick.get_loc()):
             continue
         for t in (tick.label1, tick.label2):
             if t.get_visible() and t.get_text().strip():

@@ -66,7 +66,9 @@ def row_view(row: Mapping[str, Any]) -> dict[str, str]:
         verdict = "beyond"
     mark, word = MARKS.get(verdict, MARKS[None])
     if paper is None:
-        return {"paper": "–", "ours": format_sig(ours), "diff": "", "mark": mark, "verdict": word,
+        # a count is a whole number: "14", not "14.00"
+        whole = unit == "count" and isinstance(ours, (int, float)) and math.isfinite(ours) and float(ours).is_integer()
+        return {"paper": "–", "ours": str(int(ours)) if whole else format_sig(ours), "diff": "", "mark": mark, "verdict": word,
                 "cls": "beyond", "tolerance": ""}
     if paper != 0 and not 1e-3 <= abs(paper) < 1e6:  # 8.88e-6: significant digits, not places
         sig = len(repr(float(paper)).lower().split("e")[0].replace("-", "").replace(".", "").lstrip("0")) or 1

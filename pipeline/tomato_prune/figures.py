@@ -149,7 +149,7 @@ def plot_casadi(arrays: Mapping[str, np.ndarray], result: Mapping[str, Any], opt
     a2.plot(paper["d1max_mm"], paper["d4max_mm"], "k*", ms=11, label="paper")
     a2.set_xlabel("d1max, slide travel [mm]"); a2.set_ylabel("d4max, telescope extension [mm]")
     a2.set_title(f"minimax over {m['n_forms']} seeded forms", fontsize=9)
-    a2.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.15), ncol=1)  # below: nine markers
+    a2.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.25), ncol=1)  # below the x label: nine markers
     save(fig, out)
 
 

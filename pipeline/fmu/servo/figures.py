@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import NullFormatter
 
 from casadi_models import build_kinematics, load_arm
 from pipeline.fmu.servo.model import joint_unit
@@ -54,6 +55,9 @@ def plot_joints(check: dict, sims: dict[str, SimResult], out: str | Path) -> Non
         ax.set_xlabel("t [s]"); ax.set_ylabel(f"joint position [{unit}]")
         ax_e.set_title("tracking error |q - q_ref|" if sim.ok else f"FMU error: {r['reason'][:40]}", fontsize=8)
         ax_e.set_xlabel("t [s]"); ax_e.set_ylabel(f"error [{unit}]")
+        if sim.ok:  # decades only: the floor of the plotted error is 1e-12
+            ax_e.set_ylim(bottom=1e-13)
+            ax_e.yaxis.set_minor_formatter(NullFormatter())
         for ev in r.get("picks", []):
             for a in (ax, ax_e):
                 a.axvline(ev["t_s"], color="0.5", lw=0.6, ls=":")
@@ -126,6 +130,8 @@ def plot_reference(ref: pd.DataFrame, sim: pd.DataFrame, out: str | Path) -> Non
             axes[row, 0].set_ylabel(f"{v} [{unit}]")
             axes[row, 1].semilogy(sim["time"], np.maximum(np.abs(sim[c] - ref[c]), 1e-16), color=cmap(i), lw=1)
             axes[row, 1].set_ylabel(f"|{v} FMU - {v} scipy| [{unit}]")
+            axes[row, 1].set_ylim(bottom=1e-17)  # the plotted floor is 1e-16
+            axes[row, 1].yaxis.set_minor_formatter(NullFormatter())
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=7, ncol=min(len(labels), 7), loc="outside lower center")
     axes[0, 0].set_title("scipy reference (colour)\nand FMU (dotted)", fontsize=8)
