@@ -99,7 +99,7 @@ def plot_dexterous(data, res: dict, base_height: float, out: str | Path) -> None
     lift = np.array([0.0, 0.0, base_height])
     dex = data.grid[data.counts >= data.k] + lift
     fig = plt.figure(figsize=(6.7, 7.2))  # one above the other at the printed width
-    gs = fig.add_gridspec(2, 1, height_ratios=[1.3, 1.0], hspace=0.45)
+    gs = fig.add_gridspec(2, 1, height_ratios=[1.3, 1.0], hspace=0.75)  # the 3-D labels need room
     ax = fig.add_subplot(gs[0, 0], projection="3d")
     ax.scatter(dex[:, 0], dex[:, 1], dex[:, 2], s=2, color=C, alpha=0.5, label="dexterous cells")
     _box_edges(ax, data.target_lo + lift, data.target_hi + lift, "#d7301f", "orchard target volume")
@@ -108,7 +108,7 @@ def plot_dexterous(data, res: dict, base_height: float, out: str | Path) -> None
     set_equal_3d(ax, np.vstack([dex, data.target_lo + lift, data.target_hi + lift]) if len(dex) else
                  np.vstack([data.target_lo, data.target_hi]) + lift)
     ax.set_xlabel("x along row [m]"); ax.set_ylabel("y across row [m]"); ax.set_zlabel("height [m]")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.05, 1.0))
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.3, 1.0))  # right of the z label
     d = res["dexterous"]
     ax.set_title(f"dexterous volume {d['volume_m3']:.3f} m$^3$\n(>= {d['min_directions']} of {d['n_directions']} directions)")
     ax2 = fig.add_subplot(gs[1, 0])

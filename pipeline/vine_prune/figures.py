@@ -44,7 +44,7 @@ def plot_feasible(data: Mapping, result: Mapping, path, path_zoom, n_plot: int) 
     F = data["feasible_F"]
     idx = np.random.default_rng(0).permutation(len(F))[:n_plot]  # display subsample only
     for out, zoom in ((path, False), (path_zoom, True)):
-        fig, ax = plt.subplots(figsize=(6.4, 4.5))
+        fig, ax = plt.subplots(figsize=(6.4, 5.0), layout="constrained")
         ax.scatter(F[idx, 0], F[idx, 1], s=1, color="#bdbdbd", rasterized=True,
                    label=f"{len(F):,} feasible random (l2, l3) ({len(idx):,} drawn)")
         ax.scatter(data["front_F"][:, 0], data["front_F"][:, 1], s=8, color=C, label="NSGA-II Pareto front")
@@ -55,7 +55,7 @@ def plot_feasible(data: Mapping, result: Mapping, path, path_zoom, n_plot: int) 
             ax.set_ylim(f[:, 1].min() - pad[1], f[:, 1].max() + pad[1])
         ax.set_xlabel("Objective 1 = exp(-w'_T,Global) [-]"); ax.set_ylabel("Objective 2 = -Delta'_T,Global [-]")
         ax.set_title("Fig. 6: section with the Pareto front" if zoom else "Fig. 5: design feasible space")
-        ax.legend(loc="upper right", markerscale=3)
+        fig.legend(loc="outside lower center", markerscale=3, ncol=2, fontsize=8)  # below: the cloud fills the axes
         save(fig, out)
 
 
