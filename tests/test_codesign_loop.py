@@ -223,6 +223,27 @@ def test_case_reaching_nothing_ends_in_a_summary_with_the_reason(tmp_path):
     reach = next(h for h in out["headline"] if h["quantity"] == "reachability of the chosen design")
     assert reach["ours"] == 0.0 and "every target settled" in reach["note"]
     assert json.loads((tmp_path / "summary.json").read_text())["details"]["alerts"] == out["details"]["alerts"]
+    # its designed-arm card (rule design_card): the design at its home posture in one frame, saying
+    # there is no motion (the card used to fail on the empty co-simulation)
+    from types import SimpleNamespace
+
+    from pipeline.arms.designs import build_card
+    from pipeline.codesign.study import targets_table
+    from pipeline.core.io import write_json
+
+    write_json(opt, tmp_path / "optimum.json")
+    targets_table(st).to_parquet(tmp_path / "targets.parquet")
+    write_json({"trajectories": [], "design": None}, tmp_path / "checks.json")
+    (tmp_path / "simulated.csv").write_text("trajectory,t,q1\n")
+    inp = SimpleNamespace(design=tmp_path / "optimum.json", summary=tmp_path / "summary.json",
+                          check=tmp_path / "checks.json", targets=tmp_path / "targets.parquet",
+                          simulated=tmp_path / "simulated.csv")
+    outs = SimpleNamespace(**{k: str(tmp_path / f"card_{k}.{x}") for k, x in
+                              (("card", "json"), ("drawing", "png"), ("keyframes", "png"), ("view", "html"))})
+    card = build_card({"kind": "codesign", "case": "far", "arm": ARM, "task": FAR_TASK}, inp, outs)
+    assert card["motion"] == {"name": None, "duration_s": 0.0, "passed": None}
+    assert "reaches none of its 50 targets" in (tmp_path / "card_view.html").read_text()
+    assert all((tmp_path / f"card_{k}.png").stat().st_size > 0 for k in ("drawing", "keyframes"))
 
 
 def test_task_file_fixtures_load():

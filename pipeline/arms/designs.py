@@ -368,3 +368,74 @@ def card_tomato_prune(arm, optimise: Mapping[str, Any], summary: Mapping[str, An
             "summary": "tomato_prune", "variables": variables, "numbers": numbers,
             "optimiser": f"smallest d1max + d4max keeping v within {optimise['loss_pct']} pp of v at the bounds",
             "fmu": {**fmu_verdict(check), "motion_design": "the paper's design (the study plans its motions there)"}}
+
+
+def build_card(spec: Mapping[str, Any], inp: Any, out: Any) -> dict[str, Any]:
+    """Rule design_card's work: the card (JSON), drawing, key-frame strip and 3-D view of one
+    chosen design (``spec["arm"]``: the arm's name or file path, as the case gives it). ``inp`` has ``design``, ``summary``, ``check``, ``targets``, ``simulated``;
+    ``out`` has ``card``, ``drawing``, ``keyframes``, ``view`` (Snakemake's objects or any with
+    those attributes). A case whose chosen design reaches nothing has no motion: the card shows
+    the design at its home posture in one frame and says so."""
+    from casadi_models import load_arm
+    from pipeline.arms.urdf_check import chosen_design
+
+    arm = load_arm(spec["arm"])
+    data, summary, check = (json.loads(Path(f).read_text()) for f in (inp.design, inp.summary, inp.check))
+    kind = spec["kind"]
+    chosen = arm.design_vector(chosen_design(kind, data, arm))
+    obstacles = []
+    if kind == "codesign":
+        card = card_codesign(spec["case"], arm, data, summary, check)
+        t = pd.read_parquet(inp.targets)
+        targets = t[["T03", "T13", "T23"]].to_numpy(float)
+        from pipeline.toolkit.tasks import load_task
+
+        task = load_task(spec["task"])
+        Minv = np.linalg.inv(task.mount) if task.frame == "world" else np.eye(4)
+        for v in task.keep_out:
+            if v["kind"] == "box":
+                c = np.array([[a, b, z, 1] for a in v["x"] for b in v["y"] for z in v["z"]])
+                cb = (Minv @ c.T).T[:, :3]
+                obstacles += box_edges(cb.min(axis=0), cb.max(axis=0))
+    elif kind == "tomato_harvest":
+        card = card_tomato_harvest(arm, data, summary, check)
+        targets = pd.read_parquet(inp.targets)[["O_x", "O_y", "O_z"]].to_numpy(float)
+    else:
+        card = card_tomato_prune(arm, data, summary, check)
+        targets = np.load(inp.targets)["points"]
+    if check["trajectories"]:
+        motion = read_motion(inp.simulated, arm.n)
+    else:  # a case that reaches nothing has no motion: the design at its home posture, one frame
+        home = np.clip(np.zeros(arm.n), *arm.joint_limits(chosen))
+        motion = {"name": None, "t": np.zeros(1), "q": home[None, :]}
+    tr = next((r for r in check["trajectories"] if r["name"] == motion["name"]), {})
+    events = tr.get("picks", [])
+    # the FMU's motion is of the design the check simulated (tomato_prune: the paper's travels)
+    motion_p = arm.design_vector(check["design"]) if check.get("design") else chosen
+    k0 = int(np.argmin(np.abs(motion["t"] - events[0]["t_s"]))) if events else 0
+    q0 = motion["q"][k0]
+    title = f"{card['title']} ({arm.name})"
+    moved = motion["name"] is not None
+    plot_design(spec["arm"], chosen, arm.p0, q0, targets, title, out.drawing,
+                  posture=(f"posture at t = {motion['t'][k0]:.2f} s of FMU motion {motion['name']}" if moved
+                           else "home posture (no motion: the design reaches no target)"))
+    failed = moved and not tr.get("passed", True)
+    plot_keyframes(spec["arm"], motion_p, motion["t"], motion["q"], targets, [e["t_s"] for e in events],
+                     (f"{card['title']}: FMU motion {motion['name']}" + (" (FAILED)" if failed else "")) if moved
+                     else f"{card['title']}: no motion (the design reaches no target)",
+                     out.keyframes, failed=failed)
+    view = viewer_data(spec["arm"], motion_p, motion["t"], motion["q"], targets, ghost=arm.p0,
+                         obstacles=obstacles, events=events)
+    view["colour"] = FAIL if failed else CHOSEN
+    cap = (f"Arm {arm.name}, {card['fmu']['motion_design']}; FMU motion {motion['name']} "
+           f"({motion['t'][-1]:.2f} s, {'FAILED: ' + card['fmu']['reason'] if failed else 'passed the FMU check'}); "
+           f"{len(targets)} targets, base frame [m]." if moved else
+           f"Arm {arm.name} at its home posture: the chosen design reaches none of its {len(targets)} targets, "
+           "so there is no motion to co-simulate; base frame [m].")
+    Path(out.view).write_text(viewer_html(view, title, cap))
+    card.update({"motion": {"name": motion["name"], "duration_s": float(motion["t"][-1]),
+                            "passed": (not failed) if moved else None},
+                 "files": {"drawing": out.drawing, "keyframes": out.keyframes, "view": out.view}})
+    Path(out.card).write_text(json.dumps(card, indent=2, allow_nan=False) + "\n")
+    print(f"{card['title']}: {len(targets)} targets, motion {motion['name']}, FMU {card['fmu']}")
+    return card
