@@ -144,6 +144,10 @@ def test_run_figures_keeps_what_the_selection_builds():
                     "fmu_check/{study}/joints.png": {"study": ["codesign_a"]}, "demo/plot.png": None}
     everything = run_figures(FIGS, "results/r", STUDIES, None, {})
     assert [f["path"] for f in everything] == [f["path"] for f in FIGS]
+    # a wildcard with no value in the run (no design sweep): no job makes the figure, it is left out
+    sweep = [dict(FIGS[0], path="results/r/codesign/sweeps/{sweep}/fronts.png")]
+    assert run_figures(sweep, "results/r", STUDIES, None, {"sweep": []}) == []
+    assert run_figures(sweep, "results/r", STUDIES, None, {"sweep": ["pep"]})[0]["only"] == {"sweep": ["pep"]}
 
 
 def test_pdf_figures_and_summaries_leave_out_files_of_another_selection(tmp_path):

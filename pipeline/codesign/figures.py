@@ -101,9 +101,10 @@ def plot_motion(df: pd.DataFrame, motion: Mapping[str, Any], fmu: Mapping[str, A
         ax.plot(df.t, df[f"q{i + 1}"], lw=1, label=f"q{i + 1}")
     ax.set_xlabel("t [s]"), ax.set_ylabel("joint position [rad or m]")
     verdict = ""
-    if motion.get("empty"):
+    if motion.get("empty"):  # nothing to plot: the reason alone, without empty axes behind it
         ax.text(0.5, 0.5, f"no motion: {motion['empty']}", ha="center", va="center", wrap=True,
                 transform=ax.transAxes, fontsize=8)
+        ax.set_axis_off()
     if fmu and fmu["trajectories"]:
         tr = fmu["trajectories"][0]
         verdict = f"; FMU: {'PASS' if tr['passed'] else 'FAIL'} ({tr['reason'][:60]})"

@@ -82,6 +82,8 @@ def run_figures(figures: Iterable[Mapping[str, Any]], results: str, studies: Ite
                 only["study"] = sorted(fmu_parts[part])
         else:
             keep = folder in studies or folder not in STUDIES
+        if any(not v for v in only.values()):
+            keep = False  # a wildcard with no value in this run (no design sweep, say): no job makes it
         if keep:
             out.append(dict(fig, only=only) if only else dict(fig))
     return out
