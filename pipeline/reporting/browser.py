@@ -65,10 +65,20 @@ def _driver(size: tuple[int, int] = (1400, 1000)):
 def _click_text(d, text: str) -> None:
     from selenium.webdriver.common.by import By
 
+    from selenium.common.exceptions import ElementClickInterceptedException
+
     links = [a for a in d.find_elements(By.CSS_SELECTOR, "nav a") if a.text.strip() == text]
     if not links:
         raise LookupError(text)
-    links[0].click()
+    # scrolled to the middle of the menu first, as a reader scrolls a long menu (many studies,
+    # cases and sweeps): at its top edge another row of the menu can take the click
+    d.execute_script("arguments[0].scrollIntoView({block: 'center'});", links[0])
+    try:
+        links[0].click()
+    except ElementClickInterceptedException:
+        time.sleep(0.3)  # the menu still moving: once more, after it settles
+        d.execute_script("arguments[0].scrollIntoView({block: 'center'});", links[0])
+        links[0].click()
     time.sleep(0.15)
 
 
