@@ -9,7 +9,6 @@ the ``dynamics`` block of :mod:`~casadi_models.inertia`); they build an
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, Mapping
@@ -27,11 +26,13 @@ ARMS_DIR = Path(__file__).resolve().parent / "arms"
 def derived_arms_dir() -> Path:
     """Arm files derived from a shipped or user arm file by a design sweep (codesign.sweeps, an
     axis into the arm file): written by the pre-check under a content-keyed name (pipeline/
-    workflow/sweeps.py) into ``arms/`` of the build cache (``$AGRI_ARM_BUILD_CACHE``, else
-    results/_build: casadi_models.codegen.default_cache_dir, not imported here to keep this
-    reader free of CasADi), so they are found by name like the files of ARMS_DIR."""
-    env = os.environ.get("AGRI_ARM_BUILD_CACHE")
-    return (Path(env) if env else Path(__file__).resolve().parents[1] / "results" / "_build") / "arms"
+    workflow/sweeps.py) into ``results/_build/arms`` of this workflow, so they are found by name
+    like the files of ARMS_DIR. Always this workflow's folder, never ``$AGRI_ARM_BUILD_CACHE``
+    (the compiled-kinematics cache, which a second workflow copy may share): a derived file is an
+    input of this run, and its path is written into the run's summaries, so two copies of the
+    workflow (a local and a Slurm run) must name it alike."""
+    return Path(__file__).resolve().parents[1] / "results" / "_build" / "arms"
+
 
 COLUMNS = ("type", "a", "alpha", "d", "theta", "lower", "upper")
 TOP_LEVEL = {

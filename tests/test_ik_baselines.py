@@ -103,26 +103,41 @@ def test_wilson_interval_matches_scipy():
         assert wilson_interval(k, n, 1.959963984540054) == pytest.approx((ci.low, ci.high), abs=1e-12)
 
 
-def test_baseline_sizing_runs_as_many_targets_as_the_intervals_need():
-    from pipeline.ik.baselines import Sizing, needed_targets, sized_run
+def _stand_in(seed: int, spread: float):
+    """A stand-in solve: its "time" is spent (lognormal, the given spread), its success is every third target."""
+    times = iter(np.random.default_rng(seed).lognormal(-3, spread, 5000))
 
-    rng = np.random.default_rng(2)
-    times = iter(rng.lognormal(-3, 0.5, 5000))
-
-    def solve(k):          # a stand-in solve: its "time" is spent, its success is every third target
-        t = next(times)
-        end = time.perf_counter() + t / 100
+    def solve(k):
+        end = time.perf_counter() + next(times) / 100
         while time.perf_counter() < end:
             pass
         return k % 3 == 0
+    return solve
+
+
+def test_baseline_sizing_runs_as_many_targets_as_the_intervals_need():
+    from pipeline.ik.baselines import Sizing, needed_for_success, sized_run
 
     wide = Sizing(ratio_rel_halfwidth=0.5, success_halfwidth=0.4, pilot=20)
-    out, secs, size = sized_run(solve, lambda o: np.array(o), 400, wide)
-    assert size["n"] == len(out) == len(secs) == 20 and size["needed"] <= 20      # the pilot is enough
+    out, secs, size = sized_run(_stand_in(2, 0.5), lambda o: np.array(o), 400, wide)
+    assert size["n"] == len(out) == len(secs) == size["n_timed"] == 20 and size["needed"] <= 20  # the pilot is enough
     tight = Sizing(success_halfwidth=0.02, pilot=20)
-    out, secs, size = sized_run(solve, lambda o: np.array(o), 400, tight)
+    out, secs, size = sized_run(_stand_in(2, 0.5), lambda o: np.array(o), 400, tight)
     assert size["needed"] > 400 and size["n"] == 400 == len(out)                    # capped, and says so
     assert size["success_halfwidth"] > 0.02 and size["success_interval"][0] < 1 / 3 < size["success_interval"][1]
     # the Wilson half-width at p = 1/3 reaches 2 pp near n = 2130; a perfect record near n = 93
-    assert 2000 < needed_targets(np.ones(50), 17, Sizing()) < 2300
-    assert 85 < needed_targets(np.ones(50), 50, Sizing()) < 100
+    assert 2000 < needed_for_success(17, 50, Sizing()) < 2300
+    assert 85 < needed_for_success(50, 50, Sizing()) < 100
+
+
+def test_the_counted_sample_does_not_depend_on_solve_times():
+    """Timings vary with load; the counted targets (success rate) must not: a calm and a noisy
+    machine count the same targets, and the noisy one only times more solves."""
+    from pipeline.ik.baselines import Sizing, sized_run
+
+    sz = Sizing(ratio_rel_halfwidth=0.05, success_halfwidth=0.1, pilot=20)
+    calm = sized_run(_stand_in(3, 0.01), lambda o: np.array(o), 300, sz)
+    noisy = sized_run(_stand_in(4, 1.5), lambda o: np.array(o), 300, sz)
+    assert calm[0] == noisy[0] and calm[2]["n"] == noisy[2]["n"] and calm[2]["needed"] == noisy[2]["needed"]
+    assert calm[2]["success_interval"] == noisy[2]["success_interval"]
+    assert noisy[2]["n_timed"] > noisy[2]["n"] and len(noisy[1]) == noisy[2]["n_timed"]  # more solves timed only

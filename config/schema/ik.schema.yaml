@@ -42,7 +42,9 @@ properties:
       How many targets each per-pose baseline (PSO, IPOPT, roboticstoolbox) solves: a seeded pilot of the
       first targets, then as many as the stated intervals need (at most the `*_targets` cap). The intervals
       (of the median solve time, which the speed ratio divides by, and the Wilson interval of the success
-      rate) are reported beside the values in benchmark.csv and the summary's notes.
+      rate) are reported beside the values in benchmark.csv and the summary's notes. The success rate
+      is counted on as many targets as its interval needs (seeded outcomes only, the same on every
+      machine); solves beyond those, for the time interval, give times only.
     properties:
       confidence:
         type: number

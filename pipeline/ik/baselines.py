@@ -282,15 +282,12 @@ def median_interval(x: np.ndarray, z: float) -> tuple[float, float]:
     return float(x[j]), float(x[k])
 
 
-def needed_targets(seconds: np.ndarray, k: int, sz: Sizing) -> int:
-    """Targets needed for both half-widths, from a pilot's solve times and its k successes."""
-    n0 = len(seconds)
-    lo, hi = median_interval(seconds, sz.z)
-    rel = (hi - lo) / 2 / float(np.median(seconds))
-    n_time = int(np.ceil(n0 * (rel / sz.ratio_rel_halfwidth) ** 2))   # half-width ~ 1/sqrt(n)
+def needed_for_success(k: int, n0: int, sz: Sizing) -> int:
+    """Targets needed for the success rate's Wilson half-width, at the rate k / n0 seen so far
+    (a function of seeded outcomes only, so the same on every machine and load)."""
     p = k / n0
 
-    def wide(n: int) -> bool:                                         # the Wilson half-width at the pilot's rate
+    def wide(n: int) -> bool:                                         # the Wilson half-width at that rate
         lo_s, hi_s = wilson_interval(round(p * n), n, sz.z)
         return (hi_s - lo_s) / 2 > sz.success_halfwidth
 
@@ -300,32 +297,55 @@ def needed_targets(seconds: np.ndarray, k: int, sz: Sizing) -> int:
     while hi - lo > 1:                                                # smallest n narrow enough
         mid = (lo + hi) // 2
         lo, hi = (mid, hi) if wide(mid) else (lo, mid)
-    return max(n0, n_time, hi if wide(lo) else lo)
+    return max(n0, hi if wide(lo) else lo)
+
+
+def needed_for_time(seconds: np.ndarray, sz: Sizing) -> int:
+    """Solves needed for the median solve time's relative half-width, from the times so far
+    (half-width ~ 1/sqrt(n)); a measured quantity, so it varies with the machine's load."""
+    lo, hi = median_interval(seconds, sz.z)
+    rel = (hi - lo) / 2 / float(np.median(seconds))
+    return max(len(seconds), int(np.ceil(len(seconds) * (rel / sz.ratio_rel_halfwidth) ** 2)))
 
 
 def sized_run(solve, success, cap: int, sz: Sizing) -> tuple[list, np.ndarray, dict]:
-    """Solve targets 0, 1, ... (``solve(k)``, timed each) as many as :class:`Sizing` needs, at most ``cap``;
-    the number needed is re-estimated from all solves each time it is reached (it never shrinks).
+    """Solve targets 0, 1, ... (``solve(k)``, timed each) as many as :class:`Sizing` needs, at most ``cap``.
 
-    ``success(outputs)`` gives the success flags of solved outputs. Returns the outputs, the
-    seconds per solve and the sizing record (pilot, needed, run, intervals).
+    Two samples of the same seeded target sequence, so that a load change moves only timings:
+    the *counted* targets (success rate, errors, iterations) are as many as the success rate's
+    interval needs, re-estimated from the outcomes each time the number is reached: a function of
+    seeded outcomes alone, identical on every machine; the *timed* solves are at least those and as
+    many more as the median time's interval needs (measured, so their number varies with load;
+    the extra solves give times only). ``success(outputs)`` gives the success flags of solved
+    outputs. Returns the counted outputs, the seconds of every timed solve and the sizing record.
     """
     pilot = min(cap, sz.pilot)
     out, secs = _timed_each(solve, np.arange(pilot))
-    need = needed_targets(secs, int(np.sum(success(out))), sz)
-    while len(out) < min(cap, need):          # re-estimated from all solves so far: a load change shows
+
+    def extend(upto: int):
+        nonlocal out, secs
         start = len(out)
-        more, more_secs = _timed_each(lambda k: solve(start + k), np.arange(min(cap, need) - start))
+        more, more_secs = _timed_each(lambda k: solve(start + k), np.arange(upto - start))
         out, secs = out + more, np.concatenate([secs, more_secs])
-        need = max(need, needed_targets(secs, int(np.sum(success(out))), sz))
+
+    need = needed_for_success(int(np.sum(success(out))), len(out), sz)
+    while len(out) < min(cap, need):          # re-estimated from all counted outcomes so far
+        extend(min(cap, need))
+        need = max(need, needed_for_success(int(np.sum(success(out))), len(out), sz))
     n = len(out)
-    k = int(np.sum(success(out)))
+    counted = out[:n]
+    need_t = needed_for_time(secs, sz)
+    while len(out) < min(cap, need_t):        # timing only: re-estimated from all times so far
+        extend(min(cap, need_t))
+        need_t = max(need_t, needed_for_time(secs, sz))
+    k = int(np.sum(success(counted)))
     t_lo, t_hi = median_interval(secs, sz.z)
     s_lo, s_hi = wilson_interval(k, n, sz.z)
-    return out, secs, {"pilot": pilot, "needed": int(need), "cap": int(cap), "n": int(n), "confidence": sz.confidence,
-                       "median_s_interval": [t_lo, t_hi], "median_s_rel_halfwidth": (t_hi - t_lo) / 2 / float(np.median(secs)),
-                       "success_interval": [s_lo, s_hi], "success_halfwidth": (s_hi - s_lo) / 2,
-                       "target_ratio_rel_halfwidth": sz.ratio_rel_halfwidth, "target_success_halfwidth": sz.success_halfwidth}
+    return counted, secs, {"pilot": pilot, "needed": int(need), "cap": int(cap), "n": int(n), "confidence": sz.confidence,
+                           "n_timed": int(len(secs)), "needed_timed": int(need_t),
+                           "median_s_interval": [t_lo, t_hi], "median_s_rel_halfwidth": (t_hi - t_lo) / 2 / float(np.median(secs)),
+                           "success_interval": [s_lo, s_hi], "success_halfwidth": (s_hi - s_lo) / 2,
+                           "target_ratio_rel_halfwidth": sz.ratio_rel_halfwidth, "target_success_halfwidth": sz.success_halfwidth}
 
 
 def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *, pso_targets: int,
@@ -352,7 +372,7 @@ def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *
                                 lambda o: ok(np.array([x[0] for x in o]), [x[2] for x in o], Tp[:len(o)]), len(Tp), sz)
     res = _result(kin, Tp[:len(out)], kin.arm.p0, np.array([o[0] for o in out]), np.array([o[2] for o in out]), opts)
     rows.append({**_row(arm, "PSO", 1, res, secs, 1), "sizing": size})
-    log(f"{arm}: PSO on {len(out)} targets (pilot {size['pilot']}, needed {size['needed']}): "
+    log(f"{arm}: PSO on {len(out)} counted targets, {size['n_timed']} timed (pilot {size['pilot']}): "
         f"{rows[-1]['median_us']:.0f} us per solve")
     ip = IpoptSolver(kin)
     Ti = T[:ipopt_targets]
@@ -361,7 +381,7 @@ def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *
     res = _result(kin, Ti[:len(out)], kin.arm.p0, np.concatenate([o.q for o in out]),
                   np.concatenate([o.iterations for o in out]), opts)
     rows.append({**_row(arm, "IPOPT (casadi.nlpsol)", 1, res, secs, 1), "sizing": size})
-    log(f"{arm}: IPOPT on {len(out)} targets (pilot {size['pilot']}, needed {size['needed']}): "
+    log(f"{arm}: IPOPT on {len(out)} counted targets, {size['n_timed']} timed (pilot {size['pilot']}): "
         f"{rows[-1]['median_us']:.0f} us per solve")
     if rtb_targets and rtb_available():
         Tr = T[:rtb_targets]
@@ -605,8 +625,9 @@ def ratio_note(e: dict, base: dict | None, key: str) -> str:
     if not ci or not size:
         return ""
     return (f"{100 * size['confidence']:.0f} % interval [{ci[0]:.4g}, {ci[1]:.4g}] (baseline's median solve time "
-            f"+-{100 * size['median_s_rel_halfwidth']:.1f} % on {size['n']} seeded targets: pilot {size['pilot']}, "
-            f"needed {size['needed']} for +-{100 * size['target_ratio_rel_halfwidth']:g} %, cap {size['cap']}; "
+            f"+-{100 * size['median_s_rel_halfwidth']:.1f} % on {size.get('n_timed', size['n'])} timed solves of the seeded "
+            f"targets: pilot {size['pilot']}, needed {size.get('needed_timed', size['needed'])} for "
+            f"+-{100 * size['target_ratio_rel_halfwidth']:g} %, cap {size['cap']}; "
             "engine: range of its timed repeats)")
 
 
@@ -712,7 +733,7 @@ def csv_row(r: dict) -> dict:
         if isinstance(v, list) and len(v) == 2:
             out[f"{k}_lo"], out[f"{k}_hi"] = v
     size = r.get("sizing") or {}
-    for k in ("pilot", "needed", "cap", "median_s_rel_halfwidth", "success_halfwidth"):
+    for k in ("pilot", "needed", "cap", "n_timed", "needed_timed", "median_s_rel_halfwidth", "success_halfwidth"):
         if k in size:
             out[f"sizing_{k}"] = size[k]
     if "success_interval" in size:

@@ -54,7 +54,7 @@ from pipeline.toolkit.tasks import TaskFileError, resolve_task_path, task_from_d
 
 def derived_tasks_dir() -> Path:
     """Derived task files, content-keyed (one name, one content), beside the derived arm files
-    in the build cache (``$AGRI_ARM_BUILD_CACHE``, else results/_build)."""
+    in this workflow's results/_build (never ``$AGRI_ARM_BUILD_CACHE``: see derived_arms_dir)."""
     return derived_arms_dir().parent / "tasks"
 SEP = "__"  # between the sweep name and each axis part of a case name
 _PATH = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[([0-9]+)\]")

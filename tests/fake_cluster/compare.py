@@ -16,9 +16,11 @@ import re
 import sys
 from pathlib import Path
 
-# wall_*, cpu_s*: measured times; _time_..._s, _by_time: older planner timings and rankings by them
+# wall_*, cpu_s*: measured times; _time_..._s, _by_time: older planner timings and rankings by them;
+# median_s_*, *_timed: a baseline's measured median-time interval and how many solves it took to
+# reach it (pipeline/ik/baselines.py sized_run: the counted targets are not timings)
 TIMING_KEY = re.compile(r"runtime|versions|^cpu_s|_per_s$|_per_s_|_us$|^ratio_vs|^speed_ratio|duration_s|seconds|speedup|^load_|^wall_"
-                        r"|_time_\w*_s$|_by_time$")
+                        r"|_time_\w*_s$|_by_time$|^median_s_|_timed$")
 
 
 def is_timing_row(row: dict) -> bool:
