@@ -81,6 +81,11 @@ class Collision:
     end_effector_tip: float = 0.0  # [m] of the capsule's end kept short of the tool point (blades, fingers)
     ignore_pairs: tuple[tuple[str, str], ...] = ()
     source: str = "collision block"
+    # the structural-pair test (pipeline.toolkit.collision.structural_pairs_many): a self pair in
+    # collision in at least this share of this many seeded postures is not checked at that design
+    always_colliding_samples: int = 256
+    always_colliding_fraction: float = 0.95
+    always_colliding_seed: int = 0
 
     def section(self, n: int) -> "Collision":
         return replace(self, radii=self.radii[:n]) if n < len(self.radii) else self

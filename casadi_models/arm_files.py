@@ -39,7 +39,9 @@ TOP_LEVEL = {
     "name", "description", "source", "convention", "units", "columns", "joints",
     "design_variables", "mount", "tool", "end_effector_length", "notes", "dynamics", "collision",
 }
-COLLISION_FIELDS = {"link_radius", "link_radii", "end_effector", "self_collision", "ignore_pairs", "source"}
+COLLISION_FIELDS = {"link_radius", "link_radii", "end_effector", "self_collision", "ignore_pairs", "always_colliding",
+                    "source"}
+ALWAYS_COLLIDING_FIELDS = ("samples", "fraction", "seed")
 # plausible capsule radii [m]: a 2 mm wire gripper to a 0.5 m boom
 RADIUS_BOUNDS_M = (0.002, 0.5)
 REQUIRED = ("name", "convention", "units", "columns", "joints")
@@ -312,7 +314,8 @@ def _check_angles(data: Mapping, angle_scale: float, path) -> None:
 def parse_collision(block: Any, arm: Arm, ls: float, unit: str, path) -> Collision:
     """The ``collision`` block: ``link_radius`` (every body) and/or ``link_radii`` (one per joint),
     ``end_effector: {radius[, length]}``, ``self_collision`` (default true), ``ignore_pairs``
-    (body name pairs); lengths in the file's ``units.length``."""
+    (body name pairs), ``always_colliding: {samples, fraction, seed}`` (the structural-pair test,
+    :func:`pipeline.toolkit.collision.structural_pairs_many`); lengths in the file's ``units.length``."""
     where = "collision"
     if not isinstance(block, dict):
         raise ArmFileError(path, where, "must be a mapping {link_radius | link_radii, end_effector, ...}")
@@ -361,5 +364,28 @@ def parse_collision(block: Any, arm: Arm, ls: float, unit: str, path) -> Collisi
         if not isinstance(pr, list) or len(pr) != 2 or not all(x in names for x in pr):
             raise ArmFileError(path, f"{where}.ignore_pairs[{k}]", f"got {pr!r}; allowed: two of {sorted(names)}")
         pairs.append((str(pr[0]), str(pr[1])))
+    acm = _always_colliding(block.get("always_colliding", {}), path, f"{where}.always_colliding")
     return Collision(tuple(radii), r_ee, length * ls, self_collision=own, end_effector_tip=tip * ls,
-                     ignore_pairs=tuple(pairs), source=str(block.get("source", "collision block")))
+                     ignore_pairs=tuple(pairs), source=str(block.get("source", "collision block")), **acm)
+
+
+def _always_colliding(block: Any, path, where: str) -> dict:
+    """``always_colliding: {samples, fraction, seed}``: how many seeded postures (0 to 100000; 0: the
+    test off, only pairs touching at the home posture are left out), the share of them a pair
+    must collide in to count as structural (0.5 to 1), and the seed (an integer >= 0)."""
+    if not isinstance(block, dict):
+        raise ArmFileError(path, where, f"got {block!r}; allowed: a mapping of {', '.join(ALWAYS_COLLIDING_FIELDS)}")
+    bad = sorted(set(block) - set(ALWAYS_COLLIDING_FIELDS))
+    if bad:
+        raise ArmFileError(path, f"{where}.{bad[0]}", f"unknown field; allowed: {', '.join(ALWAYS_COLLIDING_FIELDS)}")
+    out = {}
+    for f, lo, hi, integer in (("samples", 0, 100000, True), ("fraction", 0.5, 1.0, False), ("seed", 0, 2**63 - 1, True)):
+        if f not in block:
+            continue
+        v = block[f]
+        ok = isinstance(v, int) and not isinstance(v, bool) if integer else \
+            isinstance(v, (int, float)) and not isinstance(v, bool)
+        if not ok or not lo <= v <= hi:
+            raise ArmFileError(path, f"{where}.{f}", f"got {v!r}; allowed: {'an integer ' if integer else ''}{lo:g} to {hi:g}")
+        out[f"always_colliding_{f}"] = v
+    return out

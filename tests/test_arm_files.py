@@ -47,6 +47,12 @@ def test_units_converted_once():
     (lambda d: d["collision"].pop("end_effector"), "collision.end_effector", "radius"),
     (lambda d: d["collision"].update(ignore_pairs=[["link1", "elbow"]]), "collision.ignore_pairs[0]", "two of"),
     (lambda d: d["collision"].update(colour="red"), "collision.colour", "unknown field"),
+    (lambda d: d["collision"].update(always_colliding={"fraction": 0.3}), "collision.always_colliding.fraction",
+     "0.5 to 1"),
+    (lambda d: d["collision"].update(always_colliding={"samples": 2.5}), "collision.always_colliding.samples",
+     "an integer 0 to 100000"),
+    (lambda d: d["collision"].update(always_colliding={"rate": 1}), "collision.always_colliding.rate", "unknown field"),
+    (lambda d: d["collision"].update(always_colliding=True), "collision.always_colliding", "a mapping of"),
 ])
 def test_broken_arm_file_names_field(arm_yaml, write_yaml, mutate, fieldname, allowed):
     data = arm_yaml("tomato7")

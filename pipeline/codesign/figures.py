@@ -121,7 +121,8 @@ def plot_case_clearance(case, st: SampledTask, df: pd.DataFrame, manifest: Mappi
     from pipeline.toolkit.collision import arm_robot_model
     from pipeline.toolkit.collision_figures import draw_scene, plot_clearance
     kin = kinematics(case.arm)
-    robot = arm_robot_model(kin, st.task.base_pose)
+    p = kin.arm.design_vector(manifest["design"])
+    robot = arm_robot_model(kin, st.task.base_pose, p=p)
     if len(df) == 0:
         fig = plt.figure(figsize=(6, 5))
         ax = fig.add_subplot(projection="3d")
@@ -129,7 +130,6 @@ def plot_case_clearance(case, st: SampledTask, df: pd.DataFrame, manifest: Mappi
         ax.set_title(f"{case.name}: no motion (nothing reached)")
         save(fig, path)
         return
-    p = kin.arm.design_vector(manifest["design"])
     Q = df[[f"q{i + 1}" for i in range(kin.n)]].to_numpy()
     plot_clearance(robot, st.task.scene(), df["t"].to_numpy(), Q, p, f"{case.name}: clearance of the chosen design's "
                    "motion", path)

@@ -353,7 +353,7 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
     motion = Motion(case.name, f"{case.name}: chosen design through {len(picks)} seeded reached targets", tuple(way),
                     durations)
     # named like its FMU-check folder (fmu_check/codesign_<case>/), so the check's summary has a row per case
-    robot = arm_robot_model(kin, st.task.base_pose)
+    robot = arm_robot_model(kin, st.task.base_pose, p=p)
     collision = collision_block(robot, st.task.scene())
     manifest, tables = build_manifest(f"{STUDY}_{case.name}", case.arm, dict(zip(kin.arm.design_names, p)), [motion],
                                       m.dt_s, extra={"case": case.name, "collision": collision})
@@ -395,7 +395,7 @@ def plan_motion(case: Case, kin: Kinematics, st: SampledTask, p: np.ndarray, way
     shortcut), and the report: one row per segment, the planner's failures. A segment towards or
     from a target of a stem_sectors set has that target's own stem in its scene (towards the next
     target on a transfer)."""
-    robot = arm_robot_model(kin, st.task.base_pose)
+    robot = arm_robot_model(kin, st.task.base_pose, p=p)
     scene = st.task.scene()
     stems = sampled_stems(st)
     Q = np.stack([w.q for w in way])

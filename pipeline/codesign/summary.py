@@ -43,6 +43,15 @@ def _start_row(case: Case, optimum: Mapping) -> Headline | None:
                     + ("" if st["initial_in_bounds"] else " (clipped into the design bounds)"))
 
 
+def _self_pairs_note(col: Mapping) -> str:
+    """Which self pairs the collision check left out at the design (structural there), if any."""
+    ign = col.get("self_pairs_ignored") or []
+    if not ign:
+        return ""
+    return (f"; {len(ign)} self pair{'s' if len(ign) > 1 else ''} not checked at this design (structural: "
+            f"{'; '.join(ign)}), {col.get('self_pairs_checked', 0)} checked")
+
+
 def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[Headline]:
     ini, ch = optimum["initial"], optimum["chosen"]
     rows = [
@@ -65,7 +74,8 @@ def headline(case: Case, task: Mapping, optimum: Mapping, motion: Mapping, fmu: 
                              100 * col["collision_free_reachability"],
                              f"{col['collision_free']} of {col['reached']} reached targets with a posture clearing "
                              f"every obstacle of {case.task} by its margin" + clear
-                             + (f"; still colliding, closest obstacle: {blocked}" if blocked else "")))
+                             + (f"; still colliding, closest obstacle: {blocked}" if blocked else "")
+                             + _self_pairs_note(col)))
     start = _start_row(case, optimum)
     if start is not None:
         rows.append(start)

@@ -126,7 +126,7 @@ def motions_study(section: Mapping[str, Any], seed: int, table: pd.DataFrame,
     s_ik = int(rng_from(seed, STUDY, "motions_ik").integers(2**31))
     motions, bunches, collisions = [], [], {}
     col = c["collision"]
-    robot = arm_robot_model(kin)   # the poses are in the base frame
+    robot = arm_robot_model(kin, p=p)   # the poses are in the base frame
     s_plan = int(rng_from(seed, STUDY, "motions_plan").integers(2**31))
     for m in rng.permutation(np.unique(model)):
         if len(motions) == c["n_bunches"]:

@@ -114,7 +114,7 @@ def motions_study(section: Mapping[str, Any], task: Mapping[str, np.ndarray], po
     lim = ms.limits(arm)
     Q, P, L = posture["q"], np.repeat(task["points"], len(task["directions"]), axis=0), np.tile(task["directions"], (len(task["points"]), 1))
     col = c["collision"]
-    robot = arm_robot_model(kin)   # the task space is in the base frame
+    robot = arm_robot_model(kin, p=p)   # the task space is in the base frame
     G = branch_capsules(P, L, col)
     free = np.ones(len(Q), bool)
     if col["use"]:

@@ -29,6 +29,7 @@ the same candidates: the sign is exact, the reported depth a lower bound.
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import hashlib
 import itertools
 from dataclasses import dataclass, field
@@ -189,6 +190,7 @@ class RobotModel:
     exempt: tuple[tuple[int, str], ...] = ()
     body_names: tuple[str, ...] = ()
     offsets: tuple[tuple[float, float], ...] = ()
+    ignored: tuple[tuple[str, str, str], ...] = ()  # self pairs left out at this design: (body, body, why)
 
     def __post_init__(self):
         if not self.body_names:
@@ -235,19 +237,19 @@ def robot_model(kin: Kinematics, T_base: np.ndarray, radii, exempt: Sequence[tup
     return RobotModel(kin, np.asarray(T_base, float), tuple(seg), r, pairs, tuple(exempt))
 
 
-def arm_robot_model(kin: Kinematics, T_base: np.ndarray | None = None, exempt: Sequence[tuple[int, str]] = ()
-                    ) -> RobotModel:
-    """The capsule model of an arm file (:meth:`casadi_models.arm.Arm.collision_model`).
+def self_pair_candidates(kin: Kinematics, T_base: np.ndarray | None = None, exempt: Sequence[tuple[int, str]] = ()
+                         ) -> RobotModel:
+    """The capsule bodies of an arm file (:meth:`casadi_models.arm.Arm.collision_model`) with every
+    self pair that may be checked: each pair of bodies not adjacent in the list below, less the
+    file's ``ignore_pairs`` (none if the file says ``self_collision: false``). Which of them are
+    checked at a design: :func:`structural_pairs_many`.
 
     Bodies: the segments between successive frame origins distinct at the zero posture or at
     the joints' upper limits (a prismatic stroke), the one ending at joint frame j with
     ``radii[j-1]`` (ending at the tool frame, ``flange``: the end effector's radius), then the
-    end effector's own capsule (``link<j>`` ..., ``end_effector``). Self-collision pairs: every
-    pair of bodies not adjacent in that list, less the file's ``ignore_pairs`` and the pairs
-    that already touch at the zero posture clipped into the limits (structural contacts, as
-    MoveIt's setup assistant disables pairs in collision at the default pose); none if the
-    file says ``self_collision: false``. An arm file whose table contains the end effector
-    (``end_effector_length``) has its last link end that far back along its frame's z."""
+    end effector's own capsule (``link<j>`` ..., ``end_effector``). An arm file whose table
+    contains the end effector (``end_effector_length``) has its last link end that far back
+    along its frame's z."""
     arm = kin.arm
     c = arm.collision_model()
     lo, hi = arm.joint_limits()
@@ -262,19 +264,80 @@ def arm_robot_model(kin: Kinematics, T_base: np.ndarray | None = None, exempt: S
         # link stops where the end effector's own capsule begins
         offsets[len(seg) - 1] = (0.0, -float(arm.end_effector_length))
     Tb = np.eye(4) if T_base is None else np.asarray(T_base, float)
-    model = RobotModel(kin, Tb, tuple(segments), np.array(radii, float), (), tuple(exempt), tuple(names), tuple(offsets))
-    if not c.self_collision:
-        return model
-    ignore = {frozenset(pr) for pr in c.ignore_pairs}
-    cand = [(i, j) for i in range(len(segments)) for j in range(i + 2, len(segments))
-            if frozenset((names[i], names[j])) not in ignore and names[i] != names[j]]
-    if not cand:
-        return model
-    trial = RobotModel(kin, Tb, tuple(segments), model.radii, tuple(cand), (), tuple(names), tuple(offsets))
-    home = np.clip(np.zeros(n), lo, hi)
-    d = self_clearances(trial, home[None])[0]
-    pairs = tuple(pr for pr, x in zip(cand, d) if x > 0)
-    return RobotModel(kin, Tb, tuple(segments), model.radii, pairs, tuple(exempt), tuple(names), tuple(offsets))
+    cand = ()
+    if c.self_collision:
+        ignore = {frozenset(pr) for pr in c.ignore_pairs}
+        cand = tuple((i, j) for i in range(len(segments)) for j in range(i + 2, len(segments))
+                     if frozenset((names[i], names[j])) not in ignore and names[i] != names[j])
+    return RobotModel(kin, Tb, tuple(segments), np.array(radii, float), cand, tuple(exempt), tuple(names),
+                      tuple(offsets))
+
+
+def _structural_postures(kin: Kinematics, p) -> np.ndarray:
+    """The home posture (zero clipped into the limits) and the arm file's seeded sample of
+    ``always_colliding.samples`` postures uniform within the joint limits at design ``p`` (the same
+    unit draws for every design: common random numbers)."""
+    c = kin.arm.collision_model()
+    lo, hi = kin.arm.joint_limits(p)
+    U = np.random.default_rng([int(c.always_colliding_seed), 0xAC0]).random((int(c.always_colliding_samples), kin.n))
+    return np.vstack([np.clip(np.zeros(kin.n), lo, hi)[None], lo + U * (hi - lo)])
+
+
+def structural_pairs_many(candidates: RobotModel, P: Sequence, batch: "BatchSelfPairs | None" = None
+                          ) -> list[tuple[np.ndarray, tuple[tuple[str, str, str], ...]]]:
+    """Per design of ``P`` (None: the arm file's): which candidate self pairs are checked (a bool
+    mask in ``candidates.self_pairs`` order) and why the others are not. Two rules, as MoveIt's
+    setup assistant builds its allowed-collision matrix: a pair touching at the home posture is a
+    structural contact, and a pair in collision in at least ``always_colliding.fraction`` of the
+    sampled postures (:func:`_structural_postures`) is always in collision at that design: both say
+    the capsule model, not the arm, collides (two capsules around the ends of a short link), so
+    counting them would make every posture of the design collide. ``batch``: the compiled
+    distances of all designs' postures in one call; without it numpy, design by design."""
+    kin = candidates.kin
+    c = kin.arm.collision_model()
+    npairs = len(candidates.self_pairs)
+    if npairs == 0:
+        return [(np.zeros(0, bool), ()) for _ in P]
+    Qs = [_structural_postures(kin, p) for p in P]
+    if batch is not None:
+        pv = [kin.arm.p0 if p is None else kin.arm.design_vector(p) for p in P]
+        D = batch(np.vstack(Qs), np.vstack([np.repeat(np.atleast_2d(v), len(Q), axis=0) for v, Q in zip(pv, Qs)]))
+        Ds = np.split(D, np.cumsum([len(Q) for Q in Qs])[:-1])
+    else:
+        Ds = [self_clearances(candidates, Q, p) for Q, p in zip(Qs, P)]
+    out = []
+    frac = float(c.always_colliding_fraction)
+    for D in Ds:
+        home = D[0] <= 0
+        share = (D[1:] < 0).mean(axis=0) if len(D) > 1 else np.zeros(npairs)
+        always = (share >= frac) & (len(D) > 1)
+        why = []
+        for k, (i, j) in enumerate(candidates.self_pairs):
+            a, b = candidates.body_names[i], candidates.body_names[j]
+            if home[k]:
+                why.append((a, b, "touching at the home posture"))
+            elif always[k]:
+                why.append((a, b, f"in collision in {100 * share[k]:.0f} % of {len(D) - 1} sampled postures"))
+        out.append((~(home | always), tuple(why)))
+    return out
+
+
+def at_design(candidates: RobotModel, mask: np.ndarray, why) -> RobotModel:
+    """The candidates' model with only the self pairs of ``mask`` checked (and ``why`` the others)."""
+    return dataclasses.replace(candidates, self_pairs=tuple(pr for pr, m in zip(candidates.self_pairs, mask) if m),
+                               ignored=tuple(why))
+
+
+def arm_robot_model(kin: Kinematics, T_base: np.ndarray | None = None, exempt: Sequence[tuple[int, str]] = (),
+                    p=None) -> RobotModel:
+    """The capsule model of an arm file at design ``p`` (None: the file's): the bodies and
+    candidate pairs of :func:`self_pair_candidates`, less the pairs structural at that design
+    (:func:`structural_pairs_many`; listed in the model's ``ignored``)."""
+    cand = self_pair_candidates(kin, T_base, exempt)
+    if not cand.self_pairs:
+        return cand
+    (mask, why), = structural_pairs_many(cand, [p])
+    return at_design(cand, mask, why)
 
 
 # ----------------------------------------------------------------------------- distances (numpy)
@@ -529,12 +592,17 @@ def clearance_function(robot: RobotModel, scene: Scene, name: str = "clearance",
     import casadi as ca
     kin = robot.kin
     q = ca.SX.sym("q", kin.n)
-    if design == "own":   # (q, p, g): symbolic design and each posture's own capsule g (9,)
+    if design == "own":   # (q, p, g, m): symbolic design, each posture's own capsule g (9,), pair mask m
         ps, g = ca.SX.sym("p", kin.p.numel()), ca.SX.sym("g", 9)
+        m = ca.SX.sym("m", max(1, len(robot.self_pairs)))   # 1: the self pair is checked at this design
         env, own = clearance_terms(robot, scene, q, ps, g)
         env = ca.mmin(ca.vertcat(*env))
-        own = ca.mmin(ca.vertcat(*own)) if own else ca.inf
-        return ca.Function(name, [q, ps, g], [env, own], ["q", "p", "g"], ["environment", "self"])
+        own = ca.mmin(ca.vertcat(*[ca.if_else(m[k] > 0, d, ca.inf) for k, d in enumerate(own)])) if own else ca.inf
+        return ca.Function(name, [q, ps, g, m], [env, own], ["q", "p", "g", "m"], ["environment", "self"])
+    if design == "pairs":  # (q, p) -> every self pair's surface distance (P,): the structural-pair test
+        ps = ca.SX.sym("p", kin.p.numel())
+        _, own = clearance_terms(robot, empty_scene(), q, ps)
+        return ca.Function(name, [q, ps], [ca.vertcat(*own) if own else ca.DM.zeros(1)], ["q", "p"], ["self"])
     if design == "symbolic":
         ps = ca.SX.sym("p", kin.p.numel())
         env, own = clearance_terms(robot, scene, q, ps)
@@ -551,20 +619,66 @@ BATCH_C = r"""
 #include <math.h>
 typedef long long casadi_int_t;
 int CLEARANCE_NAME(const double **arg, double **res, casadi_int_t *iw, double *w, int mem);
-/* env, own (N,) of postures Q (N, NQ) at design p (NP,), with own capsules G (N, 9) */
-void clearance_batch(long N, const double *Q, const double *p, const double *G, double *env, double *own) {
-    const double *arg[SZ_ARG > 3 ? SZ_ARG : 3];
+/* env, own (N,) of postures Q (N, NQ) at design p (NP,), with own capsules G (N, 9) and the
+   self-pair mask M (NM,) of that design */
+void clearance_batch(long N, const double *Q, const double *p, const double *G, const double *M,
+                     double *env, double *own) {
+    const double *arg[SZ_ARG > 4 ? SZ_ARG : 4];
     double *res[SZ_RES > 2 ? SZ_RES : 2];
     casadi_int_t iw[SZ_IW > 1 ? SZ_IW : 1];
     double w[SZ_W > 1 ? SZ_W : 1];
     #pragma omp parallel for private(arg, res, iw, w) schedule(static) if (N > 256)
     for (long k = 0; k < N; ++k) {
-        arg[0] = Q + k * NQ; arg[1] = p; arg[2] = G + k * 9;
+        arg[0] = Q + k * NQ; arg[1] = p; arg[2] = G + k * 9; arg[3] = M;
         res[0] = env + k; res[1] = own + k;
         CLEARANCE_NAME(arg, res, iw, w, 0);
     }
 }
 """
+
+PAIRS_C = r"""
+typedef long long casadi_int_t;
+int CLEARANCE_NAME(const double **arg, double **res, casadi_int_t *iw, double *w, int mem);
+/* D (N, NOUT): every self pair's surface distance of posture Q[k] (NQ,) at design P[k] (NP,) */
+void pairs_batch(long N, const double *Q, const double *P, double *D) {
+    const double *arg[SZ_ARG > 2 ? SZ_ARG : 2];
+    double *res[SZ_RES > 1 ? SZ_RES : 1];
+    casadi_int_t iw[SZ_IW > 1 ? SZ_IW : 1];
+    double w[SZ_W > 1 ? SZ_W : 1];
+    #pragma omp parallel for private(arg, res, iw, w) schedule(static) if (N > 256)
+    for (long k = 0; k < N; ++k) {
+        arg[0] = Q + k * NQ; arg[1] = P + k * NP;
+        res[0] = D + k * NOUT;
+        CLEARANCE_NAME(arg, res, iw, w, 0);
+    }
+}
+"""
+
+
+def _compiled(f, c_name: str, loop: str, group: str, entry: str, **defines):
+    """``f`` generated to C with the batch ``loop`` around it, compiled into the content-keyed build
+    cache and loaded; returns the loop's ctypes function ``entry``."""
+    import casadi as ca
+    from casadi_models.codegen import compile_library, load_library
+    cg = ca.CodeGenerator(f"{c_name}.c", {"with_header": False})
+    cg.add(f)
+    gen = cg.dump()
+    defines = {"CLEARANCE_NAME": c_name, "SZ_ARG": f.sz_arg(), "SZ_RES": f.sz_res(), "SZ_IW": f.sz_iw(),
+               "SZ_W": f.sz_w(), **defines}
+    head = "".join(f"#define {k} {v}\n" for k, v in defines.items())
+    src = {f"{c_name}.c": gen, "batch.c": head + f'#include "{c_name}.c"\n' + loop}
+    lib = compile_library(src, "batch.c", group=group, extra_key=(hashlib.sha256(gen.encode()).hexdigest()[:16],))
+    fn = getattr(load_library(str(lib)), entry)
+    fn.restype = None
+    return str(lib), fn
+
+
+_DP = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
+
+
+def _design_vector(robot: RobotModel, p) -> np.ndarray:
+    pv = np.ascontiguousarray(robot.kin.arm.p0 if p is None else robot.kin.arm.design_vector(p), dtype=np.float64)
+    return pv if pv.size else np.zeros(1)
 
 
 @dataclass
@@ -578,35 +692,50 @@ class BatchClearance:
     _fn: object = field(default=None, repr=False)
 
     def __post_init__(self):
-        import casadi as ca
-        from casadi_models.codegen import compile_library, load_library
         f = clearance_function(self.robot, self.scene, "clearance_qp", design="own")
-        cg = ca.CodeGenerator("clearance_qp.c", {"with_header": False})
-        cg.add(f)
-        gen = cg.dump()
-        defines = {"CLEARANCE_NAME": "clearance_qp", "NQ": self.robot.kin.n, "SZ_ARG": f.sz_arg(),
-                   "SZ_RES": f.sz_res(), "SZ_IW": f.sz_iw(), "SZ_W": f.sz_w()}
-        head = "".join(f"#define {k} {v}\n" for k, v in defines.items())
-        src = {"clearance_qp.c": gen, "batch.c": head + '#include "clearance_qp.c"\n' + BATCH_C}
-        key = hashlib.sha256(gen.encode()).hexdigest()[:16]
-        lib = compile_library(src, "batch.c", group="clearance_batch", extra_key=(key,))
-        dll = load_library(str(lib))
-        fn = dll.clearance_batch
-        dp = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
-        fn.argtypes = [ctypes.c_long, dp, dp, dp, dp, dp]
-        fn.restype = None
-        self.path, self._fn = str(lib), fn
+        self.path, self._fn = _compiled(f, "clearance_qp", BATCH_C, "clearance_batch", "clearance_batch",
+                                        NQ=self.robot.kin.n)
+        self._fn.argtypes = [ctypes.c_long, _DP, _DP, _DP, _DP, _DP, _DP]
 
-    def __call__(self, Q: np.ndarray, p, G: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def __call__(self, Q: np.ndarray, p, G: np.ndarray | None = None, mask: np.ndarray | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
         """Environment and self clearances [m] (N,) of postures Q (N, n) at design ``p`` (SI);
-        ``G`` (N, 9) each posture's own capsule (None: none)."""
+        ``G`` (N, 9) each posture's own capsule (None: none); ``mask`` (P,) the self pairs
+        (``robot.self_pairs`` order) checked at this design (None: all)."""
         Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
-        pv = np.ascontiguousarray(self.robot.kin.arm.p0 if p is None else self.robot.kin.arm.design_vector(p),
-                                  dtype=np.float64)
-        if pv.size == 0:
-            pv = np.zeros(1)
+        pv = _design_vector(self.robot, p)
         G = np.zeros((len(Q), 9)) if G is None else np.ascontiguousarray(G, dtype=np.float64)
+        P = max(1, len(self.robot.self_pairs))
+        M = np.ones(P) if mask is None else np.ascontiguousarray(np.resize(np.asarray(mask, np.float64), P))
         env, own = np.empty(len(Q)), np.empty(len(Q))
         if len(Q):
-            self._fn(len(Q), Q, pv, G, env, own)
+            self._fn(len(Q), Q, pv, G, M, env, own)
         return env, own
+
+
+@dataclass
+class BatchSelfPairs:
+    """Every self pair's surface distance [m] of postures at one design each, compiled to C:
+    the structural-pair test of many designs in one call (:func:`structural_pairs_many`)."""
+
+    robot: RobotModel
+    path: str = ""
+    _fn: object = field(default=None, repr=False)
+
+    def __post_init__(self):
+        f = clearance_function(self.robot, empty_scene(), "self_pairs_qp", design="pairs")
+        self._n_out = f.size1_out(0)
+        self.path, self._fn = _compiled(f, "self_pairs_qp", PAIRS_C, "self_pairs_batch", "pairs_batch",
+                                        NQ=self.robot.kin.n, NP=max(1, self.robot.kin.p.numel()), NOUT=self._n_out)
+        self._fn.argtypes = [ctypes.c_long, _DP, _DP, _DP]
+
+    def __call__(self, Q: np.ndarray, P: np.ndarray) -> np.ndarray:
+        """(N, pairs) distances of postures Q (N, n) at designs P (N, n_p) (SI design vectors)."""
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=np.float64)
+        P = np.ascontiguousarray(P, dtype=np.float64).reshape(len(Q), -1)
+        if P.shape[1] == 0:
+            P = np.zeros((len(Q), 1))
+        D = np.empty((len(Q), self._n_out))
+        if len(Q):
+            self._fn(len(Q), Q, P, D)
+        return D[:, :len(self.robot.self_pairs)]

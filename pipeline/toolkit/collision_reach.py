@@ -16,7 +16,7 @@ reached) and that posture (``q_free``).
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
@@ -24,16 +24,19 @@ import numpy as np
 from casadi_models.ik import IKOptions
 from casadi_models.kinematics import Kinematics
 
-from .collision import BatchClearance, RobotModel, Scene, arm_robot_model, closest
+from .collision import (BatchClearance, BatchSelfPairs, RobotModel, Scene, at_design, closest, self_pair_candidates,
+                        structural_pairs_many)
 from .reach import Reach, align_to_targets, solve_parts
 from .tasks import SampledTask, acceptable_target, sampled_stems
 
 
 @dataclass
 class CollisionCheck:
-    """The collision model of a case: the arm's capsules at the task's base pose, the task's
-    fixed obstacles, each target's own stem (N, 9) or None, further postures per colliding
-    target (``tries``), and the compiled batch check."""
+    """The collision model of a case: the arm's capsules at the task's base pose with every
+    candidate self pair, the task's fixed obstacles, each target's own stem (N, 9) or None,
+    further postures per colliding target (``tries``), the compiled batch checks, and per
+    design which self pairs are structural there (:func:`pipeline.toolkit.collision.
+    structural_pairs_many`, computed once per design: :meth:`prepare`)."""
 
     robot: RobotModel
     scene: Scene
@@ -41,22 +44,45 @@ class CollisionCheck:
     tries: int
     batch: BatchClearance
     own_name: str = "stem"
+    pairs_batch: BatchSelfPairs | None = None
+    _designs: dict = field(default_factory=dict, repr=False)
+
+    @staticmethod
+    def _key(p) -> bytes:
+        return b"" if p is None else np.asarray(p, float).tobytes()
+
+    def prepare(self, P: Sequence) -> None:
+        """Decide the checked self pairs of every design of ``P`` not seen yet, in one compiled call."""
+        new = {self._key(p): p for p in P if self._key(p) not in self._designs}
+        if not new:
+            return
+        if self.robot.self_pairs and self.pairs_batch is None:
+            self.pairs_batch = BatchSelfPairs(self.robot)
+        for k, (mask, why) in zip(new, structural_pairs_many(self.robot, list(new.values()), self.pairs_batch)):
+            self._designs[k] = (mask, at_design(self.robot, mask, why))
+
+    def robot_at(self, p) -> RobotModel:
+        """The capsule model at design ``p``: the self pairs checked there (``ignored``: the others)."""
+        self.prepare([p])
+        return self._designs[self._key(p)][1]
 
     def clearance(self, Q: np.ndarray, p, rows: np.ndarray) -> np.ndarray:
         """Smallest clearance [m] (environment and self) of postures Q (k, n) of targets ``rows`` (k,)."""
-        env, own = self.batch(Q, p, None if self.stems is None else self.stems[rows])
+        self.prepare([p])
+        env, own = self.batch(Q, p, None if self.stems is None else self.stems[rows], self._designs[self._key(p)][0])
         return np.minimum(env, own)
 
     def detail(self, Q: np.ndarray, p, rows: np.ndarray) -> dict:
         """:func:`pipeline.toolkit.collision.closest` of postures Q of targets ``rows``."""
         G = None if self.stems is None else self.stems[rows]
-        return closest(self.robot, self.scene, Q, p, bool(self.robot.self_pairs), G, self.own_name)
+        robot = self.robot_at(p)
+        return closest(robot, self.scene, Q, p, bool(robot.self_pairs), G, self.own_name)
 
 
 def collision_check(kin: Kinematics, st: SampledTask, tries: int) -> CollisionCheck:
     """The check of the sampled task ``st`` for the arm of ``kin`` (arm file collision block)."""
     task = st.task
-    robot = arm_robot_model(kin, task.base_pose)
+    robot = self_pair_candidates(kin, task.base_pose)
     scene = task.scene()
     stems = sampled_stems(st)
     name = task.model_stems[0]["name"] if task.model_stems else "stem"
@@ -70,6 +96,7 @@ def collision_free_many(check: CollisionCheck, kin: Kinematics, st: SampledTask,
     target set for all designs together (:func:`pipeline.toolkit.reach.solve_parts`)."""
     N, D = len(st.T), len(reaches)
     P = [np.asarray(p, float) for p in P]
+    check.prepare(P)
     clear = [np.full(N, np.nan) for _ in range(D)]
     q_free = [np.where(r.reachable[:, None], r.q, np.nan) for r in reaches]
     for d, r in enumerate(reaches):
@@ -112,7 +139,9 @@ def collision_report(check: CollisionCheck, r: Reach, p: np.ndarray) -> dict:
     rows = np.flatnonzero(r.reachable)
     out = {"reachability": r.reachability, "collision_free_reachability": r.collision_free_reachability,
            "reached": int(rows.size), "collision_free": int(r.collision_free.sum()),
-           "min_clearance_m": float(np.nanmin(r.clearance[rows])) if rows.size else None, "blocked_by": {}}
+           "min_clearance_m": float(np.nanmin(r.clearance[rows])) if rows.size else None, "blocked_by": {},
+           "self_pairs_checked": len(check.robot_at(p).self_pairs),
+           "self_pairs_ignored": [f"{a}-{b}: {why}" for a, b, why in check.robot_at(p).ignored]}
     bad = rows[r.clearance[rows] < 0]
     if bad.size:
         d = check.detail(r.q_free[bad], p, bad)

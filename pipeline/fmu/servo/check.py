@@ -205,7 +205,7 @@ def clearance_along(t: np.ndarray, q: np.ndarray, arm: Arm, p: np.ndarray, colli
     (surface distance less the margin), when, which body and obstacle, and the first time the
     path enters an obstacle's margin (None if never), with its body and obstacle."""
     kin = build_kinematics(arm)
-    robot = arm_robot_model(kin, np.asarray(collision["base_pose"], float))
+    robot = arm_robot_model(kin, np.asarray(collision["base_pose"], float), p=p)
     scene = scene_from(collision["obstacles"])
     d = closest(robot, scene, q, p, bool(collision.get("self_collision", True)) and bool(robot.self_pairs))
     c = d["clearance"]
