@@ -42,23 +42,6 @@ def clock(fn):
     return out, time.perf_counter() - t, time.process_time() - c
 
 
-def vector_penalty(x, g, D, l, d1max, d4max, mu):
-    """The paper's penalty as it was written before (NumPy 3-vectors)."""
-    d1, t2, t3 = x
-    c2, s2, c3, s3 = np.cos(t2), np.sin(t2), np.cos(t3), np.sin(t3)
-    o4 = np.array([0.0, d1, g.d2]) + g.d3 * np.array([-s2, c2, 0.0]) + g.a3 * np.array([c3 * c2, c3 * s2, -s3])
-    v = np.asarray(D) - o4
-    dist = np.linalg.norm(v)
-    Z = v / dist
-    beta = np.pi / 2 - np.arccos(min(1.0, abs(float(Z @ np.asarray(l)))))
-    z4 = np.array([s3 * c2, s3 * s2, c3])
-    d4 = dist - g.d5
-    viol = [np.sum((z4 - Z) ** 2), max(0.0, -d1), max(0.0, d1 - d1max), max(0.0, g.theta2[0] - t2),
-            max(0.0, t2 - g.theta2[1]), max(0.0, g.theta3[0] - t3), max(0.0, t3 - g.theta3[1]),
-            max(0.0, -d4), max(0.0, d4 - d4max)]
-    return -beta + mu * float(np.sum(np.square(viol)))
-
-
 def report(name: str, new: tuple, old: tuple, agreement: str) -> None:
     print(f"{name}: new {new[1]:.3f} s wall / {new[2]:.3f} s CPU, old {old[1]:.3f} s / {old[2]:.3f} s; "
           f"CPU ratio {old[2] / max(new[2], 1e-9):.1f}x; {agreement}", flush=True)
@@ -99,7 +82,7 @@ def paper_solver(cfg: dict, n: int) -> None:
         return np.array([baseline.paper_posture(g, D[i], l[i], *design, s.baseline_penalty) for i in idx])
 
     new = clock(run)
-    scalar, baseline._penalised = baseline._penalised, vector_penalty
+    scalar, baseline._penalised = baseline._penalised, baseline.penalised_vector
     try:
         old = clock(run)
     finally:

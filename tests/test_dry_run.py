@@ -66,10 +66,16 @@ def _snakemake(wf: Path, *args: str) -> subprocess.CompletedProcess:
 
 @pytest.mark.parametrize("args", [["-n"], ["--list-target-rules"]])
 def test_a_dry_run_changes_nothing_under_results(workflow, args):
+    shutil.rmtree(workflow / "results/_build", ignore_errors=True)
     before = _tree(workflow / "results")
     r = _bin_run(workflow, *args)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    assert _tree(workflow / "results") == before
+    after = _tree(workflow / "results")
+    # reading the config writes the smoke sweep's derived task files (content-keyed DAG inputs,
+    # always in this workflow's results/_build); nothing else is new, nothing old changed
+    new = {k: v for k, v in after.items() if k not in before}
+    assert new == _derived_inputs(new) and any(k.startswith("_build/tasks/") for k in new)
+    assert {k: v for k, v in after.items() if k in before} == before
     assert "--report" not in r.stdout + r.stderr and "HTML report:" not in r.stdout
 
 
@@ -85,14 +91,15 @@ def _derived_inputs(tree: dict[str, str]) -> dict[str, str]:
 
 
 def test_a_failing_dry_run_exits_with_snakemakes_status_and_writes_nothing(workflow):
+    shutil.rmtree(workflow / "results/_build", ignore_errors=True)
     before = _tree(workflow / "results")
     bad = "results/smoke/no_rule_makes_this.txt"
     want = _snakemake(workflow, "-n", bad).returncode
     r = _bin_run(workflow, "-n", bad)
     assert want != 0 and r.returncode == want
     after = _tree(workflow / "results")
-    # Snakemake without bin/run's build cache: the smoke sweep's derived task files, content-keyed,
-    # land in results/_build (the DAG's inputs, written when the config is read); nothing else
+    # the smoke sweep's derived task files, content-keyed, land in results/_build (the DAG's
+    # inputs, written when the config is read); nothing else
     new = {k: v for k, v in after.items() if k not in before}
     assert new == _derived_inputs(new) and any(k.startswith("_build/tasks/") for k in new)
     assert {k: v for k, v in after.items() if k in before} == before

@@ -109,7 +109,10 @@ def test_expansion_names_values_and_derived_files():
     from pipeline.core.yamlio import load_yaml
     doc = load_yaml(derived)
     assert doc["mount"]["base_xyz"] == [0, 0, 1000]
-    assert load_yaml(ROOT / "config/tasks/sweet_pepper.yaml")["mount"]["base_xyz"] == [0, 0, 900]  # user's file kept
+    # the base rose by 100 mm, the ground stayed: the recorded height above it follows, and a note says so
+    assert doc["mount"]["height_above_ground"] == 1000 and "height_above_ground 900 -> 1000" in doc["notes"][-1]
+    base = load_yaml(ROOT / "config/tasks/sweet_pepper.yaml")["mount"]
+    assert base["base_xyz"] == [0, 0, 900] and base["height_above_ground"] == 900  # user's file kept
     assert cases[2]["task"] == cases[3]["task"]  # same task overrides: one derived file
     # the seeds are the case's own: keyed by its name (default seed_namespace)
     from pipeline.codesign.settings import case as case_settings

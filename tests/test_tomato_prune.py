@@ -163,27 +163,10 @@ def test_sensitivity_rows_are_the_study_under_each_reading(section):
     assert 0 <= rows[1]["v_paper_solver_subsample"] <= 1 and rows[1]["n_subsample"] == 2
 
 
-def _penalised_vector(x, g, D, l, d1max, d4max, mu):
-    """The paper's penalty function written with NumPy 3-vectors (the form before the scalar one)."""
-    d1, t2, t3 = x
-    c2, s2, c3, s3 = np.cos(t2), np.sin(t2), np.cos(t3), np.sin(t3)
-    o4 = np.array([0.0, d1, g.d2]) + g.d3 * np.array([-s2, c2, 0.0]) + g.a3 * np.array([c3 * c2, c3 * s2, -s3])
-    v = np.asarray(D) - o4
-    dist = np.linalg.norm(v)
-    Z = v / dist
-    beta = np.pi / 2 - np.arccos(min(1.0, abs(float(Z @ np.asarray(l)))))
-    z4 = np.array([s3 * c2, s3 * s2, c3])
-    d4 = dist - g.d5
-    viol = [np.sum((z4 - Z) ** 2), max(0.0, -d1), max(0.0, d1 - d1max), max(0.0, g.theta2[0] - t2),
-            max(0.0, t2 - g.theta2[1]), max(0.0, g.theta3[0] - t3), max(0.0, t3 - g.theta3[1]),
-            max(0.0, -d4), max(0.0, d4 - d4max)]
-    return -beta + mu * float(np.sum(np.square(viol)))
-
-
 def test_paper_penalty_scalar_form_equals_the_vector_form():
     """The scalar penalty the paper's solver calls equals the NumPy-vector form to round-off,
     inside and outside every limit (each violation term switched on somewhere)."""
-    from pipeline.tomato_prune.baseline import _penalised
+    from pipeline.tomato_prune.baseline import _penalised, penalised_vector as _penalised_vector
 
     g = prrpr_geometry(load_arm("prrpr"))
     rng = np.random.default_rng(5)

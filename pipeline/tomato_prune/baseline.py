@@ -43,6 +43,24 @@ def _penalised(x: np.ndarray, g: PrrprGeometry, D: np.ndarray, l: np.ndarray, d1
     return -beta + mu * sum(v * v for v in viol)
 
 
+def penalised_vector(x, g: PrrprGeometry, D, l, d1max: float, d4max: float, mu: float) -> float:
+    """The same penalty written with NumPy 3-vectors (the form before the scalar one): kept as the
+    reference the tests check :func:`_penalised` against and ``benchmarks/hot_spots.py`` times."""
+    d1, t2, t3 = x
+    c2, s2, c3, s3 = np.cos(t2), np.sin(t2), np.cos(t3), np.sin(t3)
+    o4 = np.array([0.0, d1, g.d2]) + g.d3 * np.array([-s2, c2, 0.0]) + g.a3 * np.array([c3 * c2, c3 * s2, -s3])
+    v = np.asarray(D) - o4
+    dist = np.linalg.norm(v)
+    Z = v / dist
+    beta = np.pi / 2 - np.arccos(min(1.0, abs(float(Z @ np.asarray(l)))))
+    z4 = np.array([s3 * c2, s3 * s2, c3])
+    d4 = dist - g.d5
+    viol = [np.sum((z4 - Z) ** 2), max(0.0, -d1), max(0.0, d1 - d1max), max(0.0, g.theta2[0] - t2),
+            max(0.0, t2 - g.theta2[1]), max(0.0, g.theta3[0] - t3), max(0.0, t3 - g.theta3[1]),
+            max(0.0, -d4), max(0.0, d4 - d4max)]
+    return -beta + mu * float(np.sum(np.square(viol)))
+
+
 def _on_family(d1: float, g: PrrprGeometry, D: np.ndarray) -> np.ndarray:
     f = posture_family(g, D, np.asarray(d1))
     return np.array([d1, float(f.theta2), float(f.theta3)])

@@ -311,14 +311,29 @@ def _derive_task(raw: dict, task_file: str, overrides: list[tuple[Axis, Any]]) -
         except KeyError as exc:
             raise _CaseProblem(a, f"no such field ({exc.args[0]})") from None
         set_field(doc, a.path, v, filled)
+    moved = _ground_follows(doc, filled, overrides)
     base_dir = resolve_task_path(task_file).parent
     for s in doc.get("target_sets", []) or []:
         g = s.get("generator") if isinstance(s, dict) else None
         if isinstance(g, dict) and isinstance(g.get("file"), str) and not Path(g["file"]).is_absolute():
             g["file"] = os.path.relpath(base_dir / g["file"], derived_tasks_dir())
     shown = ", ".join(f"{_show(a.path)} = {v!r}" for a, v in overrides)
-    doc["notes"] = list(doc.get("notes") or []) + [f"Derived by a design sweep from {task_file}: {shown}."]
+    doc["notes"] = list(doc.get("notes") or []) + [f"Derived by a design sweep from {task_file}: {shown}." + moved]
     return doc
+
+
+def _ground_follows(doc: dict, filled: Mapping, overrides: list[tuple[Axis, Any]]) -> str:
+    """An axis that raises the base (``mount.base_xyz[2]``) leaves the ground where it was: the
+    file's ``mount.height_above_ground``, when it has one and no axis sets it, moves by the same
+    amount (else the case would record the base file's height). Returns the note saying so."""
+    z = [v for a, v in overrides if tuple(a.path) == ("mount", "base_xyz", 2)]
+    hag = (doc.get("mount") or {}).get("height_above_ground")
+    if not z or hag is None or any(tuple(a.path) == ("mount", "height_above_ground") for a, _ in overrides):
+        return ""
+    new = hag + (z[-1] - filled["mount"]["base_xyz"][2])
+    doc["mount"]["height_above_ground"] = new
+    return (f" mount.height_above_ground {hag!r} -> {new!r}: the base moved by base_xyz[2], the ground did not "
+            "(pipeline/workflow/sweeps.py _ground_follows).")
 
 
 def _derive_arm(raw: dict, arm_name: str, overrides: list[tuple[Axis, Any]]) -> dict:
