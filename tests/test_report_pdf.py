@@ -285,3 +285,38 @@ def test_a_count_prints_as_a_whole_number():
 
     assert row_view({"quantity": "trajectories passed", "unit": "count", "paper": None, "ours": 14.0})["ours"] == "14"
     assert row_view({"quantity": "mean error", "unit": "m", "paper": None, "ours": 14.0})["ours"] == "14.00"
+
+
+def test_sweep_cases_go_to_their_appendix_with_their_fmu_figures(tmp_path):
+    """A design sweep's cases (details.sweep) are printed in full in an appendix after the paper
+    notes, each with its own FMU-check figures; the main body keeps the other studies."""
+    for name, sweep in (("codesign/sweet_pepper", None), ("codesign/pep__z_800", {"name": "pep", "values": {"z": 800}})):
+        write_summary(tmp_path / "results" / name / "summary.json", study=name, config_name="smoke", seed=7,
+                      runtime_s=1.0, headline=[Headline("targets", "-", None, 12, primary=True)],
+                      details={"sweep": sweep} if sweep else {}, assumptions=[], method=f"Method of {name}.")
+    for case in ("codesign_sweet_pepper", "codesign_pep__z_800"):
+        _figure(tmp_path / "results" / "fmu_check" / case / "joints.png")
+    captions = tmp_path / "pipeline" / "reporting" / "captions"
+    captions.mkdir(parents=True)
+    (captions / "joints.rst").write_text("Joints of {{ snakemake.wildcards.study }}.\n")
+    figures = [dict(path="results/fmu_check/{study}/joints.png", caption="pipeline/reporting/captions/joints.rst",
+                    category="fmu_check", subcategory="joint angles", labels={"study": "{study}"})]
+    config = _config(tmp_path)
+    out = tmp_path / "results" / "report"
+    ctx = build_report(config=config, figures=figures, root=tmp_path, results=tmp_path / "results",
+                       paper_notes=config["report"]["paper_notes"], pdf=out / "report.pdf",
+                       html=out / "report_pdf.html", manifest=out / "figures.json")
+    assert [s["name"] for s in ctx["sweep_cases"]] == ["codesign/pep__z_800"]
+    assert "codesign/pep__z_800" not in [s["name"] for s in ctx["studies"]]
+    fmu = next(s for s in ctx["studies"] if s["name"] == "fmu_check")
+    assert [f["wildcards"]["study"] for _, figs in fmu["steps"] for f in figs] == ["codesign_sweet_pepper"]
+    case = ctx["sweep_cases"][0]
+    assert [(step, f["wildcards"]["study"]) for step, figs in case["steps"] for f in figs] == \
+        [("FMU check: joint angles", "codesign_pep__z_800")]
+    text = pdf_text(out / "report.pdf")
+    notes = text.find("Paper inconsistencies and how we handled them")
+    appendix = text.find("Appendix: design-sweep cases", notes)    # the heading (the contents list it first)
+    assert 0 < notes < appendix < text.find("Method of codesign/pep__z_800.") and "Method of codesign/sweet_pepper." in text
+    manifest = json.loads((out / "figures.json").read_text())
+    assert "codesign/pep__z_800" in manifest["studies"] and "codesign/pep__z_800" in manifest["summaries"]
+    assert parse_report_html(out / "report_pdf.html").sections[-1] == "codesign/pep__z_800"

@@ -22,7 +22,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from casadi_models.ik import IKOptions, IKResult, pose_errors, pose_params, residual, threads_for
+from casadi_models.ik import MIN_TARGETS_PER_THREAD, IKOptions, IKResult, pose_errors, pose_params, residual, threads_for
 from casadi_models.kinematics import Kinematics
 from pipeline.toolkit.sampling import rng_from
 
@@ -687,8 +687,11 @@ def headlines(result: dict) -> list:
         out += [
             Headline(f"engine success rate, reachable full poses ({arm}, errors <= 1e-5 m and 1e-5 rad)", "-",
                      None, e["success_rate"], ""),
-            Headline(f"engine full-pose solves per second ({arm}, {e['threads']} threads)", "1/s", None,
-                     e["solves_per_s"], f"load average before the run {result['load_before']}"),
+            Headline(f"engine full-pose solves per second ({arm}, all cores: {e['threads']} "
+                     f"thread{'s' if e['threads'] != 1 else ''})", "1/s", None, e["solves_per_s"],
+                     f"threads as the engine picks them for {e['n_targets']} targets (one per "
+                     f"{MIN_TARGETS_PER_THREAD} target starts, at most the cores); load average before the run "
+                     f"{result['load_before']}"),
             Headline(f"engine full-pose solves per second ({arm}, 1 thread)", "1/s", None, e1["solves_per_s"], ""),
             Headline(f"PSO success rate ({arm}, same tolerance)", "-", None, pso["success_rate"],
                      success_note(pso)),

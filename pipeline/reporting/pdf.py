@@ -550,10 +550,17 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
     card_figs = [f for f in figures if f["category"] == CARDS_CATEGORY]
     figures = [f for f in figures if f["category"] != CARDS_CATEGORY]
     names = order_studies({f["category"] for f in figures} | set(summaries), opts["study_order"])
+    # design-sweep cases: their sections (and their FMU-check figures) go to an appendix; the
+    # sweep's atlas is their main view
+    swept = {n for n in names if ((summaries.get(n) or {}).get("details") or {}).get("sweep")}
+    fmu_key = {n.replace("/", "_"): n for n in swept}   # fmu_check/<codesign_case>/... of each
+    moved = {id(f): fmu_key[v] for f in figures if f["category"] == "fmu_check"
+             for v in f["wildcards"].values() if v in fmu_key}
     studies = []
     for name in names:
         s = summaries.get(name)
-        figs = [f for f in figures if f["category"] == name]
+        figs = [f for f in figures if f["category"] == name and id(f) not in moved]
+        figs += [{**f, "subcategory": f"FMU check: {f['subcategory']}"} for f in figures if moved.get(id(f)) == name]
         meta = notes["studies"].get(name) or notes["studies"].get(name.split("/")[0], {})
         studies.append({
             "name": name, "anchor": name.replace("/", "-"),
@@ -564,7 +571,7 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
             "headline": headline_rows(s, digits) if s else [],
             "tolerance_notes": tolerance_notes(s) if s else [],
             "details": detail_rows(s.get("details", {}), digits) if s else [],
-            "steps": _group(figs), "appendix": name in appendix and not s,
+            "steps": _group(figs), "appendix": name in appendix and not s, "swept": name in swept,
         })
     view = overview(summaries, opts["study_order"])
     for r in view["rows"]:
@@ -584,7 +591,8 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         "revision": revision, "versions": package_versions(summaries),
         "runtime": runtime, "digits": digits,
         "study_runtime_s": sum(float(s.get("runtime_s", 0.0)) for s in summaries.values()),
-        "studies": [s for s in studies if not s["appendix"]],
+        "studies": [s for s in studies if not s["appendix"] and not s["swept"]],
+        "sweep_cases": [s for s in studies if s["swept"]],
         "appendix_figures": [f for s in studies if s["appendix"] for _, figs in s["steps"] for f in figs],
         "overview": view, "assumptions": assumptions,
         "executive": executive(summaries, opts["study_order"]), "grouped": grouped_rows(summaries, opts["study_order"]),
@@ -714,8 +722,9 @@ def write_manifest(path: str | Path, figures: Iterable[Mapping[str, Any]], match
     keys = ("path", "pattern", "category", "subcategory", "labels", "kind")
     fonts = {m["path"]: {"width_mm": m["width_mm"], "font_pt": m["font_pt"], "layout": m.get("layout")}
              for m in matched if m["kind"] == "image"}
+    shown = [*context["studies"], *context.get("sweep_cases", [])]  # the sweep cases: in their appendix
     Path(path).write_text(json.dumps({
-        "studies": [s["name"] for s in context["studies"]], "significant_digits": context["digits"],
-        "summaries": [s["name"] for s in context["studies"] if s["summary"]],  # the ones this report shows
+        "studies": [s["name"] for s in shown], "significant_digits": context["digits"],
+        "summaries": [s["name"] for s in shown if s["summary"]],  # the ones this report shows
         "patterns": patterns, "figures": [{k: m[k] for k in keys} | fonts.get(m["path"], {}) for m in matched],
         "pdf_layout": dict(layout or {})}, indent=2) + "\n")
