@@ -22,7 +22,7 @@ urdf_check:
 # PDF report (results/report/report.pdf), built after every other target.
 report:
   title: "Agricultural robot arm design: papers versus ours"
-  study_order: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check]
+  study_order: [arms, tomato_harvest, tomato_prune, apple_pick, vine_prune, baselines, ik, fmu_check, speed]
   appendix_categories: [arms]     # printed as a grid of drawings in an appendix
   significant_digits: 4           # of every number in the report's tables (headline rows: the paper's precision)
   max_table_rows: 40              # rows of a registered CSV table printed (the file keeps all)

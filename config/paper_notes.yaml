@@ -27,6 +27,18 @@ studies:
   fmu_check:
     title: FMU co-simulation check
     paper: "Beyond the papers: apple_pick trajectories co-simulated in an FMU (fmpy)"
+  speed:
+    title: Speed record
+    paper: "Beyond the papers: every computing rate this run measured, beside the baseline the same job measured"
+    lead: >-
+      One row per measurement the run's jobs made (pipeline/reporting/speed.py reads them from the summaries; nothing
+      is timed for this table): the batched IK engine against Peng et al.'s PSO, per-pose IPOPT and roboticstoolbox
+      on the same seeded targets, with the ratio's 95 % interval where the baseline was sized for one; tomato_prune's
+      posture search against the paper's penalty solver and the CasADi posture NLP's batched SQP against IPOPT;
+      vine_prune's native OMPL planners against the paper's printed times (the paper's machine, not ours); and the
+      design searches' evaluations per second, which have no baseline in the run (benchmarks/codesign.py measures
+      the co-design loop against its first version, outside the run). Timings depend on the machine's load, which
+      the jobs record; time and CPU time per rule are in Appendix D.
 
 notes:
   - study: tomato_harvest

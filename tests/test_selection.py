@@ -228,7 +228,7 @@ def dry_run(tmp_path: Path, *configs: dict | str) -> list[dict]:
 CASE_RULES = {"codesign_task", "codesign_optimise", "codesign_motion", "codesign_summary", "codesign_urdf",
               "design_card"}
 FMU_RULES = {"fmu_codegen", "fmu_build", "fmu_build_fmi3", "fmu_verify", "fmu_check", "fmu_summary"}
-REPORT_RULES = {"report_overview", "report_pdf", "all"}
+REPORT_RULES = {"report_overview", "report_pdf", "speed_record", "all"}
 
 
 def test_codesign_only_config_plans_only_its_cases(tmp_path):
@@ -236,13 +236,13 @@ def test_codesign_only_config_plans_only_its_cases(tmp_path):
     rules = Counter(j["rule"] for j in jobs)
     tables = {r for r in rules if r.startswith("table_html_")}
     assert set(rules) - tables == CASE_RULES | FMU_RULES | REPORT_RULES
-    assert len(tables) == 2  # the FMU pass/fail and torque tables
+    assert len(tables) == 3  # the FMU pass/fail and torque tables, the speed record
     assert all(rules[r] == 2 for r in CASE_RULES) and rules["fmu_check"] == 2
     # one arm: its servo FMU once (FMI 2.0 and 3.0), verified; no dynamics FMU of any arm
     assert rules["fmu_build"] == rules["fmu_build_fmi3"] == rules["fmu_verify"] == 1
     built = [j["output"] for j in jobs if j["rule"] == "fmu_build"]
     assert built == [f"results/_build/fmus/arm_servo_{ARM}.fmu"]
-    assert sum(rules.values()) == 24  # 2 cases x 6 (a designed-arm card each), 6 FMU, 2 tables, 3 report
+    assert sum(rules.values()) == 26  # 2 cases x 6 (a designed-arm card each), 6 FMU, 3 tables, 4 report
 
 
 def test_codesign_only_with_a_dynamics_arm_adds_that_arms_torque_check(tmp_path):
@@ -275,12 +275,12 @@ def test_smoke_config_plans_every_study_as_before(tmp_path):
     assert rules["codesign_summary"] == rules["codesign_urdf"] == len(cases)
     assert rules["design_urdf"] == len(cfg["urdf_check"]["designs"]) and rules["fmu_reference"] == 1
     for summary in ("tomato_harvest_summary", "tomato_prune_summary", "apple_summary", "vine_summary",
-                    "baselines_summary", "ik_benchmark", "fmu_summary", "report_pdf"):
+                    "baselines_summary", "ik_benchmark", "fmu_summary", "report_pdf", "speed_record"):
         assert rules[summary] == 1, summary
     sweeps = cfg["codesign"]["sweeps"]
     assert rules["codesign_sweep_atlas"] == len(sweeps)
-    # six tables of the studies, two per design sweep (its atlas and its trade-offs)
-    assert sum(1 for r in rules if r.startswith("table_html_")) == 6 + 2 * len(sweeps)
+    # six tables of the studies, the speed record, two per design sweep (its atlas and its trade-offs)
+    assert sum(1 for r in rules if r.startswith("table_html_")) == 7 + 2 * len(sweeps)
 
 
 # --- reports of a partial run, from a real Snakemake run ---------------------------------
@@ -331,7 +331,7 @@ def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
     for d in ("rules", "scripts"):
         (tmp_path / "pipeline" / d).mkdir()
     for f in ("rules/common.smk", "rules/report.smk", "rules/tables.smk", "scripts/report_pdf.py",
-              "scripts/report_overview.py", "scripts/table_html.py"):
+              "scripts/report_overview.py", "scripts/table_html.py", "scripts/speed_record.py"):
         shutil.copy(ROOT / "pipeline" / f, tmp_path / "pipeline" / f)
     for study in ("ik", "baselines"):  # two names `studies` allows
         (tmp_path / "pipeline" / "rules" / f"{study}.smk").write_text(STUDY_RULES.format(study=study))
@@ -347,11 +347,13 @@ def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
         r = subprocess.run(SNAKEMAKE + args + extra, cwd=tmp_path, capture_output=True, text=True, timeout=600)
         assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
     out = tmp_path / "results" / "part"
-    assert parse_report_html(out / "report" / "report_pdf.html").sections == ["ik"]
+    # the selected study and the run's speed record (ik measures rates)
+    assert parse_report_html(out / "report" / "report_pdf.html").sections == ["ik", "speed"]
     assert json.loads((out / "report" / "figures.json").read_text())["summaries"] == ["ik"]
     overview = (out / "report" / "overview.html").read_text()
     assert "answer of ik" in overview and "stale" not in overview and "baselines" not in overview
-    assert html_report_files(out / "report" / "report.html") == {"results/part/ik/plot.png"}
+    assert html_report_files(out / "report" / "report.html") == {"results/part/ik/plot.png",
+                                                                 "results/part/speed/speed.csv.html"}
     assert check_reports(out) == []
 
 

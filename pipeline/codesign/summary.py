@@ -223,6 +223,7 @@ def write_case_summary(path, case: Case, run_name: str, seed: int, task: Mapping
     details = {"case": case.name, "arm": case.arm, "task": task, "initial": optimum["initial"],
                "chosen": optimum["chosen"], "reference_designs": optimum["reference_designs"],
                "front_size": optimum["front_size"], "n_evaluations": optimum["n_evaluations"],
+               "optimise_runtime_s": optimum.get("runtime_s"),
                "motion": {k: motion.get(k) for k in ("n_targets", "duration_s", "kinematic_duration_s",
                                                      "tool_samples_in_keep_out", "torque", "empty")},
                "start": optimum.get("start"), "reach": optimum.get("reach"),

@@ -450,7 +450,7 @@ def _kind(path: str) -> str:
 
 
 NOTE_FIELDS = {"study", "issue", "handling"}
-STUDY_FIELDS = {"title", "paper"}
+STUDY_FIELDS = {"title", "paper", "lead"}  # lead: the text of a section that has figures and no summary
 
 
 def load_paper_notes(path: str | Path) -> dict[str, Any]:
@@ -564,7 +564,7 @@ def build_context(*, config: Mapping[str, Any], figures: list[dict[str, Any]],
         meta = notes["studies"].get(name) or notes["studies"].get(name.split("/")[0], {})
         studies.append({
             "name": name, "anchor": name.replace("/", "-"),
-            "title": meta.get("title", name), "paper": meta.get("paper", ""),
+            "title": meta.get("title", name), "paper": meta.get("paper", ""), "lead": meta.get("lead", ""),
             "colour": STUDY_COLOURS.get(name.split("/")[0], "#333333"), "summary": s,
             "method": (s or {}).get("details", {}).get("method", "") if s else "",
             "stale": bool(s and s.get("config") != config["run_name"]),

@@ -7,7 +7,7 @@ PDF_REPORT = f"{RESULTS}/report/report.pdf"
 # Jobs of a few seconds run in the main Snakemake process, not as cluster jobs
 # (profiles/: cluster resources; Snakemake has no profile key for this).
 localrules:
-    report_pdf, report_overview,
+    report_pdf, report_overview, speed_record,
 
 
 rule report_overview:
@@ -62,3 +62,34 @@ rule report_pdf:
 
 
 TARGETS += [PDF_REPORT]  # (overview.html is its input)
+
+
+# The speed record (pipeline/reporting/speed.py) of a run with a study that measures rates.
+SPEED_STUDIES = {"ik", "tomato_prune", "vine_prune", "tomato_harvest", "codesign"}
+if STUDIES & SPEED_STUDIES:
+
+    rule speed_record:
+        input:
+            summaries=lambda wildcards: run_summaries(),
+        output:
+            table=figure(
+                f"{RESULTS}/speed/speed.csv",
+                "speed_record.rst",
+                category="speed",
+                subcategory="measured rates",
+                figure="speed record",
+            ),
+            record=f"{RESULTS}/speed/speed.json",
+        params:
+            results=lambda wildcards, output: str(Path(output.record).parents[1]),
+        log:
+            f"{RESULTS}/logs/report_pdf/speed_record.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/report_pdf/speed_record.tsv"
+        conda:
+            ENV
+        script:
+            "../scripts/speed_record.py"
+
+
+    TARGETS += [f"{RESULTS}/speed/speed.csv"]
