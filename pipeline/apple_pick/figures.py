@@ -198,10 +198,14 @@ def _scene3d(ax, scene, kin, via_q: list, P: np.ndarray) -> None:
     base = scene.orchard.base_offset
     _box_edges(ax, scene.canopy.lo, scene.canopy.hi, "#238b45", "crown")
     ax.plot(P[:, 0], P[:, 1], P[:, 2], color="0.3", lw=1, label="tool path")
+    n = len(via_q)
     for k, (label, q) in enumerate(via_q):
         F = kin.frames(q)
         F[:, :3, 3] += base
-        draw_arm(ax, F, plt.cm.Blues(0.4 + 0.6 * k / max(len(via_q) - 1, 1)), label, 0.05)
+        if n > 4:   # many poses: the legend names the first and the last, the shade gives the order
+            label = (f"arm at {label} (first of {n}, light)" if k == 0 else f"arm at {label} (last, dark)"
+                     if k == n - 1 else "_nolegend_")
+        draw_arm(ax, F, plt.cm.Blues(0.4 + 0.6 * k / max(n - 1, 1)), label, 0.05)
     set_equal_3d(ax, np.vstack([P, scene.canopy.lo, scene.canopy.hi, base[None, :]]))
     ax.set_xlabel("x along row [m]"); ax.set_ylabel("y across row [m]"); ax.set_zlabel("height [m]")
 

@@ -77,19 +77,21 @@ def plot_front(evaluated: pd.DataFrame, front: pd.DataFrame, optimum: Mapping[st
 
 def plot_convergence(history: pd.DataFrame, optimum: Mapping[str, Any], path: str | Path) -> None:
     """Best weighted objective sum and its change per generation, with the beta threshold."""
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8, 3.2))
+    from matplotlib.ticker import MaxNLocator
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(6.7, 3.0), layout="constrained")
     ax1.plot(history.generation, history.best_weighted, "o-", color=C)
-    ax1.set_xlabel("generation"), ax1.set_ylabel("best weighted objective sum [objective units]")
+    ax1.set_xlabel("generation"), ax1.set_ylabel("best weighted sum\n[objective units]")
+    for ax in (ax1, ax2):
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))   # generations are whole numbers
     ch = history.change.astype(float)
     ax2.semilogy(history.generation, np.maximum(ch, 1e-16), "s-", color="k", label="|change|")
     beta = optimum["optimiser"].get("beta")
     if beta:
         ax2.axhline(beta, color="r", ls="--", label=f"beta = {beta:g}")
-    ax2.set_xlabel("generation"), ax2.set_ylabel("|change| of the best weighted sum")
+    ax2.set_xlabel("generation"), ax2.set_ylabel("|change| of the best\nweighted sum")
     stop = optimum.get("converged_at")
     ax2.set_title(f"converged at generation {stop}" if stop else f"cap of {optimum['optimiser']['n_gen']} generations")
     ax2.legend(fontsize=7)
-    fig.tight_layout()
     save(fig, path)
 
 

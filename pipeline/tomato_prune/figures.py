@@ -164,23 +164,19 @@ def plot_sensitivity(rows: list[Mapping[str, Any]], paper: Mapping[str, float], 
     a1.set_yticks(y, names, fontsize=7)
     a1.set_xlabel("reachability v at the\npaper's design [%]"); a1.set_xlim(0, 100)
     a1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.25 if len(rows) < 8 else -0.12), ncol=1)
-    # readings that give the same design share one point and one label (no labels on top of each other)
-    same: dict[tuple[float, float], list[str]] = {}
-    for r in rows:
-        if not np.isfinite(r["design_d1max_m"]):
-            continue                                   # a reading that reaches nothing has no design
-        same.setdefault((round(1e3 * r["design_d1max_m"]), round(1e3 * r["design_d4max_m"])), []).append(r["reading"])
-    # each distinct design numbered at its point; the readings behind each number in a key below
-    # (names written beside close points would sit on each other)
-    key = []
-    for k, ((d1, d4), names_k) in enumerate(sorted(same.items()), start=1):
-        a2.plot(d1, d4, "o", color=C, ms=5)
-        a2.annotate(str(k), (d1, d4), fontsize=7, xytext=(3, 3), textcoords="offset points")
-        key.append(f"{k}: {', '.join(names_k)}")
-    a2.plot(paper["d1max_mm"], paper["d4max_mm"], "k*", ms=11, label="paper")
-    a2.set_xlabel("designed d1max [mm]"); a2.set_ylabel("designed d4max [mm]")
-    a2.set_title("designed lengths per reading (numbers: key below)", fontsize=9)
-    a2.legend(fontsize=7, loc="best")
-    if key:
-        fig.text(0.01, 0.0, "designs: " + "; ".join(key), fontsize=7, va="top", ha="left", wrap=True)
+    # the designed lengths on the same rows as the bars: no point labels to read (close designs
+    # of a scatter plot need labels that sit on each other), the paper's lengths as lines
+    d1 = np.array([1e3 * r["design_d1max_m"] for r in rows], float)
+    d4 = np.array([1e3 * r["design_d4max_m"] for r in rows], float)
+    a2.plot(d1, y, "o", color=C, ms=5, label="d1max, slide travel")
+    a2.plot(d4, y, "s", color="#6a51a3", ms=5, label="d4max, telescope extension")
+    a2.axvline(paper["d1max_mm"], color=C, ls="--", lw=1, label=f"paper d1max {paper['d1max_mm']:g} mm")
+    a2.axvline(paper["d4max_mm"], color="#6a51a3", ls=":", lw=1.2, label=f"paper d4max {paper['d4max_mm']:g} mm")
+    for yy in y[~(np.isfinite(d1) & np.isfinite(d4))]:
+        a2.text(0.02, yy, "no design (reaches nothing)", transform=a2.get_yaxis_transform(), fontsize=7, va="center")
+    a2.set_yticks(y, [""] * len(y))
+    a2.set_ylim(a1.get_ylim())
+    a2.set_xlabel("designed length [mm]")
+    a2.set_title("designed lengths per reading", fontsize=9)
+    a2.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.25 if len(rows) < 8 else -0.12), ncol=1)
     save(fig, out)
