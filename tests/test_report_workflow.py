@@ -64,7 +64,7 @@ def workflow(tmp_path_factory):
     (tmp / "pipeline" / "rules").mkdir()
     (tmp / "pipeline" / "scripts").mkdir()
     for f in ("rules/common.smk", "rules/report.smk", "rules/report_designs.smk", "rules/tables.smk", "scripts/report_pdf.py",
-              "scripts/report_overview.py", "scripts/table_html.py"):
+              "scripts/report_overview.py", "scripts/table_html.py", "scripts/speed_record.py"):
         shutil.copy(ROOT / "pipeline" / f, tmp / "pipeline" / f)
     (tmp / "pipeline" / "rules" / "demo.smk").write_text(DEMO)
     (tmp / "pipeline" / "reporting" / "captions" / "demo_table.rst").write_text("Reach of two arms (a demo table).\n")
@@ -85,7 +85,9 @@ def workflow(tmp_path_factory):
 
 def test_default_target_builds_the_pdf_after_the_studies(workflow):
     assert (workflow / "results" / "smoke" / "report" / "report.pdf").stat().st_size > 10_000
-    assert parse_report_html(workflow / "results" / "smoke" / "report" / "report_pdf.html").sections == ["demo"]
+    # the run's speed record (in report.study_order), then the demo study (not in it; the smoke config selects studies that measure rates;
+    # in this demo workflow none ran, so the record says it has no rate)
+    assert parse_report_html(workflow / "results" / "smoke" / "report" / "report_pdf.html").sections == ["speed", "demo"]
 
 
 def test_both_reports_pass_their_checks(workflow):
@@ -95,7 +97,8 @@ def test_both_reports_pass_their_checks(workflow):
 def test_every_registered_figure_is_in_the_html_report(workflow):
     found = html_report_files(workflow / "results" / "smoke" / "report" / "report.html")
     assert found == {"results/smoke/demo/prrpr/plot.png", "results/smoke/demo/apple6/plot.png",
-                     "results/smoke/demo/table.csv.html"}  # the table as a page that displays
+                     "results/smoke/demo/table.csv.html",  # the table as a page that displays
+                     "results/smoke/speed/speed.png", "results/smoke/speed/speed.csv.html"}
     html = (workflow / "results" / "smoke" / "report" / "report.html").read_text()
     assert "rulegraph_spec" in html and "runtimes_spec" in html  # Snakemake's own statistics
 
@@ -124,7 +127,7 @@ needs_browser = pytest.mark.skipif(not browser_available(), reason="needs chromi
 def test_every_item_opens_in_a_real_browser(workflow):
     walk = walk_report(workflow / "results" / "smoke" / "report" / "report.html")
     assert walk.problems == []
-    assert len(walk.opened) == 3 and walk.categories == ["demo"]
+    assert len(walk.opened) == 5 and walk.categories == ["demo", "speed"]  # the demo and the speed record
 
 
 @needs_browser

@@ -353,6 +353,7 @@ def test_partial_run_builds_both_reports_from_its_own_summaries(tmp_path):
     overview = (out / "report" / "overview.html").read_text()
     assert "answer of ik" in overview and "stale" not in overview and "baselines" not in overview
     assert html_report_files(out / "report" / "report.html") == {"results/part/ik/plot.png",
+                                                                 "results/part/speed/speed.png",
                                                                  "results/part/speed/speed.csv.html"}
     assert check_reports(out) == []
 

@@ -4,7 +4,7 @@ import csv
 
 import pytest
 
-from pipeline.reporting.speed import COLUMNS, speed_record, write
+from pipeline.reporting.speed import CSV_COLUMNS, plot, speed_record, write
 
 
 def _ik():
@@ -35,9 +35,10 @@ def test_rows_ratios_and_intervals_come_from_the_summaries(tmp_path):
     }
     rows = speed_record(summaries)
     ik = [r for r in rows if r["study"] == "ik"]
-    assert len(ik) == 6 and ik[0]["measured"] == "IK solves, apple6, engine (all cores: 2 threads)"
+    assert len(ik) == 6 and ik[0]["measured"] == "ik: IK engine, apple6, 2 threads"
     assert (ik[0]["ratio"], ik[0]["ratio_lo"], ik[0]["ratio_hi"]) == (2000.0, 1800.0, 2300.0)
     rtb = [r for r in ik if r["baseline"].startswith("roboticstoolbox")]
+    assert ik[0]["baseline"] == "PSO (Peng et al.)"
     assert [r["ratio"] for r in rtb] == [pytest.approx(2.5), pytest.approx(1.5)] and rtb[0]["ratio_lo"] is None
     tp, = [r for r in rows if r["study"] == "tomato_prune"]
     assert tp["ours"] == pytest.approx(2500.0) and tp["baseline_value"] == pytest.approx(50.0) and tp["ratio"] == 50.0
@@ -49,4 +50,6 @@ def test_rows_ratios_and_intervals_come_from_the_summaries(tmp_path):
     write(rows, tmp_path / "speed.csv", tmp_path / "speed.json")
     with open(tmp_path / "speed.csv") as f:
         got = list(csv.DictReader(f))
-    assert tuple(got[0]) == COLUMNS and len(got) == len(rows)
+    assert tuple(got[0]) == CSV_COLUMNS and len(got) == len(rows)
+    plot(rows, tmp_path / "speed.png")
+    assert (tmp_path / "speed.png").stat().st_size > 0

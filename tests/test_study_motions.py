@@ -193,3 +193,28 @@ def test_vine_shortcut_keeps_a_collision_free_subset_of_the_planned_path():
     assert rows == sorted(rows)  # a subset of the planned waypoints, in order
     assert all(vp_motions.segment_free(world, a, b, 0.05) for a, b in zip(S[:-1], S[1:]))
     assert vp_motions.path_length(S) <= vp_motions.path_length(P) + 1e-12
+
+
+def test_study_summaries_give_collision_free_shares_and_executed_clearances():
+    """The tomato studies' summaries carry their motions' collision rows: the collision-free share
+    and the smallest clearance of the segments as executed (a planned segment's path, else the
+    straight one, also where planning failed)."""
+    from pipeline.toolkit.planning import executed_clearance
+    from pipeline.tomato_harvest.summary import motion_rows as harvest_rows
+    from pipeline.tomato_prune.summary import motion_rows as prune_rows
+
+    report = {"use": True, "segments": [
+        {"straight_clearance_m": 0.02, "planned": False},
+        {"straight_clearance_m": -0.05, "planned": True, "failed": False, "planned_clearance_m": 0.004},
+        {"straight_clearance_m": 0.01, "planned": True, "failed": True}]}
+    assert executed_clearance(report) == (0.004, 2, 3)
+    harvest = {"scene": {"bunches": [{"picked_rows": [1, 2], "skipped_rows": [3], "planning": report},
+                                     {"picked_rows": [4], "skipped_rows": [], "planning": report}]}}
+    share, clear = harvest_rows(harvest)
+    assert share.ours == pytest.approx(75.0) and share.unit == "%" and "3 of 4 peduncles" in share.note
+    assert clear.ours == pytest.approx(0.004) and "6 segments" in clear.note and "4 of them planned" in clear.note
+    prune = {"scene": {"collision": {"use": True, "reachable_forms": 200, "collision_free_forms": 150,
+                                     "collision_free_share": 0.75, "planning": {"prune_0": report}}}}
+    share, clear = prune_rows(prune)
+    assert share.ours == pytest.approx(75.0) and clear.ours == pytest.approx(0.004)
+    assert prune_rows({"scene": {"collision": {"use": False}}}) == [] and harvest_rows(None) == []

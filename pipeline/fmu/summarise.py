@@ -59,9 +59,10 @@ ASSUMPTIONS = [
     "and tool limits assumed in each study's motions.limits (config).",
     "Home postures (assumed, no paper gives one): tomato7's zero posture; PRRPR at slide 1 cm, "
     "shoulder 5 deg, telescope 1 cm, roll 90 deg; Prubot the Test 2 start of vine_planning. Transfers "
-    "between targets are joint-space quintics without a collision check for tomato_harvest and "
-    "tomato_prune (no obstacle model for motions in their papers); vine_prune's follow OMPL's "
-    "collision-checked joint segments.",
+    "between targets are joint-space quintics, planned around the plant with OMPL where the straight "
+    "segment is not free (tomato_harvest: the bunch's main stem; tomato_prune: the branch; codesign: the "
+    "task file's obstacles; vine_prune: its planners' segments); every co-simulated path is checked "
+    "for its clearance to the manifest's scene (none in the papers).",
 ]
 
 
@@ -87,6 +88,13 @@ def study_rows(check: dict[str, Any]) -> list[Headline]:
     if failed:
         note += f"; failed: {'; '.join(failed)}"
     out = [Headline(f"{study}: trajectories passed", "count", None, float(passed), note), worst, pick]
+    cl = [r for r in ok if (r.get("clearance") or {}).get("min_clearance_m") is not None]
+    if cl:   # the manifest's scene (collision block): the simulated path's clearance
+        r = min(cl, key=lambda r: r["clearance"]["min_clearance_m"])
+        c = r["clearance"]
+        out.append(Headline(f"{study}: smallest clearance along the simulated paths", "m", None, c["min_clearance_m"],
+                            f"worst: {r['name']}, {c['min_clearance_body']} to {c['min_clearance_obstacle']} at "
+                            f"t = {c['min_clearance_t_s']:.2f} s (surface distance less the margin; < 0 fails)"))
     return [h for h in out if h.ours is not None]
 
 

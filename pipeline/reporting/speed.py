@@ -25,6 +25,8 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 COLUMNS = ("study", "measured", "unit", "ours", "baseline", "baseline_value", "ratio", "ratio_lo", "ratio_hi", "note")
+# the printed table (speed.csv): narrow enough for one page width; speed.json keeps every column
+CSV_COLUMNS = ("measured", "unit", "ours", "baseline", "baseline_value", "ratio", "ratio_lo", "ratio_hi")
 
 
 def _row(study: str, measured: str, unit: str, ours: float | None, baseline: str = "", base: float | None = None,
@@ -45,14 +47,14 @@ def ik_rows(s: Mapping[str, Any]) -> list[dict[str, Any]]:
         if not engines:
             continue
         by = {r["method"]: r for r in mine}
-        bases = [("Peng et al.'s PSO", by.get("PSO"), "pso"), ("per-pose IPOPT", by.get("IPOPT (casadi.nlpsol)"), "ipopt"),
-                 ("roboticstoolbox ik_LM (C++)", by.get("roboticstoolbox ik_LM (C++)"), None)]
+        bases = [("PSO (Peng et al.)", by.get("PSO"), "pso"), ("IPOPT per pose", by.get("IPOPT (casadi.nlpsol)"), "ipopt"),
+                 ("roboticstoolbox ik_LM", by.get("roboticstoolbox ik_LM (C++)"), None)]
         t = engines[0]["threads"]
-        for e, label in ((engines[0], f"all cores: {t} thread{'s' if t != 1 else ''}"), (engines[-1], "1 thread")):
+        for e, label in ((engines[0], f"{t} thread{'s' if t != 1 else ''}"), (engines[-1], "1 thread")):
             for name, b, key in bases:
                 if b is None:
                     continue
-                out.append(_row("ik", f"IK solves, {arm}, engine ({label})", "1/s", e["solves_per_s"], name,
+                out.append(_row("ik", f"ik: IK engine, {arm}, {label}", "solves/s", e["solves_per_s"], name,
                                 b["solves_per_s"], e.get(f"ratio_vs_{key}") if key else None,
                                 e.get(f"ratio_vs_{key}_interval") if key else None,
                                 f"{e['n_targets']} seeded reachable targets (baseline: {b['n_targets']} counted); "
@@ -65,16 +67,16 @@ def tomato_prune_rows(s: Mapping[str, Any]) -> list[dict[str, Any]]:
     out = []
     b = d.get("baseline") or {}
     if b.get("seconds_per_form_ours") and b.get("seconds_per_form_paper"):
-        out.append(_row("tomato_prune", "posture solves (ours: the batched posture search)", "forms/s",
-                        1 / b["seconds_per_form_ours"], "the paper's penalty + golden section + Powell",
+        out.append(_row("tomato_prune", "tomato_prune: posture search", "forms/s",
+                        1 / b["seconds_per_form_ours"], "the paper's solver (penalty, Powell)",
                         1 / b["seconds_per_form_paper"], b.get("speedup"),
                         note=f"the same {b.get('n_forms')} seeded forms, wall time"))
     sol = ((d.get("casadi") or {}).get("agreement") or {}).get("solvers") or {}
     sqp = (sol.get("sqp") or {}).get("forms_per_s")
-    for name, label in (("ipopt", "IPOPT on the same NLP"), ("closed_form", "the closed form (posture family)")):
+    for name, label in (("ipopt", "IPOPT, same NLP"), ("closed_form", "the closed form")):
         base = (sol.get(name) or {}).get("forms_per_s")
         if sqp and base:
-            out.append(_row("tomato_prune", "posture NLP, batched SQP in generated C", "forms/s", sqp, label, base,
+            out.append(_row("tomato_prune", "tomato_prune: posture NLP, batched SQP", "forms/s", sqp, label, base,
                             note=f"{sol.get('n_forms')} forms"))
     return out
 
@@ -83,8 +85,9 @@ def vine_prune_rows(s: Mapping[str, Any]) -> list[dict[str, Any]]:
     out = []
     for h in s.get("headline", []):
         if "median planner time" in h["quantity"] and "ratio" not in h["quantity"] and h.get("ours") and h.get("paper"):
-            out.append(_row("vine_prune", h["quantity"].replace("median planner time", "plans (median time)"),
-                            "plans/s", 1 / h["ours"], "the paper's time (its machine)",
+            planner = h["quantity"].split(", ", 1)[-1]
+            out.append(_row("vine_prune", f"vine_prune: Test 2 plans, {planner}", "plans/s", 1 / h["ours"],
+                            "the paper (its machine)",
                             1 / h["paper"], note=f"ours {h['ours']:.4g} s, paper {h['paper']:.4g} s; {h['note'].split('. ')[0]}"))
     return out
 
@@ -94,10 +97,10 @@ def search_rows(name: str, s: Mapping[str, Any]) -> list[dict[str, Any]]:
     d = s.get("details", {})
     if name.startswith("codesign/") and d.get("n_evaluations") and d.get("optimise_runtime_s"):
         n, t = d["n_evaluations"], d["optimise_runtime_s"]
-        what = f"design evaluations, codesign case {d.get('case', name)}"
+        what = f"codesign {d.get('case', name)}: design evaluations"
     elif name == "tomato_harvest" and (d.get("optimisation") or {}).get("runtime_s"):
         n, t = d["optimisation"]["n_evaluations"], d["optimisation"]["runtime_s"]
-        what = "design evaluations, tomato_harvest NSGA-II"
+        what = "tomato_harvest: design evaluations"
     else:
         return []
     return [_row(name, what, "designs/s", n / t, note=f"{n} designs in {t:.3g} s of the optimise step (it also "
@@ -119,10 +122,43 @@ def speed_record(summaries: Mapping[str, Mapping[str, Any]]) -> list[dict[str, A
 
 
 def write(rows: list[dict[str, Any]], csv_path: str | Path, json_path: str | Path) -> None:
+    """speed.csv (the printed columns, :data:`CSV_COLUMNS`) and speed.json (every column, notes too)."""
     Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
     with open(csv_path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w = csv.DictWriter(f, fieldnames=CSV_COLUMNS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     Path(json_path).write_text(json.dumps({"columns": list(COLUMNS), "rows": rows}, indent=2) + "\n")
+
+
+def plot(rows: list[dict[str, Any]], path: str | Path) -> None:
+    """The ratios of the rows with a baseline on a log axis, their intervals as whiskers."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from pipeline.core.plotting import save
+
+    r = [x for x in rows if x["ratio"]]
+    fig, ax = plt.subplots(figsize=(6.7, 0.36 * max(len(r), 1) + 1.0), layout="constrained")
+    if not r:
+        ax.text(0.5, 0.5, "no rate with a baseline in this run", ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        save(fig, path)
+        return
+    y = np.arange(len(r))[::-1]
+    v = np.array([x["ratio"] for x in r], float)
+    lo = np.array([x["ratio_lo"] if x["ratio_lo"] else x["ratio"] for x in r], float)
+    hi = np.array([x["ratio_hi"] if x["ratio_hi"] else x["ratio"] for x in r], float)
+    ax.barh(y, v - 1.0, left=1.0, color=["#2b8cbe" if x >= 1 else "#de2d26" for x in v], alpha=0.8)  # from 1
+    ax.errorbar(v, y, xerr=[np.clip(v - lo, 0, None), np.clip(hi - v, 0, None)], fmt="none", ecolor="k", capsize=2, lw=0.8)
+    ax.axvline(1.0, color="k", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yticks(y, [f"{x['measured'].split(': ', 1)[-1]}\nvs {x['baseline']}" for x in r], fontsize=6.5)
+    for study in dict.fromkeys(x["study"] for x in r):        # the study of each group of rows, at its top
+        k = next(i for i, x in enumerate(r) if x["study"] == study)
+        ax.annotate(study, (1.0, y[k]), xytext=(4, 0), textcoords="offset points", fontsize=7, va="center",
+                    xycoords=("axes fraction", "data"), ha="left", color="0.3")
+    ax.set_xlabel("ours / baseline, rate ratio (> 1: ours faster)")
+    ax.grid(axis="x", alpha=0.3)
+    save(fig, path)
 

@@ -79,6 +79,13 @@ if STUDIES & SPEED_STUDIES:
                 subcategory="measured rates",
                 figure="speed record",
             ),
+            figure=figure(
+                f"{RESULTS}/speed/speed.png",
+                "speed_record_figure.rst",
+                category="speed",
+                subcategory="measured rates",
+                figure="speed ratios",
+            ),
             record=f"{RESULTS}/speed/speed.json",
         params:
             results=lambda wildcards, output: str(Path(output.record).parents[1]),

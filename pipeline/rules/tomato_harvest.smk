@@ -149,6 +149,7 @@ rule tomato_harvest_summary:
         front=f"{TOMATO_DIR}/pareto_front.csv",
         compare=f"{TOMATO_DIR}/compare.json",
         validation=f"{TOMATO_DIR}/validation.json",
+        motions=f"{TOMATO_DIR}/motions/manifest.json",  # its collision rows
     output:
         summary=f"{TOMATO_DIR}/summary.json",
     params:

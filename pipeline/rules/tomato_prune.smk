@@ -194,6 +194,7 @@ rule tomato_prune_summary:
         optimise=f"{PRUNE_DIR}/optimise.json",
         casadi=f"{PRUNE_DIR}/casadi.json",
         sensitivity=f"{PRUNE_DIR}/sensitivity.json",
+        motions=f"{PRUNE_DIR}/motions/manifest.json",  # its collision rows
     output:
         summary=f"{PRUNE_DIR}/summary.json",
     params:

@@ -12,4 +12,5 @@ with redirect_log(snakemake.log[0]):
     load = read_json
     i, p = snakemake.input, snakemake.params
     write_tomato_summary(snakemake.output.summary, p.section, p.run_name, p.seed, load(i.task), load(i.optimum),
-                         load(i.compare), load(i.validation), pd.read_csv(i.front))
+                         load(i.compare), load(i.validation), pd.read_csv(i.front),
+                         load(i.motions) if "motions" in i.keys() else None)

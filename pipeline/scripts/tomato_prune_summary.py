@@ -13,4 +13,5 @@ with redirect_log(snakemake.log[0]):
     runtime = reach["runtime_s"] + posture["runtime_s"] + posture["baseline"]["seconds_per_form_paper"] * \
         posture["baseline"]["n_forms"] + cas["agreement"]["runtime_nlp_s"]
     write_prune_summary(snakemake.output.summary, snakemake.params.section, snakemake.params.run_name,
-                        snakemake.params.seed, runtime, posture, opt, cas, sens["rows"])
+                        snakemake.params.seed, runtime, posture, opt, cas, sens["rows"],
+                        read_json(i.motions) if "motions" in i.keys() else None)

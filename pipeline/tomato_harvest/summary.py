@@ -211,17 +211,48 @@ def alerts(opt: Mapping[str, Any]) -> list[str]:
     return []
 
 
+def motion_rows(manifest: Mapping[str, Any] | None) -> list[Headline]:
+    """The picking motions' collision rows (motions/manifest.json of rule tomato_harvest_motions):
+    the share of the peduncles tried whose picking and pre-approach postures clear the plant, and
+    the smallest clearance along the motions as executed (planned segments' paths)."""
+    if not manifest:
+        return []
+    from pipeline.toolkit.planning import executed_clearance
+    bunches = manifest["scene"]["bunches"]
+    picked = sum(len(b["picked_rows"]) for b in bunches)
+    tried = picked + sum(len(b["skipped_rows"]) for b in bunches)
+    reports = [b["planning"] for b in bunches if b.get("planning", {}).get("use")]
+    rows = []
+    if tried:
+        rows.append(Headline("collision-free picks of the sampled bunches (chosen design)", "%", None,
+                             100.0 * picked / tried,
+                             f"{picked} of {tried} peduncles tried in {len(bunches)} bunches got a picking and "
+                             "pre-approach posture whose bodies clear the bunch's main stem (a capsule) by its margin "
+                             "and each other; the others were skipped"
+                             + ("" if reports else "; collision check off (tomato_harvest.motions.collision.use)")))
+    got = [executed_clearance(r) for r in reports]
+    got = [g for g in got if g[0] is not None]
+    if got:
+        rows.append(Headline("smallest clearance along the picking motions", "m", None, min(g[0] for g in got),
+                             f"surface distance less the margin over {sum(g[2] for g in got)} segments as executed, "
+                             f"{sum(g[1] for g in got)} of them planned around the plant (OMPL); the FMU check "
+                             "reports it along the simulated path"))
+    return rows
+
+
 def write_tomato_summary(path, section: Mapping[str, Any], config_name: str, seed: int, task: dict, opt: dict,
-                         cmp: dict, val: dict, front=None) -> dict:
+                         cmp: dict, val: dict, front=None, motions: Mapping[str, Any] | None = None) -> dict:
     """Write the study's summary.json (runtime = the sum of the steps' runtimes); ``front``: our
-    Pareto front (DataFrame of pareto_front.csv) for the rows of designs dominating the paper's."""
+    Pareto front (DataFrame of pareto_front.csv) for the rows of designs dominating the paper's;
+    ``motions``: the picking motions' manifest (its collision rows, :func:`motion_rows`)."""
     details = {"task_space": task, "optimisation": {k: v for k, v in opt.items()}, "comparison": cmp,
                "validation": val, "paper": {**PAPER, "fig7_peaks": {k: v._asdict() for k, v in PAPER_SWEEP_PEAKS.items()},
                                             "fig8_region_order": "II > I > IV > III"}}
     runtime = sum(x.get("runtime_s", 0.0) for x in (task, opt, cmp, val))
     return write_summary(path, study=STUDY, config_name=config_name, seed=seed, runtime_s=runtime,
                          headline=with_primary(with_tolerances(headline(task, opt, cmp, val), TOLERANCES)
-                                               + with_tolerances(sigma_rows(task, cmp, front), TOL_SIGMA, strict=False),
+                                               + with_tolerances(sigma_rows(task, cmp, front), TOL_SIGMA, strict=False)
+                                               + motion_rows(motions),
                                                PRIMARY), details=details,
                          assumptions=assumptions(section), method=METHOD, alerts=alerts(opt),
                          primary_rule=PRIMARY_RULE)

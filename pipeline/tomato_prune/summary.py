@@ -234,10 +234,34 @@ PRIMARY = ("reachability v at the paper's design", "optimal d1max", "optimal d4m
            "Fig. 6 plateau", "Fig. 7 plateau", "reachability v at our design")
 
 
+def motion_rows(manifest: Mapping[str, Any] | None) -> list[Headline]:
+    """The pruning motions' collision rows (motions/manifest.json of rule tomato_prune_motions): the
+    share of the reachable cutting forms with a posture clearing their branch, and the smallest
+    clearance along the motions as executed (planned segments' paths)."""
+    col = (manifest or {}).get("scene", {}).get("collision")
+    if not col or not col.get("use"):
+        return []
+    from pipeline.toolkit.planning import executed_clearance
+    rows = [Headline("collision-free share of the reachable cutting forms (paper's design)", "%", None,
+                     100.0 * col["collision_free_share"],
+                     f"{col['collision_free_forms']} of {col['reachable_forms']} reachable forms have a cutting and "
+                     "pre-approach posture whose bodies clear the form's branch capsule by its margin")]
+    got = [executed_clearance(r) for r in (col.get("planning") or {}).values() if r.get("use")]
+    got = [g for g in got if g[0] is not None]
+    if got:
+        rows.append(Headline("smallest clearance along the pruning motions", "m", None, min(g[0] for g in got),
+                             f"surface distance less the margin over {sum(g[2] for g in got)} segments as executed, "
+                             f"{sum(g[1] for g in got)} of them planned around the branches (OMPL); the FMU check "
+                             "reports it along the simulated path"))
+    return rows
+
+
 def write_prune_summary(path: str, section: Mapping[str, Any], run_name: str, seed: int, runtime_s: float,
                         posture: Mapping[str, Any], opt: Mapping[str, Any], cas: Mapping[str, Any] | None = None,
-                        sens: list[Mapping[str, Any]] | None = None) -> dict[str, Any]:
-    """Write results/tomato_prune/summary.json."""
+                        sens: list[Mapping[str, Any]] | None = None,
+                        motions: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Write results/tomato_prune/summary.json (``motions``: the pruning motions' manifest, its
+    collision rows: :func:`motion_rows`)."""
     paper = section["paper"]
     details = {"posture": {k: v for k, v in posture.items() if k != "baseline"},
                "baseline": {k: v for k, v in posture["baseline"].items() if not isinstance(v, list)},
@@ -249,6 +273,7 @@ def write_prune_summary(path: str, section: Mapping[str, Any], run_name: str, se
     if sens is not None:
         rows += with_tolerances(sensitivity_headline(sens, paper), TOL_SENS)
         details["sensitivity"] = _finite(list(sens))
+    rows += motion_rows(motions)
     return write_summary(path, study=STUDY, config_name=run_name, seed=seed, runtime_s=runtime_s,
                          headline=with_primary(rows, PRIMARY), details=details, assumptions=assumptions(section),
                          method=METHOD, primary_rule=PRIMARY_RULE)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -162,3 +162,14 @@ def collision_block(robot: RobotModel, scene: Scene) -> dict:
     """The manifest's ``collision`` entry of a scene (read by the FMU checks' clearance)."""
     return {"base_pose": np.asarray(robot.T_base, float).tolist(), "obstacles": scene_obstacles(scene),
             "self_collision": bool(robot.self_pairs)}
+
+
+def executed_clearance(report: Mapping) -> tuple[float | None, int, int]:
+    """(smallest clearance [m] of the segments as executed, segments planned, segments) of a
+    :func:`planned_waypoints` report: a planned segment's shortcut path, else its straight
+    segment (also where planning failed). None without segments."""
+    rows = report.get("segments") or []
+    c = [r["planned_clearance_m"] if r.get("planned") and not r.get("failed") and "planned_clearance_m" in r
+         else r["straight_clearance_m"] for r in rows]
+    return (float(min(c)) if c else None), int(sum(bool(r.get("planned")) for r in rows)), len(rows)
+
