@@ -123,6 +123,34 @@ def test_expansion_names_values_and_derived_files():
     assert len(cfg["codesign"]["cases"]) == n
 
 
+def test_a_task_file_of_the_users_own_with_a_table_elsewhere(tmp_path):
+    """A user's task file outside the workflow whose targets are a table beside it: the derived
+    file names the table by its absolute path and is checked before its folder exists ('..' is
+    taken lexically, as the OS does not through a missing folder)."""
+    from pipeline.core.yamlio import load_yaml
+    from pipeline.toolkit.tasks import task_from_data
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "pts.csv").write_text("x,y,z\n0.4,0.1,0.3\n0.5,-0.1,0.35\n")
+    doc = {"name": "mine", "source": "tests", "units": {"length": "m", "angle": "deg"}, "frame": "base",
+           "target_sets": [{"name": "pts", "generator": {"kind": "table", "file": "pts.csv"},
+                            "target": {"kind": "position"}, "pre_approach": 0.05}],
+           "obstacles": [{"name": "post", "kind": "cylinder", "centre": [0.3, 0.3], "z": [0, 1], "radius": 0.05}]}
+    (mine / "mine.yaml").write_text(json.dumps(doc))
+    base = {"arm": "tomato7", "task": str(mine / "mine.yaml"), "objectives": ["unreachability", "total_length"],
+            "optimiser": {"pop_size": 6, "n_gen": 2}}
+    cfg = _checked(_sweep(name="own", base=base,
+                          axes=[{"field": "task.obstacles[0].radius", "label": "r", "values": [0.03, 0.1]}]))
+    cases = [c for c in cfg["codesign"]["cases"] if c.get("sweep")]
+    assert [c["name"] for c in cases] == ["own__r_0p03", "own__r_0p1"]
+    derived = load_yaml(ROOT / cases[0]["task"])
+    assert derived["target_sets"][0]["generator"]["file"] == str(mine / "pts.csv")
+    # a relative table path through a folder that does not exist yet
+    rel = dict(doc, target_sets=[dict(doc["target_sets"][0], generator={"kind": "table", "file": "../../mine/pts.csv"})])
+    task = task_from_data(rel, tmp_path / "not" / "yet" / "mine.yaml")
+    assert len(task.sets) == 1
+
+
 def test_adding_a_value_keeps_every_other_case_unchanged():
     before = {c["name"]: c for c in _checked(_sweep())["codesign"]["cases"] if c.get("sweep")}
     more = _sweep(axes=[{"field": "task.mount.base_xyz[2]", "label": "z", "values": [800, 900, 1000]},

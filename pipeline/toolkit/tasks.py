@@ -17,6 +17,8 @@ searched in widening ``search_bands``, :func:`pipeline.toolkit.reach.posture_fre
 """
 from __future__ import annotations
 
+import os
+
 import copy
 import math
 from dataclasses import dataclass, field
@@ -384,7 +386,10 @@ def _generator(g: dict, L: float, ang, path, where: str) -> dict:
             out[k] = A
         elif k == "file":
             f = Path(v)
-            f = f if f.is_absolute() else (Path(path).parent / f)
+            # relative to the task file's folder, '..' taken lexically: a derived file is checked
+            # before its folder exists (pipeline/workflow/sweeps.py), and the OS resolves
+            # 'missing/../x' as missing
+            f = f if f.is_absolute() else Path(os.path.normpath(Path(path).parent / f))
             if not f.exists():
                 raise TaskFileError(path, f"{where}.file", f"no such table {f}")
             check_table(f, path, f"{where}.file")

@@ -316,7 +316,11 @@ def _derive_task(raw: dict, task_file: str, overrides: list[tuple[Axis, Any]]) -
     for s in doc.get("target_sets", []) or []:
         g = s.get("generator") if isinstance(s, dict) else None
         if isinstance(g, dict) and isinstance(g.get("file"), str) and not Path(g["file"]).is_absolute():
-            g["file"] = os.path.relpath(base_dir / g["file"], derived_tasks_dir())
+            table = Path(os.path.normpath(base_dir / g["file"]))
+            # inside the workflow: relative to the derived file's folder (the same in every copy of the
+            # workflow, so the derived file's name and content are too); elsewhere: absolute
+            g["file"] = (os.path.relpath(table, derived_tasks_dir()) if table.is_relative_to(ROOT)
+                         else str(table))
     shown = ", ".join(f"{_show(a.path)} = {v!r}" for a, v in overrides)
     doc["notes"] = list(doc.get("notes") or []) + [f"Derived by a design sweep from {task_file}: {shown}." + moved]
     return doc
