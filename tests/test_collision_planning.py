@@ -118,3 +118,39 @@ def test_target_reached_only_by_colliding_posture(tmp_path):
     assert out.collision_free.tolist() == [False, True]
     assert out.clearance[0] < 0 <= out.clearance[1]
     assert out.reachability == 1.0 and out.collision_free_reachability == 0.5
+
+
+def test_motion_targets_skip_a_colliding_pre_approach(tmp_path, monkeypatch):
+    """A target whose own posture is free can have a pre-approach posture that collides (the
+    motion through it would fail its FMU check): the motion's seeded pick skips it, says so, and
+    keeps colliding ones only when too few others pass."""
+    import pipeline.codesign.study as study
+    task = {"name": "pre_task", "source": "test", "units": {"length": "mm", "angle": "deg"}, "frame": "base",
+            "target_sets": [{"name": "pts", "generator": {"kind": "explicit",
+                                                           "points": [[0, 450, 700], [100, 450, 650], [-100, 450, 650]]},
+                             "target": {"kind": "position"}, "pre_approach": 50}],
+            "obstacles": [{"name": "floor", "kind": "half_space", "normal": [0, 0, 1], "offset": -800}]}
+    f = tmp_path / "task.yaml"
+    f.write_text(yaml.safe_dump(task))
+    st = sample_task(load_task(f), np.random.default_rng(0))
+    kin = kinematics(ARM)
+    opts = IKOptions(restarts=5)
+    r = evaluate_task(kin, st, None, 1, opts)
+    r = collision_free_many(collision_check(kin, st, tries=4), kin, st, [r], [kin.arm.p0], 2, opts)[0]
+    assert r.collision_free.all()
+    real = study.closest
+    checked = []
+
+    def closest(robot, scene, Q, p, self_collision, G=None, *a):   # target 1's pre-approach "collides"
+        out = real(robot, scene, Q, p, self_collision, G, *a)
+        checked.append(Q[0])
+        if len(checked) and np.allclose(Q[0], pre[1]):
+            out["clearance"] = np.array([-0.01])
+        return out
+
+    pre = {i: study._pre_approach(kin, st, r.q_free[i], i, kin.arm.p0, 5, opts) for i in range(3)}
+    monkeypatch.setattr(study, "closest", closest)
+    picks, notes = study.pick_targets(kin, st, r, kin.arm.p0, np.arange(3), 2, np.random.default_rng(1), 5, opts)
+    assert 1 not in picks and len(picks) == 2 and "skipped" in notes[0]["note"] and "[1]" in notes[0]["note"]
+    picks, notes = study.pick_targets(kin, st, r, kin.arm.p0, np.arange(3), 3, np.random.default_rng(1), 5, opts)
+    assert sorted(picks.tolist()) == [0, 1, 2] and "colliding ones kept" in notes[-1]["note"]

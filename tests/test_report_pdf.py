@@ -314,9 +314,14 @@ def test_sweep_cases_go_to_their_appendix_with_their_fmu_figures(tmp_path):
     assert [(step, f["wildcards"]["study"]) for step, figs in case["steps"] for f in figs] == \
         [("FMU check: joint angles", "codesign_pep__z_800")]
     text = pdf_text(out / "report.pdf")
-    notes = text.find("Paper inconsistencies and how we handled them")
-    appendix = text.find("Appendix: design-sweep cases", notes)    # the heading (the contents list it first)
-    assert 0 < notes < appendix < text.find("Method of codesign/pep__z_800.") and "Method of codesign/sweet_pepper." in text
+    # no paper study in this run: no paper-inconsistencies section; the appendix after the main body
+    assert "Paper inconsistencies and how we handled them" not in text
+    main = text.find("Method of codesign/sweet_pepper.")
+    appendix = text.find("Appendix: design-sweep cases", main)    # the heading (the contents list it first)
+    assert 0 < main < appendix < text.find("Method of codesign/pep__z_800.")
+    layout = json.loads((out / "figures.json").read_text())["pdf_layout"]["sections"]
+    first = {s["id"]: s["first_page"] for s in layout}
+    assert first["study-codesign-pep__z_800"] == first["appendix-sweeps"]  # the first case on the heading's page
     manifest = json.loads((out / "figures.json").read_text())
     assert "codesign/pep__z_800" in manifest["studies"] and "codesign/pep__z_800" in manifest["summaries"]
     assert parse_report_html(out / "report_pdf.html").sections[-1] == "codesign/pep__z_800"

@@ -279,6 +279,54 @@ def chosen_vector(case: Case, optimum: Mapping[str, Any]) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- motions
+def _pre_approach(kin: Kinematics, st: SampledTask, q_t: np.ndarray, i: int, p: np.ndarray, seed: int,
+                  opts: IKOptions) -> np.ndarray | None:
+    """Target ``i``'s pre-approach posture (its reached tool frame backed off along its z by the set's
+    offset, solved from ``q_t`` without restarts: the same branch); None if the set has no offset
+    or IK does not find it."""
+    off = st.task.sets[st.set_index[i]].pre_approach
+    if off <= 0:
+        return None
+    pre = backed_off(kin.fk(q_t, p), off)
+    res = solve_ik(kin, PoseTarget(pre[None]), p=p, q0=q_t, seed=seed, options=dataclasses.replace(opts, restarts=0))
+    return res.q[0] if res.success[0] else None
+
+
+def pick_targets(kin: Kinematics, st: SampledTask, r: Reach, p: np.ndarray, pool: np.ndarray, n: int, rng,
+                 seed: int, opts: IKOptions) -> tuple[np.ndarray, list[dict]]:
+    """``n`` targets of ``pool`` in a seeded order whose pre-approach postures clear the task's
+    obstacles (each target's own stem too) and the arm's own bodies, when the case checks
+    collisions: a target's collision-free posture does not make the posture backed off from it
+    free, and a motion through a colliding pre-approach fails its FMU check. Targets skipped for
+    it are noted; if too few pass, the rest is filled from the others in the same order (noted)."""
+    order = rng.permutation(pool)
+    if r.clearance is None:
+        return np.sort(order[:n]), []
+    robot = arm_robot_model(kin, st.task.base_pose, p=p)
+    scene, stems = st.task.scene(), sampled_stems(st)
+    good, bad = [], []
+    for i in order:
+        if len(good) == n:
+            break
+        q_t = (r.q if r.q_free is None else r.q_free)[i]
+        q_pre = _pre_approach(kin, st, q_t, int(i), p, seed, opts)
+        if q_pre is None:
+            good.append(i)
+            continue
+        G = None if stems is None else stems[[i]]
+        c = closest(robot, scene, q_pre[None], p, bool(robot.self_pairs), G)
+        (good if c["clearance"][0] >= 0 else bad).append(i)
+    notes = []
+    if bad:
+        notes.append({"note": f"{len(bad)} sampled targets skipped: their pre-approach posture collides "
+                              f"(targets {sorted(int(b) for b in bad)})"})
+    if len(good) < n and bad:
+        fill = bad[:n - len(good)]
+        good += fill
+        notes.append({"note": f"too few targets with a free pre-approach posture: {len(fill)} colliding ones kept"})
+    return np.sort(np.array(good, dtype=int)), notes
+
+
 def plan_waypoints(kin: Kinematics, st: SampledTask, r: Reach, p: np.ndarray, picks: np.ndarray,
                    seed: int, opts: IKOptions) -> tuple[list[Waypoint], list[dict]]:
     """Home -> (pre-approach -> target -> pre-approach) per target, nearest first -> home.
@@ -295,10 +343,9 @@ def plan_waypoints(kin: Kinematics, st: SampledTask, r: Reach, p: np.ndarray, pi
         q_t, off = (r.q if r.q_free is None else r.q_free)[i], st.task.sets[st.set_index[i]].pre_approach
         info = {"target": int(i), "position_base_m": np.round(st.T[i, :3, 3], 12).tolist()}
         if off > 0:
-            pre = backed_off(kin.fk(q_t, p), off)
-            res = solve_ik(kin, PoseTarget(pre[None]), p=p, q0=q_t, seed=seed, options=dataclasses.replace(opts, restarts=0))
-            if res.success[0]:
-                way += approach_and_back(f"T{i}", res.q[0], q_t, pre_label=f"Pr{i}", info=info)
+            q_pre = _pre_approach(kin, st, q_t, int(i), p, seed, opts)
+            if q_pre is not None:
+                way += approach_and_back(f"T{i}", q_pre, q_t, pre_label=f"Pr{i}", info=info)
                 here = st.T[i, :3, 3]
                 continue
             notes.append({"target": int(i), "note": "pre-approach posture not found; direct approach"})
@@ -334,10 +381,10 @@ def motion_study(case: Case, seed: int, st: SampledTask, optimum: Mapping[str, A
                              "the motion goes through colliding postures"}
         log.warning("%s: %s", case.name, pool_note["note"])
     rng = rng_from(seed, *case.namespace, "motion")
-    picks = np.sort(rng.choice(reached, size=min(case.motion.n_targets, reached.size), replace=False))
-    way, notes = plan_waypoints(kin, st, r, p, picks, seed_from(seed, *case.namespace, "motion_ik"),
-                                ik_options(case, threads))
-    notes = ([pool_note] if pool_note else []) + notes
+    s_ik, opts = seed_from(seed, *case.namespace, "motion_ik"), ik_options(case, threads)
+    picks, pick_notes = pick_targets(kin, st, r, p, reached, min(case.motion.n_targets, reached.size), rng, s_ik, opts)
+    way, notes = plan_waypoints(kin, st, r, p, picks, s_ik, opts)
+    notes = ([pool_note] if pool_note else []) + pick_notes + notes
     way, planning = plan_motion(case, kin, st, p, way, seed)
     m = case.motion
     lim = motion_limits(case, kin, limits)
