@@ -164,7 +164,10 @@ def test_a_3d_view_plays_without_console_errors(tmp_path):
     good, bad = tmp_path / "good.html", tmp_path / "bad.html"
     good.write_text(viewer_html(data, "demo", "a demo motion"))
     bad.write_text(viewer_html(data, "demo", "a demo motion").replace("JSON.parse(", "JSON.parse('{' + "))
-    assert viewer_problems([good]) == []
+    still = tmp_path / "still.html"   # a design without a motion: one frame, nothing to play, not a problem
+    still.write_text(viewer_html(viewer_data("tomato7", [0.1223, 0.3633, 0.6, 0.287], t[:1], q[:1],
+                                             np.random.default_rng(0).random((10, 3))), "demo", "no motion"))
+    assert viewer_problems([good, still]) == []
     problems = viewer_problems([bad])
     assert any("did not draw" in p for p in problems) and any("console" in p for p in problems)
 

@@ -212,8 +212,9 @@ def alerts(case: Case, optimum: Mapping, motion: Mapping, fmu: Mapping) -> list[
                    f"({_values(st['objectives'], st['chosen'])} against {_values(st['objectives'], st['initial'])})")
     r = optimum.get("reach", {}).get("designs", {}).get("chosen")
     if r and r["unsettled"]:
-        out.append(f"reach of the chosen design is a lower bound: {r['unsettled']} targets neither reached nor proven "
-                   f"unreachable after {case.reach.escalation.max_starts} extra IK starts each")
+        k = r["unsettled"]
+        out.append(f"reach of the chosen design is a lower bound: {k} target{'s' if k != 1 else ''} neither reached "
+                   f"nor proven unreachable after {case.reach.escalation.max_starts} extra IK starts each")
     return out
 
 

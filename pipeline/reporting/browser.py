@@ -205,7 +205,8 @@ def front_page_problems(html: str | Path, title: str = FRONT_TITLE,
 
 def viewer_problems(pages: list[str | Path], wait_s: float = 1.2) -> list[str]:
     """Each 3-D view (pipeline/arms/designs.py) in headless Chromium: it draws on its canvas,
-    plays (the frame advances by itself) and leaves the console free of errors."""
+    plays (the frame advances by itself; a view of one frame, a design without a motion, has
+    nothing to play) and leaves the console free of errors."""
     problems = []
     if not pages:
         return problems
@@ -223,6 +224,8 @@ def viewer_problems(pages: list[str | Path], wait_s: float = 1.2) -> list[str]:
                 "let n = 0; for (let i = 3; i < x.length; i += 4) if (x[i] > 0) n++; return n;")
             if not a or not a.get("drawn"):
                 problems.append(f"{page}: the 3-D view did not draw")
+            elif a.get("frames") == 1:
+                pass   # a design without a motion (its case reached nothing): one frame, nothing to play
             elif not b or b["frame"] == a["frame"]:
                 problems.append(f"{page}: the 3-D view does not play (frame {a['frame']} of {a['frames']} twice)")
             if not ink:
