@@ -97,6 +97,16 @@ def test_planning_failure_is_reported_not_raised(world):
     assert rows[0]["planned"] and rows[0]["failed"] and len(vias[0]) == 0
 
 
+def _reached(tmp_path, task: dict):
+    """(kinematics, sampled task, IK options, kinematic reach at the arm file's design) of a task mapping."""
+    f = tmp_path / "task.yaml"
+    f.write_text(yaml.safe_dump(task))
+    st = sample_task(load_task(f), np.random.default_rng(0))
+    kin = kinematics(ARM)
+    opts = IKOptions(restarts=5)
+    return kin, st, opts, evaluate_task(kin, st, None, 1, opts)
+
+
 def test_target_reached_only_by_colliding_posture(tmp_path):
     """Two position targets: one 70 mm deep inside a block (a fruit in a dense canopy: tomato7's
     end effector body begins 50 mm behind the tool point, so every posture reaching it enters the
@@ -106,12 +116,7 @@ def test_target_reached_only_by_colliding_posture(tmp_path):
             "target_sets": [{"name": "pts", "generator": {"kind": "explicit", "points": [[0, 680, 400], [0, 450, 700]]},
                              "target": {"kind": "position"}}],
             "obstacles": [{"name": "block", "kind": "box", "centre": [0, 710, 400], "size": [400, 200, 400]}]}
-    f = tmp_path / "task.yaml"
-    f.write_text(yaml.safe_dump(task))
-    st = sample_task(load_task(f), np.random.default_rng(0))
-    kin = kinematics(ARM)
-    opts = IKOptions(restarts=5)
-    r = evaluate_task(kin, st, None, 1, opts)
+    kin, st, opts, r = _reached(tmp_path, task)
     check = collision_check(kin, st, tries=16)
     out = collision_free_many(check, kin, st, [r], [kin.arm.p0], 2, opts)[0]
     assert out.reachable.tolist() == [True, True]
@@ -130,12 +135,7 @@ def test_motion_targets_skip_a_colliding_pre_approach(tmp_path, monkeypatch):
                                                            "points": [[0, 450, 700], [100, 450, 650], [-100, 450, 650]]},
                              "target": {"kind": "position"}, "pre_approach": 50}],
             "obstacles": [{"name": "floor", "kind": "half_space", "normal": [0, 0, 1], "offset": -800}]}
-    f = tmp_path / "task.yaml"
-    f.write_text(yaml.safe_dump(task))
-    st = sample_task(load_task(f), np.random.default_rng(0))
-    kin = kinematics(ARM)
-    opts = IKOptions(restarts=5)
-    r = evaluate_task(kin, st, None, 1, opts)
+    kin, st, opts, r = _reached(tmp_path, task)
     r = collision_free_many(collision_check(kin, st, tries=4), kin, st, [r], [kin.arm.p0], 2, opts)[0]
     assert r.collision_free.all()
     real = study.closest

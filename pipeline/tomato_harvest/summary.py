@@ -217,7 +217,7 @@ def motion_rows(manifest: Mapping[str, Any] | None) -> list[Headline]:
     the smallest clearance along the motions as executed (planned segments' paths)."""
     if not manifest:
         return []
-    from pipeline.toolkit.planning import executed_clearance
+    from pipeline.toolkit.planning import executed_clearance_row
     bunches = manifest["scene"]["bunches"]
     picked = sum(len(b["picked_rows"]) for b in bunches)
     tried = picked + sum(len(b["skipped_rows"]) for b in bunches)
@@ -230,13 +230,8 @@ def motion_rows(manifest: Mapping[str, Any] | None) -> list[Headline]:
                              "pre-approach posture whose bodies clear the bunch's main stem (a capsule) by its margin "
                              "and each other; the others were skipped"
                              + ("" if reports else "; collision check off (tomato_harvest.motions.collision.use)")))
-    got = [executed_clearance(r) for r in reports]
-    got = [g for g in got if g[0] is not None]
-    if got:
-        rows.append(Headline("smallest clearance along the picking motions", "m", None, min(g[0] for g in got),
-                             f"surface distance less the margin over {sum(g[2] for g in got)} segments as executed, "
-                             f"{sum(g[1] for g in got)} of them planned around the plant (OMPL); the FMU check "
-                             "reports it along the simulated path"))
+    row = executed_clearance_row("smallest clearance along the picking motions", reports, "the plant")
+    rows += [row] if row else []
     return rows
 
 

@@ -241,18 +241,14 @@ def motion_rows(manifest: Mapping[str, Any] | None) -> list[Headline]:
     col = (manifest or {}).get("scene", {}).get("collision")
     if not col or not col.get("use"):
         return []
-    from pipeline.toolkit.planning import executed_clearance
+    from pipeline.toolkit.planning import executed_clearance_row
     rows = [Headline("collision-free share of the reachable cutting forms (paper's design)", "%", None,
                      100.0 * col["collision_free_share"],
                      f"{col['collision_free_forms']} of {col['reachable_forms']} reachable forms have a cutting and "
                      "pre-approach posture whose bodies clear the form's branch capsule by its margin")]
-    got = [executed_clearance(r) for r in (col.get("planning") or {}).values() if r.get("use")]
-    got = [g for g in got if g[0] is not None]
-    if got:
-        rows.append(Headline("smallest clearance along the pruning motions", "m", None, min(g[0] for g in got),
-                             f"surface distance less the margin over {sum(g[2] for g in got)} segments as executed, "
-                             f"{sum(g[1] for g in got)} of them planned around the branches (OMPL); the FMU check "
-                             "reports it along the simulated path"))
+    row = executed_clearance_row("smallest clearance along the pruning motions",
+                                 [r for r in (col.get("planning") or {}).values() if r.get("use")], "the branches")
+    rows += [row] if row else []
     return rows
 
 

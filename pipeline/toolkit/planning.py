@@ -173,3 +173,15 @@ def executed_clearance(report: Mapping) -> tuple[float | None, int, int]:
          else r["straight_clearance_m"] for r in rows]
     return (float(min(c)) if c else None), int(sum(bool(r.get("planned")) for r in rows)), len(rows)
 
+
+def executed_clearance_row(quantity: str, reports, around: str):
+    """The summary row of the smallest clearance over the motions' reports (:func:`executed_clearance`),
+    or None without segments; ``around``: what the planned segments avoided (e.g. "the plant")."""
+    from pipeline.core.summary import Headline
+    got = [g for g in (executed_clearance(r) for r in reports) if g[0] is not None]
+    if not got:
+        return None
+    return Headline(quantity, "m", None, min(g[0] for g in got),
+                    f"surface distance less the margin over {sum(g[2] for g in got)} segments as executed, "
+                    f"{sum(g[1] for g in got)} of them planned around {around} (OMPL); the FMU check reports it "
+                    "along the simulated path")
