@@ -10,7 +10,7 @@ from casadi_models.arm_files import available_arms
 from casadi_models.ik import pose_errors
 from casadi_models.kinematics import kinematics
 from pipeline.ik.baselines import (PAPER_TABLE3, IpoptSolver, PSOOptions, pso_fitness, pso_single, reachable_targets,
-                                   rpy, rtb_available, rtb_robot, run_benchmark, solve_pso, solve_rtb,
+                                   rpy, rtb_available, rtb_robot, run_benchmark, run_engine, solve_pso, solve_rtb,
                                    write_benchmark)
 from pipeline.toolkit.sampling import rng_from
 
@@ -91,6 +91,25 @@ def test_benchmark_writes_tables_and_summary(tmp_path):
     eng = [r for r in result["rows"] if r["method"].startswith("engine")]
     assert all(r["success_rate"] == 1.0 for r in eng)
     assert [r["max_iterations"] for r in result["table3"]] == [50, 200]
+
+
+def test_the_engine_job_s_rows_enter_the_benchmark_as_they_were_timed():
+    """Rule ik_engine times the engine on every core, rule ik_benchmark the baselines and the
+    engine's one-thread row on one: the all-cores row (through JSON, as between the jobs) is the
+    benchmark's, ratios computed on it."""
+    cfg = {"n_targets": 10, "pso_targets": 1, "ipopt_targets": 2, "rtb_targets": 0, "repeats": 1,
+           "tol_pos_m": 1e-5, "tol_rot_rad": 1e-5, "max_iter": 40, "restarts": 100,
+           "table3_poses": 1, "table3_iterations": [50]}
+    engine = json.loads(json.dumps(run_engine(["tomato7"], cfg, seed=1, log=lambda *a: None)))
+    result = run_benchmark(["tomato7"], cfg, seed=1, log=lambda *a: None, engine=engine)
+    rows = [r for r in result["rows"] if r["method"].startswith("engine")]
+    assert len(engine["rows"]["tomato7"]) == 1 and len(rows) == 2
+    assert rows[0]["solves_per_s"] == engine["rows"]["tomato7"][0]["solves_per_s"]
+    assert rows[-1]["threads"] == 1 and result["cores"] == engine["cores"]
+    pso = next(r for r in result["rows"] if r["method"] == "PSO")
+    assert rows[0]["ratio_vs_pso"] == pytest.approx(rows[0]["solves_per_s"] / pso["solves_per_s"])
+    with pytest.raises(ValueError, match="engine timing is of arms"):
+        run_benchmark(["apple6"], cfg, seed=1, log=lambda *a: None, engine=engine)
 
 
 def test_wilson_interval_matches_scipy():

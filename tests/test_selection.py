@@ -252,7 +252,7 @@ def test_codesign_only_with_a_dynamics_arm_adds_that_arms_torque_check(tmp_path)
     assert all(rules[r] == 1 for r in dyn)
     assert {j["wildcards"] for j in jobs if j["rule"] in dyn - {"fmu_torques"}} == {"arm=tomato7"}
     assert [j["output"] for j in jobs if j["rule"] == "fmu_build"] == ["results/_build/fmus/arm_servo_tomato7.fmu"]
-    assert not {j["rule"] for j in jobs} & {"fk_check", "ik_benchmark", "fmu_reference", "baselines_summary",
+    assert not {j["rule"] for j in jobs} & {"fk_check", "ik_engine", "ik_benchmark", "fmu_reference", "baselines_summary",
                                             "tomato_harvest_summary", "apple_summary"}
 
 
@@ -275,7 +275,7 @@ def test_smoke_config_plans_every_study_as_before(tmp_path):
     assert rules["codesign_summary"] == rules["codesign_urdf"] == len(cases)
     assert rules["design_urdf"] == len(cfg["urdf_check"]["designs"]) and rules["fmu_reference"] == 1
     for summary in ("tomato_harvest_summary", "tomato_prune_summary", "apple_summary", "vine_summary",
-                    "baselines_summary", "ik_benchmark", "fmu_summary", "report_pdf", "speed_record"):
+                    "baselines_summary", "ik_engine", "ik_benchmark", "fmu_summary", "report_pdf", "speed_record"):
         assert rules[summary] == 1, summary
     sweeps = cfg["codesign"]["sweeps"]
     assert rules["codesign_sweep_atlas"] == len(sweeps)

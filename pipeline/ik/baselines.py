@@ -348,15 +348,14 @@ def sized_run(solve, success, cap: int, sz: Sizing) -> tuple[list, np.ndarray, d
                            "target_ratio_rel_halfwidth": sz.ratio_rel_halfwidth, "target_success_halfwidth": sz.success_halfwidth}
 
 
-def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *, pso_targets: int,
-                  ipopt_targets: int, rtb_targets: int, repeats: int, log=print,
-                  sizing: Sizing | None = None) -> list[dict]:
-    """Every method on the same reachable targets of one arm; one row per method. The per-pose
-    baselines run on the first targets, as many as ``sizing`` needs (the ``*_targets`` are caps)."""
+def engine_rows(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, repeats: int, log=print,
+                threads_list: tuple[int, ...] = (0, 1)) -> list[dict]:
+    """The engine's rows of one arm on the benchmark's reachable targets, one per entry of
+    ``threads_list``: 0 = all cores (the job's threads), 1 = one thread."""
     arm = kin.arm.name
     T, _ = reachable_targets(kin, n_targets, seed)
     rows = []
-    for threads in (0, 1):
+    for threads in threads_list:
         o = replace(opts, threads=threads)
         res, secs = time_engine(kin, T, seed, o, repeats)
         used = threads_for(threads, len(T))
@@ -364,6 +363,23 @@ def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *
                      "solves_per_s_range": [len(T) / float(secs.max()), len(T) / float(secs.min())]})
         log(f"{arm}: engine threads={used}: {rows[-1]['solves_per_s']:.0f} solves/s, "
             f"success {rows[-1]['success_rate']:.4f}")
+    return rows
+
+
+def benchmark_arm(kin: Kinematics, n_targets: int, seed: int, opts: IKOptions, *, pso_targets: int,
+                  ipopt_targets: int, rtb_targets: int, repeats: int, log=print,
+                  sizing: Sizing | None = None, engine: list[dict] | None = None) -> list[dict]:
+    """Every method on the same reachable targets of one arm; one row per method. The per-pose
+    baselines run on the first targets, as many as ``sizing`` needs (the ``*_targets`` are caps).
+    ``engine``: the arm's all-cores engine row(s), timed before (rule ik_engine, which holds every
+    core the run gives it; this job, single-threaded, holds one); the one-thread row is then timed
+    here, beside the baselines under the same conditions. None: every engine row timed here."""
+    arm = kin.arm.name
+    T, _ = reachable_targets(kin, n_targets, seed)
+    if engine is None:
+        rows = engine_rows(kin, n_targets, seed, opts, repeats, log)
+    else:
+        rows = [dict(r) for r in engine] + engine_rows(kin, n_targets, seed, opts, repeats, log, threads_list=(1,))
     sz = sizing or Sizing()
     ok = lambda Q, its, Tk: _result(kin, Tk, kin.arm.p0, Q, its, opts).success  # noqa: E731
     pso = PSOOptions()
@@ -507,26 +523,48 @@ def load_average() -> list[float]:
     return [round(x, 2) for x in os.getloadavg()]
 
 
-def run_benchmark(arms: list[str], cfg: dict, seed: int, log=print) -> dict:
-    """The whole IK benchmark: per-arm method rows, the Table 3 reproduction, machine load."""
+def _engine_options(cfg: dict) -> IKOptions:
+    return IKOptions(tol_pos_m=cfg["tol_pos_m"], tol_rot_rad=cfg["tol_rot_rad"], max_iter=cfg["max_iter"],
+                     restarts=cfg["restarts"])
+
+
+def run_engine(arms: list[str], cfg: dict, seed: int, log=print) -> dict:
+    """The engine on every core of the job (rule ik_engine, which holds them all): per arm, its
+    all-cores row (:func:`engine_rows`), with the machine's load and cores."""
     from casadi_models.kinematics import kinematics
 
-    opts = IKOptions(tol_pos_m=cfg["tol_pos_m"], tol_rot_rad=cfg["tol_rot_rad"], max_iter=cfg["max_iter"],
-                     restarts=cfg["restarts"])
     load_before = load_average()
+    rows = {arm: engine_rows(kinematics(arm), cfg["n_targets"], seed, _engine_options(cfg), cfg["repeats"], log,
+                             threads_list=(0,))
+            for arm in arms}
+    return {"arms": list(arms), "rows": rows, "load_before": load_before, "cores": _cores()}
+
+
+def run_benchmark(arms: list[str], cfg: dict, seed: int, log=print, engine: dict | None = None) -> dict:
+    """The whole IK benchmark: per-arm method rows, the Table 3 reproduction, machine load.
+    ``engine``: :func:`run_engine`'s result for the same arms and settings (rule ik_engine), whose
+    all-cores rows are taken as they were timed there; None: every engine row is timed here."""
+    from casadi_models.kinematics import kinematics
+
+    if engine is not None and list(engine["arms"]) != list(arms):
+        raise ValueError(f"IK benchmark: the engine timing is of arms {engine['arms']}, this run of {list(arms)}")
+    opts = _engine_options(cfg)
+    load_before = engine["load_before"] if engine is not None else load_average()
     sz = Sizing(**cfg.get("sizing", {}))
     rows = []
     for arm in arms:
         rows += benchmark_arm(kinematics(arm), cfg["n_targets"], seed, opts, pso_targets=cfg["pso_targets"],
                               ipopt_targets=cfg["ipopt_targets"], rtb_targets=cfg["rtb_targets"],
-                              repeats=cfg["repeats"], log=log, sizing=sz)
+                              repeats=cfg["repeats"], log=log, sizing=sz,
+                              engine=None if engine is None else engine["rows"][arm])
     t3 = table3(kinematics("tomato7"), cfg["table3_poses"], cfg["table3_iterations"], seed, log=log)
     pc = cfg.get("table3_path")
     t3p = [r for start in (pc["starts"] if pc else [])
            for r in table3_path(kinematics("tomato7"), cfg["table3_poses"], pc["iterations"], pc["steps"],
                                 np.radians(pc["spread_deg"]), seed, start, log=log)]
     return {"arms": list(arms), "rows": rows, "table3": t3, "table3_path": t3p, "load_before": load_before,
-            "load_after": load_average(), "cores": _cores(), "options": opts.__dict__}
+            "load_after": load_average(), "cores": engine["cores"] if engine is not None else _cores(),
+            "options": opts.__dict__}
 
 
 def plot_table3(rows: list[dict], path: str | Path, path_rows: list[dict] | None = None) -> None:
@@ -570,7 +608,9 @@ Levenberg-Marquardt driver with joint limits clamped at every step, OpenMP over 
 restarts for failures only), by the particle swarm of Peng et al. 2024 (60 particles, Eq. 7-10),
 by per-pose IPOPT and by roboticstoolbox's ik_LM. Success is judged for every method from the
 true position and rotation error of the returned joints. Table 3 of Peng et al. (PSO time and
-fitness against the iteration cap) is re-run on seeded poses.
+fitness against the iteration cap) is re-run on seeded poses. The engine's rate on every core is
+timed in a job that holds them all; its one-thread rate and the single-threaded baselines are
+timed in a job that holds one core, beside whatever job the run puts on the others.
 """
 
 ASSUMPTIONS = (

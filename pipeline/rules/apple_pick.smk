@@ -16,6 +16,7 @@ localrules:
 
 
 rule apple_workspace:
+    priority: PRIORITY["apple_workspace"]
     input:
         arm=arm_file_relpath(APPLE["arm"]),
     output:

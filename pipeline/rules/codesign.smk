@@ -16,6 +16,7 @@ localrules:
 
 
 rule codesign_task:
+    priority: PRIORITY["codesign_task"]
     input:
         task=lambda w: CASE_CFG[w.case]["task"],
         arm=lambda w: arm_file_relpath(CASE_CFG[w.case]["arm"]),
@@ -46,6 +47,7 @@ rule codesign_task:
 
 
 rule codesign_optimise:
+    priority: PRIORITY["codesign_optimise"]
     input:
         task=lambda w: CASE_CFG[w.case]["task"],
         arm=lambda w: arm_file_relpath(CASE_CFG[w.case]["arm"]),
@@ -89,6 +91,7 @@ rule codesign_optimise:
 
 
 rule codesign_motion:
+    priority: PRIORITY["codesign_motion"]
     input:
         task=lambda w: CASE_CFG[w.case]["task"],
         arm=lambda w: arm_file_relpath(CASE_CFG[w.case]["arm"]),

@@ -23,6 +23,28 @@ FIGURE_VALUES = {}
 FMU_PARTS = None
 DESIGN_CARDS = {}  # designed-arm cards (report_designs.smk): none unless that rule file finds designs
 
+# Scheduling: the jobs that head long chains start first (longest first), the many short ones
+# fill the gaps beside them and at the end. Snakemake's scheduler picks, among the jobs that are
+# ready, those of the highest `priority:` first (then the most cores busy); with every priority 0
+# it started the co-design NSGA-II (80 s) late in a full run, and its chain of motion, FMU check
+# and card then ran alone on one core. Each value is about the seconds of wall time from the
+# job's start to the end of its chain, measured on the full run (2 cores, 2026-12-22); a rule not
+# listed has priority 0. Only the order matters; no result depends on it.
+# ik_engine first of all: it holds every core (pipeline/workflow/threads.py), so it must start
+# while they are all free, above any pair of one-core jobs.
+PRIORITY = {
+    "ik_engine": 1000, "ik_benchmark": 107,
+    "codesign_task": 105, "codesign_optimise": 100, "codesign_motion": 25,
+    "tomato_harvest_task_space": 95, "tomato_harvest_optimise": 90,
+    "tomato_harvest_compare": 25, "tomato_harvest_validate": 20,
+    "vine_indices": 95, "vine_optimisation": 80, "vine_planning": 50,
+    "tomato_prune_sensitivity": 80,
+    "tomato_prune_task_space": 75, "tomato_prune_reach": 70, "tomato_prune_posture": 65,
+    "tomato_prune_optimise": 55, "tomato_prune_casadi": 46, "tomato_prune_motions": 35,
+    "apple_workspace": 30,
+}
+
+
 # Every figure and table registered for the reports: path pattern (may hold wildcards),
 # caption file (relative to the workflow root), category (study) and subcategory (step).
 # The HTML report gets them through report(); the PDF report reads this list.

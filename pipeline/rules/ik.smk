@@ -1,10 +1,35 @@
-# Batched IK engine: benchmark against Peng et al.'s PSO, per-pose IPOPT and roboticstoolbox,
+# Batched IK engine (rule ik_engine): benchmark (rule ik_benchmark) against Peng et al.'s PSO, per-pose IPOPT and roboticstoolbox,
 # and the reproduction of Peng et al.'s Table 3.
 
 
-rule ik_benchmark:
+# The engine's all-cores rate is timed in a job of its own that holds every core (under a
+# second of work); the single-threaded baselines (PSO, IPOPT, roboticstoolbox, Table 3: about
+# 100 s of a full run) and the engine's one-thread rate, timed beside them, hold one core.
+rule ik_engine:
+    priority: PRIORITY["ik_engine"]
     input:
         arms=[arm_file_relpath(a) for a in config["ik"]["arms"]],
+    output:
+        json=f"{RESULTS}/ik/engine.json",
+    params:
+        ik=config["ik"],
+        seed=config["seed"],
+    log:
+        f"{RESULTS}/logs/ik/engine.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/ik/engine.tsv"
+    conda:
+        ENV
+    threads: 4  # not workflow.cores: a cluster run has no total number of cores
+    script:
+        "../scripts/ik_engine.py"
+
+
+rule ik_benchmark:
+    priority: PRIORITY["ik_benchmark"]
+    input:
+        arms=[arm_file_relpath(a) for a in config["ik"]["arms"]],
+        engine=f"{RESULTS}/ik/engine.json",
     output:
         csv=figure(
             f"{RESULTS}/ik/benchmark.csv",
@@ -34,7 +59,7 @@ rule ik_benchmark:
         f"{RESULTS}/benchmarks/ik/benchmark.tsv"
     conda:
         ENV
-    threads: 4  # not workflow.cores: a cluster run has no total number of cores
+    threads: 1  # the baselines are single-threaded; the engine was timed in ik_engine
     script:
         "../scripts/ik_benchmark.py"
 

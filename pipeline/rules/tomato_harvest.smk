@@ -13,6 +13,7 @@ localrules:
 
 
 rule tomato_harvest_task_space:
+    priority: PRIORITY["tomato_harvest_task_space"]
     input:
         arm=arm_file_relpath(TOMATO["arm"]),
     output:
@@ -39,6 +40,7 @@ rule tomato_harvest_task_space:
 
 
 rule tomato_harvest_optimise:
+    priority: PRIORITY["tomato_harvest_optimise"]
     input:
         arm=arm_file_relpath(TOMATO["arm"]),
         poses=f"{TOMATO_DIR}/poses.parquet",
@@ -69,6 +71,7 @@ rule tomato_harvest_optimise:
 
 
 rule tomato_harvest_compare:
+    priority: PRIORITY["tomato_harvest_compare"]
     input:
         arm=arm_file_relpath(TOMATO["arm"]),
         poses=f"{TOMATO_DIR}/poses.parquet",
@@ -90,6 +93,7 @@ rule tomato_harvest_compare:
 
 
 rule tomato_harvest_validate:
+    priority: PRIORITY["tomato_harvest_validate"]
     input:
         arm=arm_file_relpath(TOMATO["arm"]),
         poses=f"{TOMATO_DIR}/poses.parquet",

@@ -16,6 +16,7 @@ localrules:
 
 
 rule tomato_prune_task_space:
+    priority: PRIORITY["tomato_prune_task_space"]
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
     output:
@@ -34,6 +35,7 @@ rule tomato_prune_task_space:
 
 
 rule tomato_prune_reach:
+    priority: PRIORITY["tomato_prune_reach"]
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
         task=f"{PRUNE_DIR}/task_space.npz",
@@ -53,6 +55,7 @@ rule tomato_prune_reach:
 
 
 rule tomato_prune_posture:
+    priority: PRIORITY["tomato_prune_posture"]
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
         task=f"{PRUNE_DIR}/task_space.npz",
@@ -94,6 +97,7 @@ rule tomato_prune_posture:
 
 
 rule tomato_prune_optimise:
+    priority: PRIORITY["tomato_prune_optimise"]
     input:
         map=f"{PRUNE_DIR}/reach_map.npz",
     output:
@@ -127,6 +131,7 @@ rule tomato_prune_optimise:
 
 
 rule tomato_prune_casadi:
+    priority: PRIORITY["tomato_prune_casadi"]
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
         task=f"{PRUNE_DIR}/task_space.npz",
@@ -156,6 +161,7 @@ rule tomato_prune_casadi:
 
 
 rule tomato_prune_sensitivity:
+    priority: PRIORITY["tomato_prune_sensitivity"]
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
     output:
@@ -221,6 +227,7 @@ PRUNE_MOTIONS = [f"{PRUNE_DIR}/motions/prune_{k}.csv" for k in range(PRUNE["moti
 
 
 rule tomato_prune_motions:
+    priority: PRIORITY["tomato_prune_motions"]
     input:
         arm=arm_file_relpath(PRUNE["arm"]),
         task=f"{PRUNE_DIR}/task_space.npz",

@@ -14,6 +14,7 @@ localrules:
 
 
 rule vine_indices:
+    priority: PRIORITY["vine_indices"]
     input:
         arm=arm_file_relpath(VINE["arm_section"]),
         parent=arm_file_relpath(VINE["arm"]),  # the section is a view of the 7R arm file
@@ -41,6 +42,7 @@ rule vine_indices:
 
 
 rule vine_optimisation:
+    priority: PRIORITY["vine_optimisation"]
     input:
         indices=f"{VINE_DIR}/indices.json",
         table=f"{VINE_DIR}/ratio_table.csv",
@@ -157,6 +159,7 @@ if "vine_prune" in STUDIES:
 
 
 rule vine_planning:
+    priority: PRIORITY["vine_planning"]
     input:
         arm=arm_file_relpath(VINE["arm"]),
     output:

@@ -8,9 +8,10 @@ default-resources:
 
 # Threads of the rules calling the IK engine (OpenMP; Snakemake sets $OMP_NUM_THREADS to
 # them, a cluster job asks for them as CPUs). The same as the rule files' `threads:`,
-# written out as the place to raise them for bigger nodes; locally they are capped at --cores.
+# written out as the place to raise them for bigger nodes; locally (bin/run) they are capped at
+# half of --cores, at least 1, but ik_engine's (pipeline/workflow/threads.py).
 set-threads:
-  ik_benchmark: 4
+  ik_engine: 4             # ik_benchmark's baselines are single-threaded (1, the rule's)
   apple_ik_check: 2
   vine_evaluation: 4
   vine_readings_evaluation: 4
@@ -24,7 +25,7 @@ set-threads:
 # results/benchmarks/**/<rule>.tsv; requests are about 2x memory (>= 1000 MB) and
 # >= 5x time (>= 10 min). Scale them with the sizes of a larger sweep.
 set-resources:
-  ik_benchmark:             # 140 s, 177 MB (PSO Table 3 dominates; runs 1 and all threads)
+  ik_benchmark:             # 107 s, 177 MB (PSO Table 3 dominates; one thread; the engine: ik_engine)
     mem_mb: 1000
     runtime: 30
   tomato_prune_posture:     # 50 s, 585 MB

@@ -54,17 +54,17 @@ echo "[slurm smoke] $jobs Slurm jobs in $(( $(date +%s) - start )) s; $(find "$w
 # Design-sweep cases (names <sweep>__...) as Slurm jobs: their log paths hold the wildcards.
 sweep_jobs=$(grep "has been submitted with SLURM jobid" "$work/slurm/run.log" | grep -c "__" || true)
 echo "[slurm smoke] design-sweep case jobs submitted to Slurm: $sweep_jobs"
-# profiles/default asks 4 threads for ik_benchmark; on smaller nodes it must get $max.
-bench_log=$work/slurm/results/smoke/logs/ik/benchmark.log
+# profiles/default asks 4 threads for ik_engine (the IK engine's timing); on smaller nodes it must get $max.
+bench_log=$work/slurm/results/smoke/logs/ik/engine.log
 if [ -f "$bench_log" ]; then
   first=$(head -1 "$bench_log")
-  echo "[slurm smoke] ik_benchmark: $first"
+  echo "[slurm smoke] ik_engine: $first"
   want=$(( max < 4 ? max : 4 ))
   case "$first" in *"OMP_NUM_THREADS=$want,"*) ;; *)
-    echo "[slurm smoke] ik_benchmark did not run on $want threads" >&2; exit 1 ;; esac
+    echo "[slurm smoke] ik_engine did not run on $want threads" >&2; exit 1 ;; esac
 elif [ -z "${SLURM_TARGETS:-}" ] || [[ " $SLURM_TARGETS " == *" results/smoke/ik/"* ]]; then
-  echo "[slurm smoke] ik_benchmark ran but wrote no log ($bench_log)" >&2; exit 1
+  echo "[slurm smoke] ik_engine ran but wrote no log ($bench_log)" >&2; exit 1
 else
-  echo "[slurm smoke] ik_benchmark not among SLURM_TARGETS: its thread cap not checked"
+  echo "[slurm smoke] ik_engine not among SLURM_TARGETS: its thread cap not checked"
 fi
 "$py" "$root/tests/fake_cluster/compare.py" ${SLURM_TARGETS:+--subset} "$ref" "$work/slurm" smoke
