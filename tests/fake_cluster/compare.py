@@ -25,7 +25,8 @@ TIMING_KEY = re.compile(r"runtime|versions|^cpu_s|_per_s$|_per_s_|_us$|^ratio_vs
 
 def is_timing_row(row: dict) -> bool:
     """A headline row whose value is a measured time or speed."""
-    return row["unit"] in ("s", "1/s") or "speed-up" in row["quantity"] or "faster" in row["note"] \
+    return row["unit"] in ("s", "1/s") or re.fullmatch(r"(forms|solves|designs|queries)/s", row["unit"]) is not None \
+        or "speed-up" in row["quantity"] or "faster" in row["note"] \
         or "the paper's time" in row["note"] or "load average" in row["note"] \
         or ("time" in row["quantity"] and "ratio" in row["quantity"])  # a ratio of two timings
 
