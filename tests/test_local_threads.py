@@ -1,9 +1,10 @@
 """Threads of the multi-threaded rules on a local run (pipeline/workflow/threads.py, bin/run)."""
+import os
 import subprocess
 
 import pytest
 
-from pipeline.workflow.threads import ALL_CORES, PROFILE, local_threads
+from pipeline.workflow.threads import ALL_CORES, PROFILE, local_threads, parse_cores
 
 
 def _profile(tmp_path, text):
@@ -39,3 +40,11 @@ def test_bin_run_passes_the_caps_and_ends_their_list_before_the_targets():
 def test_no_cores_is_refused():
     with pytest.raises(ValueError, match="cores = 0"):
         local_threads(0)
+
+
+def test_cores_all_is_this_machines_and_a_bad_value_is_named_before_any_job(tmp_path):
+    assert parse_cores("all") >= 1 and parse_cores("3") == 3
+    out = subprocess.run(["bash", "bin/run", "smoke", "-n"], capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "CORES": "x"})
+    assert out.returncode == 2 and "CORES = 'x': expected a positive integer or 'all'" in out.stderr
+    assert "Traceback" not in out.stderr

@@ -17,6 +17,7 @@ threads (the engine's restarts are keyed by target, not by thread).
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 import yaml
@@ -37,11 +38,21 @@ def local_threads(cores: int, profile: Path = PROFILE) -> dict[str, int]:
             if rule not in ALL_CORES and int(n) > cap}
 
 
+def parse_cores(value: str) -> int:
+    """``--cores`` as Snakemake takes it: a positive integer, or ``all`` (the cores this process
+    may run on)."""
+    if value.strip() == "all":
+        return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if not value.strip().isdigit() or int(value) < 1:
+        raise argparse.ArgumentTypeError(f"CORES = {value!r}: expected a positive integer or 'all'")
+    return int(value)
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     loc = sub.add_parser("local", help="rule=threads overrides of a local run")
-    loc.add_argument("--cores", type=int, required=True)
+    loc.add_argument("--cores", type=parse_cores, required=True, help="a positive integer or 'all'")
     a = ap.parse_args(argv)
     for rule, n in local_threads(a.cores).items():
         print(f"{rule}={n}")
