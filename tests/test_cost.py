@@ -169,9 +169,10 @@ def test_each_calibration_run_is_priced_at_its_measured_cpu_time(rates):
 
 def test_the_full_config_is_estimated_within_a_factor_2_of_its_measured_cpu_time(rates, full):
     # The quarter run has every job of the full DAG (same arms, cases and studies). A full run
-    # on this machine (README, 2026-12-18) took 28 CPU-minutes, 22.4 of them summed over the jobs.
+    # on this machine (docs/usage.md, Run times, 2026-12-22) took 956 CPU-s summed over its jobs
+    # (job logs; 22.4 CPU-min on 2026-12-18, before issue 26's changes).
     est = estimate(_jobs_of(rates, "quarter"), full, rates)
-    assert 22.4 * 60 / 2 <= est.total_s <= 22.4 * 60 * 2
+    assert 956 / 2 <= est.total_s <= 956 * 2
     assert est.total_s < cost.threshold_s()      # the shipped full config runs without asking
 
 
