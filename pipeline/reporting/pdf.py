@@ -241,11 +241,51 @@ def render_rst(text: str, source: str, config: Mapping[str, Any],
 MAX_IMAGE_HEIGHT_MM = 205.0  # figure img max-height in report.css
 
 
+def png_text(path: str | Path) -> dict[str, str]:
+    """The text chunks (tEXt, zTXt, iTXt) of a PNG, read from its chunk list without decoding
+    the image (Pillow's ``Image.text`` decodes every pixel first: the report read its 130
+    figures' records at two decodes each)."""
+    import struct
+    import zlib
+
+    out: dict[str, str] = {}
+    with open(path, "rb") as fh:
+        if fh.read(8) != b"\x89PNG\r\n\x1a\n":
+            return out
+        while True:
+            head = fh.read(8)
+            if len(head) < 8:
+                return out
+            n, kind = struct.unpack(">I4s", head)
+            if kind == b"IDAT" or kind == b"IEND":
+                fh.seek(n + 4, 1)
+                if kind == b"IEND":
+                    return out
+                continue
+            data = fh.read(n)
+            fh.seek(4, 1)  # CRC
+            try:
+                if kind == b"tEXt":
+                    key, _, value = data.partition(b"\0")
+                    out[key.decode("latin-1")] = value.decode("latin-1")
+                elif kind == b"zTXt":
+                    key, _, rest = data.partition(b"\0")
+                    out[key.decode("latin-1")] = zlib.decompress(rest[1:]).decode("latin-1")
+                elif kind == b"iTXt":
+                    key, _, rest = data.partition(b"\0")
+                    compressed, rest = rest[0], rest[2:]
+                    _lang, _, rest = rest.partition(b"\0")
+                    _tkey, _, value = rest.partition(b"\0")
+                    out[key.decode("latin-1")] = (zlib.decompress(value) if compressed else value).decode("utf-8")
+            except (zlib.error, UnicodeDecodeError, IndexError):
+                continue  # a damaged chunk is not a record
+
+
 def image_size_mm(path: str | Path) -> tuple[float, float]:
     """Native width and height of an image at its own resolution [mm]."""
     from PIL import Image
 
-    with Image.open(path) as im:
+    with Image.open(path) as im:  # reads the header only
         dpi = float((im.info.get("dpi") or (DEFAULT_DPI,))[0]) or DEFAULT_DPI
         return im.size[0] / dpi * 25.4, im.size[1] / dpi * 25.4
 
@@ -262,14 +302,11 @@ def image_width_mm(path: str | Path, max_width_mm: float = TEXT_WIDTH_MM) -> flo
 def print_font_pt(path: str | Path, printed_width_mm: float) -> float | None:
     """Smallest font of a PNG saved by pipeline.core.plotting.save at its printed width [pt];
     None when the file carries no font record."""
-    from PIL import Image
-
     from pipeline.core.plotting import MIN_FONT_KEY
 
     if Path(path).suffix.lower() != ".png":
         return None
-    with Image.open(path) as im:
-        native = im.text.get(MIN_FONT_KEY) if hasattr(im, "text") else None
+    native = png_text(path).get(MIN_FONT_KEY)
     if native is None:
         return None
     return float(native) * printed_width_mm / image_size_mm(path)[0]
@@ -278,14 +315,11 @@ def print_font_pt(path: str | Path, printed_width_mm: float) -> float | None:
 def figure_layout(path: str | Path) -> dict[str, list[str]] | None:
     """The layout record a PNG saved by pipeline.core.plotting.save carries (overlapping texts,
     legends over data, near-empty axes); None without one."""
-    from PIL import Image
-
     from pipeline.core.plotting import LAYOUT_KEY
 
     if Path(path).suffix.lower() != ".png":
         return None
-    with Image.open(path) as im:
-        raw = im.text.get(LAYOUT_KEY) if hasattr(im, "text") else None
+    raw = png_text(path).get(LAYOUT_KEY)
     return None if raw is None else json.loads(raw)
 
 
