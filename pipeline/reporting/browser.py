@@ -102,9 +102,15 @@ def walk_report(html: str | Path, timeout_s: float = 5.0) -> Walk:
         time.sleep(1.0)
         cats = d.execute_script("return categories")
         w.categories = sorted(cats)
-        for cat in w.categories:
-            d.get(url)  # once per category (the page is large); subcategories via the breadcrumb
-            time.sleep(0.5)
+        for k, cat in enumerate(w.categories):
+            # back to the top menu by its breadcrumb, as a reader goes (loading the 34 MB page
+            # again took 3 s a category); from a fresh page where that link is missing
+            if k:
+                try:
+                    _click_text(d, "Results")
+                except LookupError:
+                    d.get(url)
+                    time.sleep(0.5)
             for sub in sorted(cats[cat]):
                 for attempt in range(2):  # via the breadcrumb; else from a fresh page
                     try:
@@ -203,21 +209,31 @@ def front_page_problems(html: str | Path, title: str = FRONT_TITLE,
     return problems
 
 
-def viewer_problems(pages: list[str | Path], wait_s: float = 1.2) -> list[str]:
-    """Each 3-D view (pipeline/arms/designs.py) in headless Chromium: it draws on its canvas,
-    plays (the frame advances by itself; a view of one frame, a design without a motion, has
-    nothing to play) and leaves the console free of errors."""
+def _poll(d, script: str, done, timeout_s: float, step_s: float = 0.05):
+    """``script``'s value once ``done(value)``, or its last value after ``timeout_s``."""
+    t0 = time.time()
+    while True:
+        v = d.execute_script(script)
+        if done(v) or time.time() - t0 >= timeout_s:
+            return v
+        time.sleep(step_s)
+
+
+def viewer_problems(pages: list[str | Path], wait_s: float = 2.4) -> list[str]:
+    """Each 3-D view (pipeline/arms/designs.py) in headless Chromium: it draws on its canvas
+    (within ``wait_s``), plays (the frame advances by itself within ``wait_s`` more; a view of one
+    frame, a design without a motion, has nothing to play) and leaves the console free of errors."""
     problems = []
     if not pages:
         return problems
+    state = "return window.viewerState || null"
     d = _driver()
     try:
         for page in pages:
             d.get(Path(page).resolve().as_uri())
-            time.sleep(wait_s)
-            a = d.execute_script("return window.viewerState || null")
-            time.sleep(wait_s)
-            b = d.execute_script("return window.viewerState || null")
+            a = _poll(d, state, lambda v: bool(v and v.get("drawn")), wait_s)
+            b = a if not a or a.get("frames") == 1 else \
+                _poll(d, state, lambda v: bool(v) and v["frame"] != a["frame"], wait_s)
             ink = d.execute_script(
                 "const c = document.getElementById('view'); if (!c) return 0;"
                 "const x = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;"
