@@ -42,9 +42,19 @@ plt.rcParams.update({
 MIN_FONT_KEY = "agri:min_font_pt"
 
 
+def _draw(fig: plt.Figure) -> None:
+    """Draw ``fig`` if anything changed since its last draw (matplotlib's ``stale`` flag, set by
+    every change of an artist, a size or a layout). The checks below each need a drawn figure,
+    most often the one just drawn: a save drew a figure 10-16 times, now 4-8. A figure without
+    a layout engine saves the same pixels; a constrained layout, which settles a little further
+    with every draw, may move a panel by a pixel or two (5 of the smoke run's 125 figures)."""
+    if fig.stale:
+        fig.canvas.draw()
+
+
 def min_font_pt(fig: plt.Figure) -> float:
     """Smallest font size of any visible, non-empty text of ``fig`` [pt]."""
-    fig.canvas.draw()  # tick labels exist only after a draw
+    _draw(fig)  # tick labels exist only after a draw
     sizes = [t.get_fontsize() for t in fig.findobj(matplotlib.text.Text)
              if t.get_visible() and t.get_text().strip() and _in_figure(t, fig)]
     return float(min(sizes)) if sizes else float(plt.rcParams["font.size"])
@@ -93,7 +103,7 @@ def _wrap_titles(fig: plt.Figure) -> bool:
             t.set_text(new)
             wrapped = True
     if wrapped:
-        fig.canvas.draw()
+        _draw(fig)
     return wrapped
 
 
@@ -107,7 +117,7 @@ def fit_for_print(fig: plt.Figure) -> None:
         if t.get_fontsize() < MIN_PRINT_FONT_PT:
             t.set_fontsize(MIN_PRINT_FONT_PT)
     for _ in range(6):
-        fig.canvas.draw()
+        _draw(fig)
         _wrap_titles(fig)
         box = fig.get_tightbbox(fig.canvas.get_renderer())
         pad = 2 * plt.rcParams["savefig.pad_inches"] + 0.08  # bbox_inches="tight" adds the pad
@@ -344,7 +354,7 @@ def _place_legends(fig: plt.Figure) -> None:
         best = None
         for place in LEGEND_PLACES:
             lg.set_loc(place)
-            fig.canvas.draw()
+            _draw(fig)
             n = _hidden_points(ax, lg, renderer)
             if n == 0:
                 best = place
@@ -352,7 +362,7 @@ def _place_legends(fig: plt.Figure) -> None:
         if best is None:
             lg.set_loc("upper left")
             lg.set_bbox_to_anchor((1.02, 1.0), transform=ax.transAxes)
-        fig.canvas.draw()
+        _draw(fig)
 
 
 def legends_over_data_of(ax, renderer) -> bool:
@@ -405,7 +415,7 @@ def _tick_label_boxes(axis, renderer) -> list:
 def _pad_3d_labels(fig: plt.Figure) -> bool:
     # A 3-D axis label on its own tick labels moves out, a few points at a time (measured after
     # a draw: a 3-D axes places its labels and ticks only when drawn).
-    fig.canvas.draw()
+    _draw(fig)
     renderer = fig.canvas.get_renderer()
     moved = False
     for ax in fig.axes:
@@ -418,6 +428,7 @@ def _pad_3d_labels(fig: plt.Figure) -> bool:
             bb = lab.get_window_extent(renderer)
             if any(_overlap(bb, t) > OVERLAP_SHARE for t in _tick_label_boxes(axis, renderer)):
                 axis.labelpad = axis.labelpad + 6
+                axis.stale = True  # a plain attribute: matplotlib would not redraw for it
                 moved = True
     return moved
 
@@ -426,7 +437,7 @@ def _thin_ticks(fig: plt.Figure) -> bool:
     # Tick labels of a 2-D axis that collide with each other: fewer ticks.
     from matplotlib.ticker import MaxNLocator
 
-    fig.canvas.draw()
+    _draw(fig)
     renderer = fig.canvas.get_renderer()
     changed = False
     for ax in fig.axes:
@@ -459,7 +470,8 @@ def _try_constrained(fig: plt.Figure) -> None:
         warnings.simplefilter("ignore")
         try:
             fig.set_layout_engine("constrained")
-            fig.canvas.draw()
+            fig.stale = True  # a new layout engine alone does not mark the figure for a redraw
+            _draw(fig)
         except (ValueError, RuntimeError):
             fig.set_layout_engine(None)
             return
@@ -471,7 +483,7 @@ def _try_constrained(fig: plt.Figure) -> None:
         return
     for ax, p in zip(fig.axes, pos):
         ax.set_position(p)
-    fig.canvas.draw()
+    _draw(fig)
 
 
 def repair_layout(fig: plt.Figure, rounds: int = 8) -> None:
@@ -481,7 +493,7 @@ def repair_layout(fig: plt.Figure, rounds: int = 8) -> None:
     collides after this is recorded and fails the report check."""
     import warnings
 
-    fig.canvas.draw()
+    _draw(fig)
     _try_constrained(fig)
     for _ in range(rounds):
         before = layout_record(fig)
@@ -498,7 +510,7 @@ def repair_layout(fig: plt.Figure, rounds: int = 8) -> None:
         _place_legends(fig)
         moved = _pad_3d_labels(fig)
         thinned = _thin_ticks(fig)
-        fig.canvas.draw()
+        _draw(fig)
         # a 3-D label moves a few points per round: its description stays the same until it is clear
         if layout_record(fig) == before and not (moved or thinned):
             return
@@ -507,7 +519,7 @@ def repair_layout(fig: plt.Figure, rounds: int = 8) -> None:
 def layout_record(fig: plt.Figure) -> dict[str, list[str]]:
     """What collides in ``fig`` (drawn first): overlapping texts, legends over data, near-empty
     axes; each a list of one-line descriptions (empty lists: a clean figure)."""
-    fig.canvas.draw()
+    _draw(fig)
     return {"overlaps": text_overlaps(fig), "legend_over_data": legends_over_data(fig),
             "near_empty": near_empty_axes(fig)}
 
