@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -186,11 +187,27 @@ class Arm:
         return float(entry)
 
     def joint_limits(self, p: np.ndarray | Sequence[float] | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper joint limits (rad or m) for design vector ``p``."""
+        """Lower and upper joint limits (rad or m) for design vector ``p``: the numeric entries,
+        those naming a design variable taken from ``p`` (what :meth:`resolve` gives each)."""
         p = self.p0 if p is None else np.asarray(p, dtype=float)
-        lo = np.array([self.resolve(j.lower, p) for j in self.joints])
-        hi = np.array([self.resolve(j.upper, p) for j in self.joints])
-        return lo, hi
+        out = []
+        for fixed, rows, names in self._limit_table:
+            a = fixed.copy()
+            a[rows] = p[names]
+            out.append(a)
+        return out[0], out[1]
+
+    @cached_property
+    def _limit_table(self) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]:
+        """Per bound (lower, upper): the numeric entries (0 where a design variable is named),
+        the joints naming one and the variables' places in the design vector."""
+        names = self.design_names
+
+        def table(entries: list[Entry]):
+            named = [i for i, e in enumerate(entries) if isinstance(e, str)]
+            return (np.array([0.0 if isinstance(e, str) else float(e) for e in entries]),
+                    np.array(named, dtype=int), np.array([names.index(entries[i]) for i in named], dtype=int))
+        return table([j.lower for j in self.joints]), table([j.upper for j in self.joints])
 
 
 def implied_reach(arm: Arm) -> float:
