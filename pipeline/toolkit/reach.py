@@ -489,7 +489,7 @@ def posture_free_many(kin: Kinematics, T: np.ndarray, runs: Sequence[DesignRun],
     reaches = [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d]) for d in range(D)]
     if escalation is None:
         return reaches
-    return _escalate_banded(kin, T, P, spec, seed, runs, reaches, escalation)
+    return _escalate_banded(kin, T, P, spec, seed, runs, reaches, escalation, packs)
 
 
 def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
@@ -502,23 +502,25 @@ def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
 
 
 def _escalate_banded(kin: Kinematics, T: np.ndarray, P: Sequence[np.ndarray], spec: PostureFree, seed: int,
-                     runs: Sequence[DesignRun], reaches: Sequence[Reach], esc: Escalation) -> list[Reach]:
+                     runs: Sequence[DesignRun], reaches: Sequence[Reach], esc: Escalation,
+                     packs: Sequence[PackedTarget]) -> list[Reach]:
+    """The escalation of :func:`posture_free_many`'s first pass ``reaches``; ``packs``: the targets
+    packed per band (:func:`_packed`)."""
     within = [j for j, b in enumerate(spec.bands) if b <= spec.acceptable + 1e-9] or [0]
     top = within[-1]
-    b = spec.bands[top]
     phi, Q, band_of = [r.phi.copy() for r in reaches], [r.q.copy() for r in reaches], [r.band.copy() for r in reaches]
     gained = [np.zeros(len(T), bool) for _ in reaches]
     excluded, starts, cand, steps = [], [np.zeros(len(T), int) for _ in reaches], {}, {}
     for d, (run, r) in enumerate(zip(runs, reaches)):
         ex = beyond_reach(kin, T, P[d])
+        ok = r.reachable
         if run.prefilter is not None:  # only the targets not reached can be excluded
-            miss = np.flatnonzero(~r.reachable & ~ex)
+            miss = np.flatnonzero(~ok & ~ex)
             if miss.size:
                 ex[miss] = ~prefilter_bands(run.prefilter, T[miss], [spec.bands[j] for j in within]).any(axis=0)
         excluded.append(ex)
-        c = np.flatnonzero(~r.reachable & ~ex)
+        c = np.flatnonzero(~ok & ~ex)
         if c.size:
-            ok = r.reachable
             cand[d] = c
             steps[d] = escalation_steps(kin, P[d], T[c, :3, 3], esc, seed, T[ok, :3, 3], Q[d][ok],
                                         None if run.q_prev is None else run.q_prev[c],
@@ -529,8 +531,7 @@ def _escalate_banded(kin: Kinematics, T: np.ndarray, P: Sequence[np.ndarray], sp
         phi[d][g], Q[d][g], band_of[d][g], gained[d][g] = res.free[res.success, 0], res.q[res.success], top, True
 
     # the widest band within the acceptable bound decides reached or not
-    target_of = lambda ids: AxisFreeTarget(T[ids], spec.axis, -b, b)  # noqa: E731
-    for d, used in drive(steps, executor(kin, target_of, dict(enumerate(P)), cand, spec.options, record)).items():
+    for d, used in drive(steps, executor(kin, packs[top].rows, dict(enumerate(P)), cand, spec.options, record)).items():
         starts[d][cand[d]] = used
     # the narrower bands, from each new solution's posture (no restarts): its first band, as above
     for j in within[:-1]:
@@ -538,8 +539,7 @@ def _escalate_banded(kin: Kinematics, T: np.ndarray, P: Sequence[np.ndarray], sp
         parts = [(d, g) for d, g in parts if g.size]
         if not parts:
             continue
-        bj = spec.bands[j]
-        results = solve_parts(kin, lambda ids: AxisFreeTarget(T[ids], spec.axis, -bj, bj), [(P[d], g) for d, g in parts],
+        results = solve_parts(kin, packs[j].rows, [(P[d], g) for d, g in parts],
                               [Q[d][g] for d, g in parts], [seed] * len(parts), replace(spec.options, restarts=0))
         for (d, g), res in zip(parts, results):
             h = g[res.success]
