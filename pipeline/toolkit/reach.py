@@ -290,8 +290,7 @@ def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalat
             open_[r.loc[ok]] = False
 
     if esc.neighbours and len(solved_X):
-        d = np.linalg.norm(X[:, None, :] - solved_X[None, :, :], axis=2)
-        near = np.argsort(d, axis=1)[:, :esc.neighbours]
+        near = nearest(X, solved_X, esc.neighbours)
         for k in range(near.shape[1]):
             idx = np.flatnonzero(open_ & (used < budget))
             yield from step([request(idx, solved_q[near[idx, k]], 0, turn=False)])  # a neighbour's posture points near it already
@@ -311,6 +310,27 @@ def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalat
         yield from step([request(idx[k == kk], q0[k == kk], int(kk) - 1) for kk in np.unique(k)])
         r *= 2
     return used
+
+
+def nearest(X: np.ndarray, S: np.ndarray, k: int) -> np.ndarray:
+    """(len(X), min(k, len(S))) indices of the ``k`` points of ``S`` (M, 3) nearest to each row of
+    ``X`` (N, 3), nearest first: ``np.argsort(np.linalg.norm(X[:, None] - S[None], axis=2),
+    axis=1)[:, :k]`` exactly, without sorting whole rows. The distances are the norm's (its sum
+    of squares in the same order); where the k + 1 smallest of a row are all distinct, the k
+    first are the argsort's whatever its tie rule, and the other rows (ties) are argsorted."""
+    d = [X[:, None, i] - S[None, :, i] for i in range(3)]
+    d = np.sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2])
+    if d.shape[1] <= k:
+        return np.argsort(d, axis=1)[:, :k]
+    part = np.argpartition(d, k, axis=1)[:, :k + 1]
+    v = np.take_along_axis(d, part, axis=1)
+    o = np.argsort(v, axis=1, kind="stable")
+    part, v = np.take_along_axis(part, o, axis=1), np.take_along_axis(v, o, axis=1)
+    near = part[:, :k]
+    tie = ~np.all(v[:, 1:] > v[:, :-1], axis=1)
+    if tie.any():
+        near[tie] = np.argsort(d[tie], axis=1)[:, :k]
+    return near
 
 
 def drive(steps: Mapping[Any, Generator], execute: Callable[[Mapping[Any, list[Request]]], Mapping[Any, list]]) -> dict:
