@@ -615,19 +615,40 @@ def spherical_wrist_filter(shoulder_z: float, upper: float, fore: float, tool: f
         lo2, hi2 = max(rmin - margin, 0.0) ** 2, (rmax + margin) ** 2
         return np.any((r2 >= lo2) & (r2 <= hi2), axis=1) if rmin - margin > 0 else np.any(r2 <= hi2, axis=1)
 
-    def feasible_exact_bands(T: np.ndarray, bands: Sequence[float]) -> np.ndarray:
+    w2lo, w2hi = rmin * rmin - 1e-9, rmax * rmax + 1e-9  # the closed form's bounds of |W - S|^2
+
+    def polar_test(ox: np.ndarray, oz: np.ndarray, c: np.ndarray, b: np.ndarray) -> np.ndarray:
         # proj(phi) = O . (sin(phi) X + cos(phi) Z) = R cos(phi - psi), with O = P - shoulder_z e_z
-        PX, PZ, PP, Pz, Xz, Zz = _exact_parts(T)
-        ox, oz = PX - shoulder_z * Xz, PZ - shoulder_z * Zz
         R, psi = np.hypot(ox, oz), np.arctan2(ox, oz)
-        c = PP - 2 * shoulder_z * Pz + shoulder_z * shoulder_z + tool * tool
-        b = np.asarray(bands, float)[:, None]
         e1, e2 = R * np.cos(-b - psi), R * np.cos(b - psi)
         pmax = np.where(np.abs(psi) <= b, R, np.maximum(e1, e2))
         pmin = np.where(np.abs(np.mod(psi, 2 * math.pi) - math.pi) <= b, -R, np.minimum(e1, e2))  # psi + pi in the band
         r2lo, r2hi = c - 2 * tool * pmax, c - 2 * tool * pmin
-        tol = 1e-9
-        return (r2hi >= rmin * rmin - tol) & (r2lo <= rmax * rmax + tol)
+        return (r2hi >= w2lo) & (r2lo <= w2hi)
+
+    def feasible_exact_bands(T: np.ndarray, bands: Sequence[float]) -> np.ndarray:
+        # The test is polar_test's (the closed form in R, psi). The same extremes without trigonometry
+        # per target (R cos(b -+ psi) = oz cos b +- ox sin b; |psi| <= b iff oz >= R cos b, for
+        # b <= pi) differ from polar_test's by rounding only (both within 1e-14 (c + 2 tool R) of
+        # the exact value); decided where they clear a bound by more than 1e-9 of that scale, and
+        # by polar_test itself elsewhere: its outcome, bit for bit.
+        PX, PZ, PP, Pz, Xz, Zz = _exact_parts(T)
+        ox, oz = PX - shoulder_z * Xz, PZ - shoulder_z * Zz
+        c = PP - 2 * shoulder_z * Pz + shoulder_z * shoulder_z + tool * tool
+        R = np.hypot(ox, oz)
+        b = np.asarray(bands, float)[:, None]
+        cb, sb = np.cos(np.minimum(b, math.pi)), np.sin(np.minimum(b, math.pi))
+        mid, side, Rc = oz * cb, np.abs(ox) * sb, R * cb
+        pmax = np.where(oz >= Rc, R, mid + side)
+        pmin = np.where(-oz >= Rc, -R, mid - side)
+        r2lo, r2hi = c - 2 * tool * pmax, c - 2 * tool * pmin
+        margin = 1e-9 * (np.abs(c) + 2 * abs(tool) * R)
+        close = (np.abs(r2hi - w2lo) <= margin) | (np.abs(r2lo - w2hi) <= margin)
+        out = (r2hi >= w2lo) & (r2lo <= w2hi)
+        if close.any():
+            j, i = np.nonzero(close)
+            out[j, i] = polar_test(ox[i], oz[i], c[i], b[j, 0])
+        return out
 
     def feasible_exact(T: np.ndarray, band: float) -> np.ndarray:
         return feasible_exact_bands(T, [band])[0]
