@@ -471,45 +471,50 @@ def posture_free_many(kin: Kinematics, T: np.ndarray, runs: Sequence[DesignRun],
     steps of all designs together (:func:`drive`): each design's :class:`Reach` equals its own
     :func:`posture_free` call, bit for bit; only the number of engine calls changes."""
     D, N, n = len(runs), len(T), kin.n
-    P = [kin.arm.p0 if r.p is None else kin.arm.design_vector(r.p) for r in runs]
+    P = np.array([kin.arm.p0 if r.p is None else kin.arm.design_vector(r.p) for r in runs])
+    P = P.reshape(D, len(kin.arm.design_variables))
     phi, Q, band_of = np.full((D, N), np.nan), np.full((D, N, n), np.nan), np.full((D, N), -1)
-    Q0 = []
+    Q0 = np.empty((D, N, n))
     for d, r in enumerate(runs):
-        if r.q0 is None:
-            Q0.append(None)
-            continue
         lo, hi = kin.arm.joint_limits(P[d])
-        Q0.append(np.clip(np.where(np.isfinite(r.q0), r.q0, (lo + hi) / 2), lo, hi))
+        Q0[d] = (lo + hi) / 2 if r.q0 is None else np.clip(np.where(np.isfinite(r.q0), r.q0, (lo + hi) / 2), lo, hi)
+    hinted = np.array([r.hint is not None for r in runs])
+    hint = np.array([np.zeros(N, int) if r.hint is None else r.hint for r in runs]).reshape(D, N)
     open_ = np.ones((D, N), bool)
     packs = _packed(T, spec)
-    feasible = [None if r.prefilter is None else prefilter_bands(r.prefilter, T, spec.bands) for r in runs]
+    feasible = np.ones((D, len(spec.bands), N), bool)
+    for d, r in enumerate(runs):
+        if r.prefilter is not None:
+            feasible[d] = prefilter_bands(r.prefilter, T, spec.bands)
     for j, band in enumerate(spec.bands):
-        groups: dict[bool, list[tuple[int, np.ndarray]]] = {False: [], True: []}  # cheap (no restarts) or not
-        for d, r in enumerate(runs):
-            try_ = np.flatnonzero(open_[d] if feasible[d] is None else open_[d] & feasible[d][j])
-            if try_.size == 0:
+        try_ = open_ & feasible[:, j]
+        cheap = hinted[:, None] & ((hint < 0) | (hint > j))  # one start only (no restarts)
+        for mask, opts in ((try_ & ~cheap, spec.options), (try_ & cheap, replace(spec.options, restarts=0))):
+            dd, tt = np.nonzero(mask)
+            if dd.size == 0:
                 continue
-            if r.hint is None:
-                groups[False].append((d, try_))
-                continue
-            cheap = (r.hint[try_] < 0) | (r.hint[try_] > j)
-            groups[False].append((d, try_[~cheap]))
-            groups[True].append((d, try_[cheap]))
-        for cheap, parts in groups.items():
-            parts = [(d, idx) for d, idx in parts if idx.size]
-            if not parts:
-                continue
-            opts = replace(spec.options, restarts=0) if cheap else spec.options
-            results = solve_parts(kin, packs[j].rows, [(P[d], idx) for d, idx in parts],
-                                  [None if Q0[d] is None else Q0[d][idx] for d, idx in parts], [seed] * len(parts), opts)
-            for (d, idx), res in zip(parts, results):
-                ok = res.success
-                phi[d, idx[ok]], Q[d, idx[ok]], band_of[d, idx[ok]] = res.free[ok, 0], res.q[ok], j
-                open_[d, idx[ok]] = False
-    reaches = [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d]) for d in range(D)]
+            res = solve_rows(kin, packs[j].rows, P, dd, tt, Q0[dd, tt], seed, opts)
+            ok = res.success
+            dd, tt = dd[ok], tt[ok]
+            phi[dd, tt], Q[dd, tt], band_of[dd, tt] = res.free[ok, 0], res.q[ok], j
+            open_[dd, tt] = False
     if escalation is None:
-        return reaches
-    return _escalate_banded(kin, T, P, spec, seed, runs, reaches, escalation, packs)
+        return [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d]) for d in range(D)]
+    return _escalate_banded(kin, T, P, spec, seed, runs, phi, Q, band_of, escalation, packs)
+
+
+def solve_rows(kin: Kinematics, target_of: Callable[[np.ndarray], Any], P: np.ndarray, d: np.ndarray,
+               rows: np.ndarray, q0: np.ndarray, seed: int, options: IKOptions) -> IKResult:
+    """One engine call for target rows ``rows`` of designs ``P[d]`` (``d`` non-decreasing: each
+    design's rows together) from first starts ``q0`` (len(rows), n): each design's rows get what
+    its own call ``solve_ik(kin, target_of(its rows), P[d], its q0, seed)`` gives (restart
+    streams keyed by the row's place among its design's rows), as :func:`solve_parts` with one
+    part per design."""
+    if d[0] == d[-1]:
+        return solve_ik(kin, target_of(rows), p=P[d[0]], q0=q0, seed=seed, options=options)
+    first = np.flatnonzero(np.concatenate([[True], d[1:] != d[:-1]]))
+    keys = np.arange(len(d)) - np.repeat(first, np.diff(np.append(first, len(d))))
+    return solve_ik(kin, target_of(rows), p=P[d], q0=q0, seed=seed, options=options, keys=keys)
 
 
 def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
@@ -521,52 +526,50 @@ def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
     return b
 
 
-def _escalate_banded(kin: Kinematics, T: np.ndarray, P: Sequence[np.ndarray], spec: PostureFree, seed: int,
-                     runs: Sequence[DesignRun], reaches: Sequence[Reach], esc: Escalation,
-                     packs: Sequence[PackedTarget]) -> list[Reach]:
-    """The escalation of :func:`posture_free_many`'s first pass ``reaches``; ``packs``: the targets
-    packed per band (:func:`_packed`)."""
+def _escalate_banded(kin: Kinematics, T: np.ndarray, P: np.ndarray, spec: PostureFree, seed: int,
+                     runs: Sequence[DesignRun], phi: np.ndarray, Q: np.ndarray, band_of: np.ndarray,
+                     esc: Escalation, packs: Sequence[PackedTarget]) -> list[Reach]:
+    """The escalation after :func:`posture_free_many`'s first pass (its ``phi``, ``Q``, ``band_of``
+    (D, N[, n]) of designs ``P`` (D, n_p), updated in place); ``packs``: the targets packed per
+    band (:func:`_packed`)."""
     within = [j for j, b in enumerate(spec.bands) if b <= spec.acceptable + 1e-9] or [0]
     top = within[-1]
-    phi, Q, band_of = [r.phi.copy() for r in reaches], [r.q.copy() for r in reaches], [r.band.copy() for r in reaches]
-    gained = [np.zeros(len(T), bool) for _ in reaches]
-    excluded, starts, cand, steps = [], [np.zeros(len(T), int) for _ in reaches], {}, {}
-    for d, (run, r) in enumerate(zip(runs, reaches)):
-        ex = beyond_reach(kin, T, P[d])
-        ok = r.reachable
+    D, N = phi.shape
+    gained, starts, excluded = np.zeros((D, N), bool), np.zeros((D, N), int), np.zeros((D, N), bool)
+    cand, steps = {}, {}
+    for d, run in enumerate(runs):
+        ex = excluded[d]
+        ex[:] = beyond_reach(kin, T, P[d])
+        ok = Reach(phi[d], Q[d], spec.acceptable).reachable
         if run.prefilter is not None:  # only the targets not reached can be excluded
             miss = np.flatnonzero(~ok & ~ex)
             if miss.size:
                 ex[miss] = ~prefilter_bands(run.prefilter, T[miss], [spec.bands[j] for j in within]).any(axis=0)
-        excluded.append(ex)
         c = np.flatnonzero(~ok & ~ex)
         if c.size:
             cand[d] = c
             steps[d] = escalation_steps(kin, P[d], T[c, :3, 3], esc, seed, T[ok, :3, 3], Q[d][ok],
                                         None if run.q_prev is None else run.q_prev[c],
-                                        budgets(esc, run.gave_up, len(T))[c])
+                                        budgets(esc, run.gave_up, N)[c])
 
     def record(d: int, ids: np.ndarray, res: IKResult) -> None:
         g = ids[res.success]
-        phi[d][g], Q[d][g], band_of[d][g], gained[d][g] = res.free[res.success, 0], res.q[res.success], top, True
+        phi[d, g], Q[d, g], band_of[d, g], gained[d, g] = res.free[res.success, 0], res.q[res.success], top, True
 
     # the widest band within the acceptable bound decides reached or not
     for d, used in drive(steps, executor(kin, packs[top].rows, dict(enumerate(P)), cand, spec.options, record)).items():
-        starts[d][cand[d]] = used
+        starts[d, cand[d]] = used
     # the narrower bands, from each new solution's posture (no restarts): its first band, as above
     for j in within[:-1]:
-        parts = [(d, np.flatnonzero(gained[d] & (band_of[d] > j))) for d in range(len(reaches))]
-        parts = [(d, g) for d, g in parts if g.size]
-        if not parts:
+        dd, tt = np.nonzero(gained & (band_of > j))
+        if dd.size == 0:
             continue
-        results = solve_parts(kin, packs[j].rows, [(P[d], g) for d, g in parts],
-                              [Q[d][g] for d, g in parts], [seed] * len(parts), replace(spec.options, restarts=0))
-        for (d, g), res in zip(parts, results):
-            h = g[res.success]
-            phi[d][h], Q[d][h], band_of[d][h] = res.free[res.success, 0], res.q[res.success], j
-            starts[d][g] += res.starts
+        res = solve_rows(kin, packs[j].rows, P, dd, tt, Q[dd, tt], seed, replace(spec.options, restarts=0))
+        ok = res.success
+        phi[dd[ok], tt[ok]], Q[dd[ok], tt[ok]], band_of[dd[ok], tt[ok]] = res.free[ok, 0], res.q[ok], j
+        starts[dd, tt] += res.starts
     return [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d], starts[d], excluded[d])
-            for d in range(len(reaches))]
+            for d in range(D)]
 
 
 _PACKS: dict[int, tuple[weakref.ref, tuple, list[PackedTarget]]] = {}
