@@ -22,6 +22,19 @@ def test_fk_matches_numpy_dh_product(name):
             np.testing.assert_allclose(Tq, dh_product(arm, q, p), atol=1e-12)
 
 
+@pytest.mark.parametrize("name", available_arms())
+def test_compiled_tool_positions_equal_the_mapped_function(name):
+    """Kinematics.tool_positions (generated C) gives positions' values bit for bit."""
+    arm = load_arm(name)
+    kin = build_kinematics(arm)
+    rng = rng_from(12, name)
+    lo, hi = arm.design_bounds
+    for p in [None] + ([lo + (hi - lo) * rng.random(lo.size)] if lo.size else []):
+        Q = sample_joints(arm, 37, rng)
+        assert np.array_equal(kin.tool_positions(Q, p), kin.positions(Q, p))
+    assert kin.tool_positions(np.zeros((0, arm.n))).shape == (0, 3)
+
+
 def test_apple6_matches_paper_closed_form():
     arm = load_arm("apple6")
     kin = build_kinematics(arm)

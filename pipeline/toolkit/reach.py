@@ -215,7 +215,7 @@ def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarr
     if ax is None or len(q0) == 0:
         return q0
     j, u, o = ax
-    x = _positions(kin, q0, p)
+    x = kin.tool_positions(q0, p)
     vx, vt = x - o, X - o
     vx -= np.einsum("ni,i->n", vx, u)[:, None] * u
     vt -= np.einsum("ni,i->n", vt, u)[:, None] * u
@@ -228,14 +228,6 @@ def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarr
     out = q0.copy()
     out[:, j] = np.clip(qj, lo[j], hi[j])
     return out
-
-
-def _positions(kin: Kinematics, q: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Tool positions of ``q`` (N, n), the batch padded to a power of two (few mapped Functions)."""
-    N = len(q)
-    M = 1 << max(N - 1, 0).bit_length()
-    pad = np.concatenate([q, np.repeat(q[:1], M - N, axis=0)]) if M > N else q
-    return kin.positions(pad, p)[:N]
 
 
 # (indices into the open candidates, starts (k, n), restarts, seed) -> (ok (k,), starts used (k,))
