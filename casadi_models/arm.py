@@ -197,6 +197,12 @@ class Arm:
             out.append(a)
         return out[0], out[1]
 
+    @property
+    def fixed_limits(self) -> bool:
+        """True when no joint limit names a design variable: :meth:`joint_limits` gives the same
+        arrays for every design vector."""
+        return all(rows.size == 0 for _, rows, _ in self._limit_table)
+
     @cached_property
     def _limit_table(self) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]:
         """Per bound (lower, upper): the numeric entries (0 where a design variable is named),

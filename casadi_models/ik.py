@@ -585,7 +585,10 @@ def stream_states(seed, keys: np.ndarray, N: int) -> np.ndarray:
 
 def _row_designs(kin: Kinematics, P: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per-row design vectors (N, n_p) and their joint limits (N, n) each, limits resolved once
-    per run of equal consecutive rows (a batch holds each design's targets together)."""
+    per run of equal consecutive rows (a batch holds each design's targets together); (n,) once
+    for all rows when no limit names a design variable."""
+    if kin.arm.fixed_limits:
+        return (P, *kin.arm.joint_limits(P[0] if len(P) else None))
     first = np.flatnonzero(np.concatenate([[True], np.any(P[1:] != P[:-1], axis=1)])) if len(P) else np.zeros(0, int)
     lims = [kin.arm.joint_limits(P[k]) for k in first]
     runs = np.diff(np.append(first, len(P)))
