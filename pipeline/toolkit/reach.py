@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 import weakref
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Any, Callable, Generator, Mapping, Sequence
 
 import numpy as np
@@ -173,7 +174,8 @@ def largest_reach(arm, p: np.ndarray) -> float:
 
 def beyond_reach(kin: Kinematics, T: np.ndarray, p: np.ndarray) -> np.ndarray:
     """(N,) True where the target's position lies beyond :func:`largest_reach` (no solution)."""
-    return np.linalg.norm(T[:, :3, 3], axis=1) > largest_reach(kin.arm, p) * (1 + 1e-9) + 1e-12
+    norms = _per_targets(T, "norms", lambda: np.linalg.norm(T[:, :3, 3], axis=1))
+    return norms > largest_reach(kin.arm, p) * (1 + 1e-9) + 1e-12
 
 
 _AXES: dict[tuple, tuple[int, np.ndarray] | None] = {}
@@ -230,6 +232,12 @@ def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarr
     return out
 
 
+@lru_cache(maxsize=4096)
+def _round_seed(seed: int, rounds: int) -> int:
+    """The restart seed of an escalation's ``rounds``-th request (the same for every design)."""
+    return int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
+
+
 # (indices into the open candidates, starts (k, n), restarts, seed) -> (ok (k,), starts used (k,))
 Attempt = Callable[[np.ndarray, np.ndarray, int, int], tuple[np.ndarray, np.ndarray]]
 
@@ -267,7 +275,7 @@ def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalat
         rounds += 1
         if idx.size == 0:
             return None
-        s = int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
+        s = _round_seed(seed, rounds)
         if turn and esc.align_base:
             q0 = align_to_targets(kin, p, q0, X[idx])
         return Request(idx, np.clip(q0, lo, hi), restarts, s)
@@ -652,25 +660,32 @@ def spherical_wrist_filter(shoulder_z: float, upper: float, fore: float, tool: f
     return feasible_exact if exact else feasible
 
 
-_PARTS: dict[int, tuple[weakref.ref, tuple]] = {}
+_PARTS: dict[tuple[int, str], tuple[weakref.ref, Any]] = {}
 
 
-def _exact_parts(T: np.ndarray) -> tuple:
-    """The design-independent dot products of the closed-form wrist pre-filter, per target
-    array (computed once for the arrays a design loop passes again and again)."""
-    hit = _PARTS.get(id(T))
+def _per_targets(T: np.ndarray, name: str, make: Callable[[], Any]) -> Any:
+    """``make()``, a design-independent quantity ``name`` of target array ``T``, computed once
+    per array (the arrays a design loop passes again and again)."""
+    hit = _PARTS.get((id(T), name))
     if hit is not None and hit[0]() is T:
         return hit[1]
-    X, Z, P = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3]
-    parts = (np.einsum("ni,ni->n", P, X), np.einsum("ni,ni->n", P, Z), np.einsum("ni,ni->n", P, P),
-             P[:, 2].copy(), X[:, 2].copy(), Z[:, 2].copy())
+    value = make()
     for k in [k for k, v in _PARTS.items() if v[0]() is None]:
         del _PARTS[k]
     try:
-        _PARTS[id(T)] = (weakref.ref(T), parts)
+        _PARTS[(id(T), name)] = (weakref.ref(T), value)
     except TypeError:  # an array that cannot be weakly referenced: not cached
         pass
-    return parts
+    return value
+
+
+def _exact_parts(T: np.ndarray) -> tuple:
+    """The design-independent dot products of the closed-form wrist pre-filter."""
+    def make() -> tuple:
+        X, Z, P = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3]
+        return (np.einsum("ni,ni->n", P, X), np.einsum("ni,ni->n", P, Z), np.einsum("ni,ni->n", P, P),
+                P[:, 2].copy(), X[:, 2].copy(), Z[:, 2].copy())
+    return _per_targets(T, "exact_parts", make)
 
 
 def elbow_limit(kin: Kinematics, p: np.ndarray, joint: int) -> float:
