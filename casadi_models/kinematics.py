@@ -220,8 +220,8 @@ class Kinematics:
             cg.add(f)
             defines = {"NQ": self.n, "SZ_ARG": f.sz_arg(), "SZ_RES": f.sz_res(), "SZ_IW": f.sz_iw(), "SZ_W": f.sz_w()}
             head = "".join(f"#define {k} {v}\n" for k, v in defines.items())
-            lib = compile_library({"tool_position.c": cg.dump(), "batch.c": head + '#include "tool_position.c"\n' + POSITIONS_C},
-                                  "batch.c", group="positions")
+            src = {"tool_position.c": cg.dump(), "batch.c": head + '#include "tool_position.c"\n' + POSITIONS_C}
+            lib = compile_library(src, "batch.c", group="positions")
             fn = load_library(str(lib)).positions_batch
             dp = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
             fn.argtypes, fn.restype = [ctypes.c_long, dp, dp, dp], None

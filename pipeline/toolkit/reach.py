@@ -221,8 +221,11 @@ def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarr
     vx, vt = x - o, X - o
     vx -= np.einsum("ni,i->n", vx, u)[:, None] * u
     vt -= np.einsum("ni,i->n", vt, u)[:, None] * u
-    delta = np.arctan2(np.einsum("ni,ni->n", np.cross(vx, vt), np.broadcast_to(u, vx.shape)),
-                       np.einsum("ni,ni->n", vx, vt))
+    w = np.empty_like(vx)  # vx x vt, with np.cross's products and differences
+    w[:, 0] = vx[:, 1] * vt[:, 2] - vx[:, 2] * vt[:, 1]
+    w[:, 1] = vx[:, 2] * vt[:, 0] - vx[:, 0] * vt[:, 2]
+    w[:, 2] = vx[:, 0] * vt[:, 1] - vx[:, 1] * vt[:, 0]
+    delta = np.arctan2(np.einsum("ni,ni->n", w, np.broadcast_to(u, vx.shape)), np.einsum("ni,ni->n", vx, vt))
     lo, hi = kin.arm.joint_limits(p)
     qj = q0[:, j] + delta
     qj = np.where(qj > hi[j], qj - 2 * np.pi, qj)

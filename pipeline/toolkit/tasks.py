@@ -552,10 +552,11 @@ def evaluate_task_many(kin: Kinematics, st: SampledTask, runs: Sequence[DesignRu
     band = np.full((D, N), -1)
     starts, excluded = np.zeros((D, N), int), np.zeros((D, N), bool)
     U = math.pi / 2
-    cut = lambda a, idx: None if a is None else a[idx]  # noqa: E731
     for i, s in enumerate(st.task.sets):
         idx, T = st.of_set(i)
-        sub = [DesignRun(P[d], r.prefilter, cut(r.q0, idx), cut(r.hint, idx), cut(r.q_prev, idx), cut(r.gave_up, idx))
+        whole = len(idx) == N  # the set holds every target, in order: its rows are the arrays themselves
+        cut = lambda a, idx=idx, whole=whole: a if a is None or whole else a[idx]  # noqa: E731
+        sub = [DesignRun(P[d], r.prefilter, cut(r.q0), cut(r.hint), cut(r.q_prev), cut(r.gave_up))
                for d, r in enumerate(runs)]
         if s.kind in ("axis_free", "pose"):
             spec = (PostureFree(s.spec["axis"], s.spec["bands"], s.spec["acceptable"], options, s.spec["unsolved_deviation"])
