@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 import weakref
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Any, Callable, Generator, Mapping, Sequence
 
 import numpy as np
@@ -173,7 +174,8 @@ def largest_reach(arm, p: np.ndarray) -> float:
 
 def beyond_reach(kin: Kinematics, T: np.ndarray, p: np.ndarray) -> np.ndarray:
     """(N,) True where the target's position lies beyond :func:`largest_reach` (no solution)."""
-    return np.linalg.norm(T[:, :3, 3], axis=1) > largest_reach(kin.arm, p) * (1 + 1e-9) + 1e-12
+    norms = _per_targets(T, "norms", lambda: np.linalg.norm(T[:, :3, 3], axis=1))
+    return norms > largest_reach(kin.arm, p) * (1 + 1e-9) + 1e-12
 
 
 _AXES: dict[tuple, tuple[int, np.ndarray] | None] = {}
@@ -215,12 +217,15 @@ def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarr
     if ax is None or len(q0) == 0:
         return q0
     j, u, o = ax
-    x = _positions(kin, q0, p)
+    x = kin.tool_positions(q0, p)
     vx, vt = x - o, X - o
     vx -= np.einsum("ni,i->n", vx, u)[:, None] * u
     vt -= np.einsum("ni,i->n", vt, u)[:, None] * u
-    delta = np.arctan2(np.einsum("ni,ni->n", np.cross(vx, vt), np.broadcast_to(u, vx.shape)),
-                       np.einsum("ni,ni->n", vx, vt))
+    w = np.empty_like(vx)  # vx x vt, with np.cross's products and differences
+    w[:, 0] = vx[:, 1] * vt[:, 2] - vx[:, 2] * vt[:, 1]
+    w[:, 1] = vx[:, 2] * vt[:, 0] - vx[:, 0] * vt[:, 2]
+    w[:, 2] = vx[:, 0] * vt[:, 1] - vx[:, 1] * vt[:, 0]
+    delta = np.arctan2(np.einsum("ni,ni->n", w, np.broadcast_to(u, vx.shape)), np.einsum("ni,ni->n", vx, vt))
     lo, hi = kin.arm.joint_limits(p)
     qj = q0[:, j] + delta
     qj = np.where(qj > hi[j], qj - 2 * np.pi, qj)
@@ -230,12 +235,10 @@ def align_to_targets(kin: Kinematics, p: np.ndarray, q0: np.ndarray, X: np.ndarr
     return out
 
 
-def _positions(kin: Kinematics, q: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Tool positions of ``q`` (N, n), the batch padded to a power of two (few mapped Functions)."""
-    N = len(q)
-    M = 1 << max(N - 1, 0).bit_length()
-    pad = np.concatenate([q, np.repeat(q[:1], M - N, axis=0)]) if M > N else q
-    return kin.positions(pad, p)[:N]
+@lru_cache(maxsize=4096)
+def _round_seed(seed: int, rounds: int) -> int:
+    """The restart seed of an escalation's ``rounds``-th request (the same for every design)."""
+    return int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
 
 
 # (indices into the open candidates, starts (k, n), restarts, seed) -> (ok (k,), starts used (k,))
@@ -275,7 +278,7 @@ def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalat
         rounds += 1
         if idx.size == 0:
             return None
-        s = int(np.random.SeedSequence([seed, 0xE5CA1A7E, rounds]).generate_state(1, np.uint64)[0] & (2**63 - 1))
+        s = _round_seed(seed, rounds)
         if turn and esc.align_base:
             q0 = align_to_targets(kin, p, q0, X[idx])
         return Request(idx, np.clip(q0, lo, hi), restarts, s)
@@ -290,8 +293,7 @@ def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalat
             open_[r.loc[ok]] = False
 
     if esc.neighbours and len(solved_X):
-        d = np.linalg.norm(X[:, None, :] - solved_X[None, :, :], axis=2)
-        near = np.argsort(d, axis=1)[:, :esc.neighbours]
+        near = nearest(X, solved_X, esc.neighbours)
         for k in range(near.shape[1]):
             idx = np.flatnonzero(open_ & (used < budget))
             yield from step([request(idx, solved_q[near[idx, k]], 0, turn=False)])  # a neighbour's posture points near it already
@@ -311,6 +313,27 @@ def escalation_steps(kin: Kinematics, p: np.ndarray, X: np.ndarray, esc: Escalat
         yield from step([request(idx[k == kk], q0[k == kk], int(kk) - 1) for kk in np.unique(k)])
         r *= 2
     return used
+
+
+def nearest(X: np.ndarray, S: np.ndarray, k: int) -> np.ndarray:
+    """(len(X), min(k, len(S))) indices of the ``k`` points of ``S`` (M, 3) nearest to each row of
+    ``X`` (N, 3), nearest first: ``np.argsort(np.linalg.norm(X[:, None] - S[None], axis=2),
+    axis=1)[:, :k]`` exactly, without sorting whole rows. The distances are the norm's (its sum
+    of squares in the same order); where the k + 1 smallest of a row are all distinct, the k
+    first are the argsort's whatever its tie rule, and the other rows (ties) are argsorted."""
+    d = [X[:, None, i] - S[None, :, i] for i in range(3)]
+    d = np.sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2])
+    if d.shape[1] <= k:
+        return np.argsort(d, axis=1)[:, :k]
+    part = np.argpartition(d, k, axis=1)[:, :k + 1]
+    v = np.take_along_axis(d, part, axis=1)
+    o = np.argsort(v, axis=1, kind="stable")
+    part, v = np.take_along_axis(part, o, axis=1), np.take_along_axis(v, o, axis=1)
+    near = part[:, :k]
+    tie = ~np.all(v[:, 1:] > v[:, :-1], axis=1)
+    if tie.any():
+        near[tie] = np.argsort(d[tie], axis=1)[:, :k]
+    return near
 
 
 def drive(steps: Mapping[Any, Generator], execute: Callable[[Mapping[Any, list[Request]]], Mapping[Any, list]]) -> dict:
@@ -451,45 +474,50 @@ def posture_free_many(kin: Kinematics, T: np.ndarray, runs: Sequence[DesignRun],
     steps of all designs together (:func:`drive`): each design's :class:`Reach` equals its own
     :func:`posture_free` call, bit for bit; only the number of engine calls changes."""
     D, N, n = len(runs), len(T), kin.n
-    P = [kin.arm.p0 if r.p is None else kin.arm.design_vector(r.p) for r in runs]
+    P = np.array([kin.arm.p0 if r.p is None else kin.arm.design_vector(r.p) for r in runs])
+    P = P.reshape(D, len(kin.arm.design_variables))
     phi, Q, band_of = np.full((D, N), np.nan), np.full((D, N, n), np.nan), np.full((D, N), -1)
-    Q0 = []
+    Q0 = np.empty((D, N, n))
     for d, r in enumerate(runs):
-        if r.q0 is None:
-            Q0.append(None)
-            continue
         lo, hi = kin.arm.joint_limits(P[d])
-        Q0.append(np.clip(np.where(np.isfinite(r.q0), r.q0, (lo + hi) / 2), lo, hi))
+        Q0[d] = (lo + hi) / 2 if r.q0 is None else np.clip(np.where(np.isfinite(r.q0), r.q0, (lo + hi) / 2), lo, hi)
+    hinted = np.array([r.hint is not None for r in runs])
+    hint = np.array([np.zeros(N, int) if r.hint is None else r.hint for r in runs]).reshape(D, N)
     open_ = np.ones((D, N), bool)
     packs = _packed(T, spec)
-    feasible = [None if r.prefilter is None else prefilter_bands(r.prefilter, T, spec.bands) for r in runs]
+    feasible = np.ones((D, len(spec.bands), N), bool)
+    for d, r in enumerate(runs):
+        if r.prefilter is not None:
+            feasible[d] = prefilter_bands(r.prefilter, T, spec.bands)
     for j, band in enumerate(spec.bands):
-        groups: dict[bool, list[tuple[int, np.ndarray]]] = {False: [], True: []}  # cheap (no restarts) or not
-        for d, r in enumerate(runs):
-            try_ = np.flatnonzero(open_[d] if feasible[d] is None else open_[d] & feasible[d][j])
-            if try_.size == 0:
+        try_ = open_ & feasible[:, j]
+        cheap = hinted[:, None] & ((hint < 0) | (hint > j))  # one start only (no restarts)
+        for mask, opts in ((try_ & ~cheap, spec.options), (try_ & cheap, replace(spec.options, restarts=0))):
+            dd, tt = np.nonzero(mask)
+            if dd.size == 0:
                 continue
-            if r.hint is None:
-                groups[False].append((d, try_))
-                continue
-            cheap = (r.hint[try_] < 0) | (r.hint[try_] > j)
-            groups[False].append((d, try_[~cheap]))
-            groups[True].append((d, try_[cheap]))
-        for cheap, parts in groups.items():
-            parts = [(d, idx) for d, idx in parts if idx.size]
-            if not parts:
-                continue
-            opts = replace(spec.options, restarts=0) if cheap else spec.options
-            results = solve_parts(kin, packs[j].rows, [(P[d], idx) for d, idx in parts],
-                                  [None if Q0[d] is None else Q0[d][idx] for d, idx in parts], [seed] * len(parts), opts)
-            for (d, idx), res in zip(parts, results):
-                ok = res.success
-                phi[d, idx[ok]], Q[d, idx[ok]], band_of[d, idx[ok]] = res.free[ok, 0], res.q[ok], j
-                open_[d, idx[ok]] = False
-    reaches = [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d]) for d in range(D)]
+            res = solve_rows(kin, packs[j].rows, P, dd, tt, Q0[dd, tt], seed, opts)
+            ok = res.success
+            dd, tt = dd[ok], tt[ok]
+            phi[dd, tt], Q[dd, tt], band_of[dd, tt] = res.free[ok, 0], res.q[ok], j
+            open_[dd, tt] = False
     if escalation is None:
-        return reaches
-    return _escalate_banded(kin, T, P, spec, seed, runs, reaches, escalation)
+        return [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d]) for d in range(D)]
+    return _escalate_banded(kin, T, P, spec, seed, runs, phi, Q, band_of, escalation, packs)
+
+
+def solve_rows(kin: Kinematics, target_of: Callable[[np.ndarray], Any], P: np.ndarray, d: np.ndarray,
+               rows: np.ndarray, q0: np.ndarray, seed: int, options: IKOptions) -> IKResult:
+    """One engine call for target rows ``rows`` of designs ``P[d]`` (``d`` non-decreasing: each
+    design's rows together) from first starts ``q0`` (len(rows), n): each design's rows get what
+    its own call ``solve_ik(kin, target_of(its rows), P[d], its q0, seed)`` gives (restart
+    streams keyed by the row's place among its design's rows), as :func:`solve_parts` with one
+    part per design."""
+    if d[0] == d[-1]:
+        return solve_ik(kin, target_of(rows), p=P[d[0]], q0=q0, seed=seed, options=options)
+    first = np.flatnonzero(np.concatenate([[True], d[1:] != d[:-1]]))
+    keys = np.arange(len(d)) - np.repeat(first, np.diff(np.append(first, len(d))))
+    return solve_ik(kin, target_of(rows), p=P[d], q0=q0, seed=seed, options=options, keys=keys)
 
 
 def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
@@ -501,52 +529,50 @@ def budgets(esc: Escalation, gave_up: np.ndarray | None, n: int) -> np.ndarray:
     return b
 
 
-def _escalate_banded(kin: Kinematics, T: np.ndarray, P: Sequence[np.ndarray], spec: PostureFree, seed: int,
-                     runs: Sequence[DesignRun], reaches: Sequence[Reach], esc: Escalation) -> list[Reach]:
+def _escalate_banded(kin: Kinematics, T: np.ndarray, P: np.ndarray, spec: PostureFree, seed: int,
+                     runs: Sequence[DesignRun], phi: np.ndarray, Q: np.ndarray, band_of: np.ndarray,
+                     esc: Escalation, packs: Sequence[PackedTarget]) -> list[Reach]:
+    """The escalation after :func:`posture_free_many`'s first pass (its ``phi``, ``Q``, ``band_of``
+    (D, N[, n]) of designs ``P`` (D, n_p), updated in place); ``packs``: the targets packed per
+    band (:func:`_packed`)."""
     within = [j for j, b in enumerate(spec.bands) if b <= spec.acceptable + 1e-9] or [0]
     top = within[-1]
-    b = spec.bands[top]
-    phi, Q, band_of = [r.phi.copy() for r in reaches], [r.q.copy() for r in reaches], [r.band.copy() for r in reaches]
-    gained = [np.zeros(len(T), bool) for _ in reaches]
-    excluded, starts, cand, steps = [], [np.zeros(len(T), int) for _ in reaches], {}, {}
-    for d, (run, r) in enumerate(zip(runs, reaches)):
-        ex = beyond_reach(kin, T, P[d])
+    D, N = phi.shape
+    gained, starts, excluded = np.zeros((D, N), bool), np.zeros((D, N), int), np.zeros((D, N), bool)
+    cand, steps = {}, {}
+    for d, run in enumerate(runs):
+        ex = excluded[d]
+        ex[:] = beyond_reach(kin, T, P[d])
+        ok = Reach(phi[d], Q[d], spec.acceptable).reachable
         if run.prefilter is not None:  # only the targets not reached can be excluded
-            miss = np.flatnonzero(~r.reachable & ~ex)
+            miss = np.flatnonzero(~ok & ~ex)
             if miss.size:
                 ex[miss] = ~prefilter_bands(run.prefilter, T[miss], [spec.bands[j] for j in within]).any(axis=0)
-        excluded.append(ex)
-        c = np.flatnonzero(~r.reachable & ~ex)
+        c = np.flatnonzero(~ok & ~ex)
         if c.size:
-            ok = r.reachable
             cand[d] = c
             steps[d] = escalation_steps(kin, P[d], T[c, :3, 3], esc, seed, T[ok, :3, 3], Q[d][ok],
                                         None if run.q_prev is None else run.q_prev[c],
-                                        budgets(esc, run.gave_up, len(T))[c])
+                                        budgets(esc, run.gave_up, N)[c])
 
     def record(d: int, ids: np.ndarray, res: IKResult) -> None:
         g = ids[res.success]
-        phi[d][g], Q[d][g], band_of[d][g], gained[d][g] = res.free[res.success, 0], res.q[res.success], top, True
+        phi[d, g], Q[d, g], band_of[d, g], gained[d, g] = res.free[res.success, 0], res.q[res.success], top, True
 
     # the widest band within the acceptable bound decides reached or not
-    target_of = lambda ids: AxisFreeTarget(T[ids], spec.axis, -b, b)  # noqa: E731
-    for d, used in drive(steps, executor(kin, target_of, dict(enumerate(P)), cand, spec.options, record)).items():
-        starts[d][cand[d]] = used
+    for d, used in drive(steps, executor(kin, packs[top].rows, dict(enumerate(P)), cand, spec.options, record)).items():
+        starts[d, cand[d]] = used
     # the narrower bands, from each new solution's posture (no restarts): its first band, as above
     for j in within[:-1]:
-        parts = [(d, np.flatnonzero(gained[d] & (band_of[d] > j))) for d in range(len(reaches))]
-        parts = [(d, g) for d, g in parts if g.size]
-        if not parts:
+        dd, tt = np.nonzero(gained & (band_of > j))
+        if dd.size == 0:
             continue
-        bj = spec.bands[j]
-        results = solve_parts(kin, lambda ids: AxisFreeTarget(T[ids], spec.axis, -bj, bj), [(P[d], g) for d, g in parts],
-                              [Q[d][g] for d, g in parts], [seed] * len(parts), replace(spec.options, restarts=0))
-        for (d, g), res in zip(parts, results):
-            h = g[res.success]
-            phi[d][h], Q[d][h], band_of[d][h] = res.free[res.success, 0], res.q[res.success], j
-            starts[d][g] += res.starts
+        res = solve_rows(kin, packs[j].rows, P, dd, tt, Q[dd, tt], seed, replace(spec.options, restarts=0))
+        ok = res.success
+        phi[dd[ok], tt[ok]], Q[dd[ok], tt[ok]], band_of[dd[ok], tt[ok]] = res.free[ok, 0], res.q[ok], j
+        starts[dd, tt] += res.starts
     return [Reach(phi[d], Q[d], spec.acceptable, spec.unsolved_deviation, band_of[d], starts[d], excluded[d])
-            for d in range(len(reaches))]
+            for d in range(D)]
 
 
 _PACKS: dict[int, tuple[weakref.ref, tuple, list[PackedTarget]]] = {}
@@ -595,19 +621,40 @@ def spherical_wrist_filter(shoulder_z: float, upper: float, fore: float, tool: f
         lo2, hi2 = max(rmin - margin, 0.0) ** 2, (rmax + margin) ** 2
         return np.any((r2 >= lo2) & (r2 <= hi2), axis=1) if rmin - margin > 0 else np.any(r2 <= hi2, axis=1)
 
-    def feasible_exact_bands(T: np.ndarray, bands: Sequence[float]) -> np.ndarray:
+    w2lo, w2hi = rmin * rmin - 1e-9, rmax * rmax + 1e-9  # the closed form's bounds of |W - S|^2
+
+    def polar_test(ox: np.ndarray, oz: np.ndarray, c: np.ndarray, b: np.ndarray) -> np.ndarray:
         # proj(phi) = O . (sin(phi) X + cos(phi) Z) = R cos(phi - psi), with O = P - shoulder_z e_z
-        PX, PZ, PP, Pz, Xz, Zz = _exact_parts(T)
-        ox, oz = PX - shoulder_z * Xz, PZ - shoulder_z * Zz
         R, psi = np.hypot(ox, oz), np.arctan2(ox, oz)
-        c = PP - 2 * shoulder_z * Pz + shoulder_z * shoulder_z + tool * tool
-        b = np.asarray(bands, float)[:, None]
         e1, e2 = R * np.cos(-b - psi), R * np.cos(b - psi)
         pmax = np.where(np.abs(psi) <= b, R, np.maximum(e1, e2))
         pmin = np.where(np.abs(np.mod(psi, 2 * math.pi) - math.pi) <= b, -R, np.minimum(e1, e2))  # psi + pi in the band
         r2lo, r2hi = c - 2 * tool * pmax, c - 2 * tool * pmin
-        tol = 1e-9
-        return (r2hi >= rmin * rmin - tol) & (r2lo <= rmax * rmax + tol)
+        return (r2hi >= w2lo) & (r2lo <= w2hi)
+
+    def feasible_exact_bands(T: np.ndarray, bands: Sequence[float]) -> np.ndarray:
+        # The test is polar_test's (the closed form in R, psi). The same extremes without trigonometry
+        # per target (R cos(b -+ psi) = oz cos b +- ox sin b; |psi| <= b iff oz >= R cos b, for
+        # b <= pi) differ from polar_test's by rounding only (both within 1e-14 (c + 2 tool R) of
+        # the exact value); decided where they clear a bound by more than 1e-9 of that scale, and
+        # by polar_test itself elsewhere: its outcome, bit for bit.
+        PX, PZ, PP, Pz, Xz, Zz = _exact_parts(T)
+        ox, oz = PX - shoulder_z * Xz, PZ - shoulder_z * Zz
+        c = PP - 2 * shoulder_z * Pz + shoulder_z * shoulder_z + tool * tool
+        R = np.hypot(ox, oz)
+        b = np.asarray(bands, float)[:, None]
+        cb, sb = np.cos(np.minimum(b, math.pi)), np.sin(np.minimum(b, math.pi))
+        mid, side, Rc = oz * cb, np.abs(ox) * sb, R * cb
+        pmax = np.where(oz >= Rc, R, mid + side)
+        pmin = np.where(-oz >= Rc, -R, mid - side)
+        r2lo, r2hi = c - 2 * tool * pmax, c - 2 * tool * pmin
+        margin = 1e-9 * (np.abs(c) + 2 * abs(tool) * R)
+        close = (np.abs(r2hi - w2lo) <= margin) | (np.abs(r2lo - w2hi) <= margin)
+        out = (r2hi >= w2lo) & (r2lo <= w2hi)
+        if close.any():
+            j, i = np.nonzero(close)
+            out[j, i] = polar_test(ox[i], oz[i], c[i], b[j, 0])
+        return out
 
     def feasible_exact(T: np.ndarray, band: float) -> np.ndarray:
         return feasible_exact_bands(T, [band])[0]
@@ -616,25 +663,32 @@ def spherical_wrist_filter(shoulder_z: float, upper: float, fore: float, tool: f
     return feasible_exact if exact else feasible
 
 
-_PARTS: dict[int, tuple[weakref.ref, tuple]] = {}
+_PARTS: dict[tuple[int, str], tuple[weakref.ref, Any]] = {}
 
 
-def _exact_parts(T: np.ndarray) -> tuple:
-    """The design-independent dot products of the closed-form wrist pre-filter, per target
-    array (computed once for the arrays a design loop passes again and again)."""
-    hit = _PARTS.get(id(T))
+def _per_targets(T: np.ndarray, name: str, make: Callable[[], Any]) -> Any:
+    """``make()``, a design-independent quantity ``name`` of target array ``T``, computed once
+    per array (the arrays a design loop passes again and again)."""
+    hit = _PARTS.get((id(T), name))
     if hit is not None and hit[0]() is T:
         return hit[1]
-    X, Z, P = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3]
-    parts = (np.einsum("ni,ni->n", P, X), np.einsum("ni,ni->n", P, Z), np.einsum("ni,ni->n", P, P),
-             P[:, 2].copy(), X[:, 2].copy(), Z[:, 2].copy())
+    value = make()
     for k in [k for k, v in _PARTS.items() if v[0]() is None]:
         del _PARTS[k]
     try:
-        _PARTS[id(T)] = (weakref.ref(T), parts)
+        _PARTS[(id(T), name)] = (weakref.ref(T), value)
     except TypeError:  # an array that cannot be weakly referenced: not cached
         pass
-    return parts
+    return value
+
+
+def _exact_parts(T: np.ndarray) -> tuple:
+    """The design-independent dot products of the closed-form wrist pre-filter."""
+    def make() -> tuple:
+        X, Z, P = T[:, :3, 0], T[:, :3, 2], T[:, :3, 3]
+        return (np.einsum("ni,ni->n", P, X), np.einsum("ni,ni->n", P, Z), np.einsum("ni,ni->n", P, P),
+                P[:, 2].copy(), X[:, 2].copy(), Z[:, 2].copy())
+    return _per_targets(T, "exact_parts", make)
 
 
 def elbow_limit(kin: Kinematics, p: np.ndarray, joint: int) -> float:
