@@ -37,8 +37,8 @@ class _DuplicateKey(yaml.MarkedYAMLError):
     pass
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a key given twice in one mapping (merge keys ``<<`` may override)."""
+class _Strict:
+    """A SafeLoader that refuses a key given twice in one mapping (merge keys ``<<`` may override)."""
 
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
@@ -60,6 +60,17 @@ class _StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
+class _StrictLoader(_Strict, yaml.SafeLoader):
+    """The pure-Python strict loader: its error messages are the ones reported."""
+
+
+# libyaml's parser where PyYAML has it (six times faster: the Snakefile's pre-check reads ~80
+# YAML documents on every start); the same constructor, so the same data. A document it
+# refuses is parsed again by the pure-Python loader, whose messages are the ones reported.
+_FastLoader = type("_FastLoader", (_Strict, yaml.CSafeLoader), {}) if getattr(yaml, "__with_libyaml__", False) \
+    else _StrictLoader
+
+
 def parse_yaml(text: str, source: str | Path = "<string>", mapping: bool = True) -> Any:
     """Parse YAML ``text`` strictly; ``source`` names it in errors.
 
@@ -70,7 +81,10 @@ def parse_yaml(text: str, source: str | Path = "<string>", mapping: bool = True)
     if key in _PARSED:  # the pre-check reads the same arm, task and schema files many times
         return copy.deepcopy(_PARSED[key])
     try:
-        data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 (a SafeLoader subclass)
+        try:
+            data = yaml.load(text, Loader=_FastLoader)  # noqa: S506 (a SafeLoader subclass)
+        except yaml.YAMLError:
+            data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 (the messages of record)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or str(exc)

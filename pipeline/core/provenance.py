@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -20,6 +21,7 @@ PACKAGES = ("pipeline", "casadi_models")
 COMPANIONS = (".c", ".cpp", ".h")
 
 
+@lru_cache(maxsize=8192)
 def _module_file(name: str, root: Path) -> Path | None:
     """The source file of a project module name, or None if it is not a project module."""
     if name.split(".")[0] not in PACKAGES:
@@ -35,8 +37,32 @@ def _imports(path: Path, root: Path) -> set[str]:
     """Project modules imported by one file (absolute and relative imports).
 
     Parsed once per file content: the closures of the ~50 rule scripts share most of
-    their modules, and the Snakefile computes all of them on every Snakemake start."""
-    return set(_imports_of(path, root, path.read_bytes()))
+    their modules, and the Snakefile computes all of them on every Snakemake start (every
+    job on a cluster, every dry run): the parsed list is kept in the build cache
+    (``<build cache>/imports/<digest of path and content>``), so a start parses only the files
+    changed since (190 files: 1.5 s of a 5 s start before)."""
+    text = path.read_bytes()
+    digest = hashlib.sha256(str(path.relative_to(root)).encode() + b"\0" + text).hexdigest()[:32]
+    cached = _imports_dir() / digest
+    try:
+        return set(cached.read_text().split())
+    except OSError:
+        pass
+    names = _imports_of(path, root, text)
+    try:  # written atomically: concurrent jobs may fill the same entry
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        tmp = cached.with_name(f".{digest}.{os.getpid()}")
+        tmp.write_text("\n".join(sorted(names)) + "\n")
+        os.replace(tmp, cached)
+    except OSError:
+        pass  # a read-only cache: parsed again next time
+    return set(names)
+
+
+def _imports_dir() -> Path:
+    from casadi_models.codegen import default_cache_dir
+
+    return default_cache_dir() / "imports"
 
 
 @lru_cache(maxsize=4096)
