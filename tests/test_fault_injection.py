@@ -2,10 +2,15 @@
 with the same command, ends with the same summaries as a run that was never interrupted.
 
 A cheap part of the smoke DAG (apple_pick's five jobs, two of them cluster-sized, up to its
-summary.json) runs in two copies of the workflow: once straight through, once killed (the
-whole process group, as a lost terminal or an OOM kill would) when the seeded k-th job has
-finished, with jobs still running, and resumed by the same bin/run command (stale lock
-removed by pipeline/core/resume.py, unfinished outputs rerun by the profile's rerun-incomplete).
+summary.json) runs in a copy of the workflow, killed (the whole process group, as a lost
+terminal or an OOM kill would) when the seeded k-th job has finished, with jobs still running,
+and resumed by the same bin/run command (stale lock removed by pipeline/core/resume.py,
+unfinished outputs rerun by the profile's rerun-incomplete). The uninterrupted reference is
+computed in the same copy afterwards: the jobs that had finished before the kill ran to their
+end untouched, so every job that had not (the ones the kill cut short or never started) is
+forced to run again, without interruption, from those outputs (``--forcerun``); a resume that
+kept a cut-short job's partial output would give another summary than that run (or none).
+Compiled code comes from the shared content-keyed cache (results/_build), as in the smoke run.
 """
 from __future__ import annotations
 
@@ -22,9 +27,12 @@ from pathlib import Path
 
 import pytest
 
+from casadi_models.codegen import default_cache_dir
+
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = "results/smoke/apple_pick/summary.json"
-N_JOBS = 5            # apple_workspace, apple_ik_check, apple_trajectories, apple_checks, apple_summary
+RULES = ("apple_workspace", "apple_ik_check", "apple_trajectories", "apple_checks", "apple_summary")
+N_JOBS = len(RULES)   # one job each
 SEED = 20261218       # which boundary the run is killed at
 TIMEOUT_S = 900
 
@@ -44,8 +52,9 @@ def _copy_workflow(dest: Path) -> Path:
     return dest
 
 
-def _env(base: Path) -> dict:
-    env = dict(os.environ, AGRI_ARM_BUILD_CACHE=str(base / "build"), PYTHONUNBUFFERED="1")
+def _env() -> dict:
+    # compiled code from the shared cache, as tests/test_cluster.py and the smoke run: not under test here
+    env = dict(os.environ, AGRI_ARM_BUILD_CACHE=str(default_cache_dir()), PYTHONUNBUFFERED="1")
     env.pop("OMP_NUM_THREADS", None)
     return env
 
@@ -77,22 +86,36 @@ def _summary(wf: Path) -> dict:
     return compare.strip(json.loads((wf / TARGET).read_text()))
 
 
+def _finished_rules(log: Path) -> set[str]:
+    """The rules whose jobs ran to their end in a run's log."""
+    return set(re.findall(r"^Finished jobid: \d+ \(Rule: (\w+)\)", log.read_text(errors="replace"), re.M))
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    base = tmp_path_factory.mktemp("fault")
-    env = _env(base)
-    straight = _copy_workflow(base / "straight")
-    r = subprocess.run(_command(), cwd=straight, env=env, capture_output=True, text=True, timeout=TIMEOUT_S)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-3000:]
-    killed = _copy_workflow(base / "killed")
+    env = _env()
+    killed = _copy_workflow(tmp_path_factory.mktemp("fault") / "killed")
     # a boundary before the last job (the summary) can start, so that it is certainly left to the resume
     k = random.Random(SEED).randint(1, N_JOBS - 2)
     _run_killed_at(killed, env, k)
     lock_left = any((killed / ".snakemake/locks").glob("*.lock"))
     summary_after_kill = (killed / TARGET).exists()
+    done_before_kill = _finished_rules(killed / "killed_run.log")
     r = subprocess.run(_command(), cwd=killed, env=env, capture_output=True, text=True, timeout=TIMEOUT_S)
-    return {"straight": straight, "killed": killed, "k": k, "lock_left": lock_left,
-            "summary_after_kill": summary_after_kill, "resume": r}
+    resumed = _summary(killed) if r.returncode == 0 else None
+    # The uninterrupted run: every job that had not finished before the kill, run again from the
+    # finished ones' outputs (--forcerun also reruns what depends on them), without interruption.
+    unfinished = [rule for rule in RULES if rule not in done_before_kill]
+    straight = None
+    if r.returncode == 0:
+        s = subprocess.run([str(killed / ".venv/bin/snakemake"), "--profile", "profiles/local", "--cores", "2", TARGET,
+                            "--forcerun", *unfinished, "--configfile", "config/smoke.yaml"],
+                           cwd=killed, env=env, capture_output=True, text=True, timeout=TIMEOUT_S)
+        assert s.returncode == 0, s.stdout[-2000:] + s.stderr[-3000:]
+        assert set(re.findall(r"^(?:local)?rule (\w+):", s.stdout + s.stderr, re.M)) == set(unfinished)
+        straight = _summary(killed)
+    return {"killed": killed, "k": k, "lock_left": lock_left, "summary_after_kill": summary_after_kill,
+            "done_before_kill": done_before_kill, "resume": r, "resumed": resumed, "straight": straight}
 
 
 def test_sigkill_leaves_a_stale_lock_and_no_summary(runs):
@@ -104,7 +127,8 @@ def test_the_same_command_resumes_and_gives_the_uninterrupted_summary(runs):
     r = runs["resume"]
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-3000:]
     assert "stale Snakemake lock" in r.stderr
-    assert _summary(runs["killed"]) == _summary(runs["straight"])
+    assert len(runs["done_before_kill"]) >= runs["k"]  # the reference reran only the others
+    assert runs["resumed"] == runs["straight"]
 
 
 def test_resumed_run_reruns_only_what_the_kill_left_unfinished(runs):
