@@ -64,13 +64,27 @@ def _snakemake(wf: Path, *args: str) -> subprocess.CompletedProcess:
                           timeout=600)
 
 
+@pytest.fixture(scope="module")
+def dry_run(workflow):
+    """``dry_run(*args)``: (results/ before, the bin/run call, results/ after) of ``bin/run smoke *args``
+    from a results/ without its _build folder; each call made once per module (bin/run plans
+    the whole smoke DAG, ~10 CPU-s), so the tests of one call share it."""
+    done = {}
+
+    def run(*args: str):
+        if args not in done:
+            shutil.rmtree(workflow / "results/_build", ignore_errors=True)
+            before = _tree(workflow / "results")
+            r = _bin_run(workflow, *args)
+            done[args] = before, r, _tree(workflow / "results")
+        return done[args]
+    return run
+
+
 @pytest.mark.parametrize("args", [["-n"], ["--list-target-rules"]])
-def test_a_dry_run_changes_nothing_under_results(workflow, args):
-    shutil.rmtree(workflow / "results/_build", ignore_errors=True)
-    before = _tree(workflow / "results")
-    r = _bin_run(workflow, *args)
+def test_a_dry_run_changes_nothing_under_results(dry_run, args):
+    before, r, after = dry_run(*args)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    after = _tree(workflow / "results")
     # reading the config writes the smoke sweep's derived task files (content-keyed DAG inputs,
     # always in this workflow's results/_build); nothing else is new, nothing old changed
     new = {k: v for k, v in after.items() if k not in before}
@@ -79,8 +93,8 @@ def test_a_dry_run_changes_nothing_under_results(workflow, args):
     assert "--report" not in r.stdout + r.stderr and "HTML report:" not in r.stdout
 
 
-def test_a_dry_run_prints_the_cost_estimate(workflow):
-    r = _bin_run(workflow, "-n")
+def test_a_dry_run_prints_the_cost_estimate(dry_run):
+    _, r, _ = dry_run("-n")
     assert r.returncode == 0
     assert "[run] cost estimate:" in r.stdout + r.stderr
 
