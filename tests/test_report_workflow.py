@@ -121,9 +121,14 @@ def test_front_page_shows_the_executive_summary_and_the_text(workflow):
 
 
 needs_browser = pytest.mark.skipif(not browser_available(), reason="needs chromium, chromium-driver and selenium")
+# The two walks of a good report below are `slow` (nightly, --run-slow): .ci/run walks the smoke
+# run's own HTML report in the same browser right after the tests (python -m
+# pipeline.reporting.browser: walk_report and front_page_problems, CI fails on any problem).
+# The tests that the walks catch a broken report stay in every run.
 
 
 @needs_browser
+@pytest.mark.slow
 def test_every_item_opens_in_a_real_browser(workflow):
     walk = walk_report(workflow / "results" / "smoke" / "report" / "report.html")
     assert walk.problems == []
@@ -131,6 +136,7 @@ def test_every_item_opens_in_a_real_browser(workflow):
 
 
 @needs_browser
+@pytest.mark.slow
 def test_front_page_title_on_screen_at_both_window_sizes(workflow):
     from pipeline.reporting.browser import front_page_problems
 
@@ -140,13 +146,13 @@ def test_front_page_title_on_screen_at_both_window_sizes(workflow):
 @needs_browser
 def test_a_vertically_centred_front_page_fails(workflow, tmp_path):
     # the report as Snakemake draws it without the fragment's style: the top cut off
-    from pipeline.reporting.browser import front_page_problems
+    from pipeline.reporting.browser import WINDOW_SIZES, front_page_problems
 
     html = tmp_path / "report.html"
     text = (workflow / "results" / "smoke" / "report" / "report.html").read_text()
     html.write_text(text.replace("align-items: flex-start !important", "align-items: center")
                     .replace("Executive summary", "Executive summary" + "<p>padding</p>" * 400, 1))
-    problems = front_page_problems(html)
+    problems = front_page_problems(html, sizes=WINDOW_SIZES[:1])  # one browser: the larger window
     assert any("not on screen" in p for p in problems), problems
 
 
@@ -167,8 +173,10 @@ def test_a_3d_view_plays_without_console_errors(tmp_path):
     still = tmp_path / "still.html"   # a design without a motion: one frame, nothing to play, not a problem
     still.write_text(viewer_html(viewer_data("tomato7", [0.1223, 0.3633, 0.6, 0.287], t[:1], q[:1],
                                              np.random.default_rng(0).random((10, 3))), "demo", "no motion"))
-    assert viewer_problems([good, still]) == []
-    problems = viewer_problems([bad])
+    # one browser for the three (every problem names its page; the bad one last, so that its
+    # console errors cannot be read with another page's)
+    problems = viewer_problems([good, still, bad])
+    assert [p for p in problems if not p.startswith(f"{bad}: ")] == [], problems
     assert any("did not draw" in p for p in problems) and any("console" in p for p in problems)
 
 
