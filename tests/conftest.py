@@ -25,7 +25,21 @@ def pytest_addoption(parser):
                      help="also run the tests marked slow (the nightly CI job does)")
 
 
+# Modules whose tests take longest (seconds on two workers, --durations), started first:
+# bin/test hands out whole modules (--dist loadscope, --no-loadscope-reorder keeps this order),
+# and a long module handed out last would run on alone at the end.
+LONG_FIRST = ("test_fault_injection.py", "test_report_workflow.py", "test_dry_run.py", "test_selection.py",
+              "test_sweeps.py", "test_redrawn_figures.py", "test_bad_inputs.py", "test_resume.py",
+              "test_fmu_misuse.py", "test_config.py", "test_local_threads.py", "test_cluster.py")
+
+
+def _long_first(item) -> int:
+    name = item.nodeid.split("::")[0].rsplit("/", 1)[-1]
+    return LONG_FIRST.index(name) if name in LONG_FIRST else len(LONG_FIRST)
+
+
 def pytest_collection_modifyitems(config, items):
+    items.sort(key=_long_first)  # stable: the modules' own order otherwise
     if config.getoption("--run-slow"):
         return
     skip = pytest.mark.skip(reason="slow: run with --run-slow (the nightly CI job: CI_FULL=1 bash .ci/run)")
