@@ -31,14 +31,14 @@ SETTINGS = DynamicsSettings("passive", omega=20.0, zeta=1.0, h_max=1e-3)
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory, fk_dir):
-    """Servo and dynamics FMUs of apple6 and prubot7 (design variables l2, l3), FMI 2.0 and 3.0."""
+def built(tmp_path_factory, fk_dir, fmus, fmus3):
+    """Servo and dynamics FMUs of apple6 and prubot7 (design variables l2, l3), FMI 2.0 and 3.0;
+    apple6's servo FMUs are the session's (tests/conftest.py: built alike, once per run)."""
     d = tmp_path_factory.mktemp("misuse")
-    out = {}
+    out = {("servo", "apple6", 2): fmus["apple6"], ("servo", "apple6", 3): fmus3["apple6"]}
     for v in (2, 3):
-        for arm in ("apple6", "prubot7"):
-            out["servo", arm, v] = build_fmu(arm, d / f"servo_{arm}_{v}.fmu", REFERENCE_CASE.servo, fk_dir=fk_dir,
-                                             fmi_version=v)
+        out["servo", "prubot7", v] = build_fmu("prubot7", d / f"servo_prubot7_{v}.fmu", REFERENCE_CASE.servo,
+                                               fk_dir=fk_dir, fmi_version=v)
         out["dynamics", "prubot7", v] = build_dynamics_fmu("prubot7", d / f"dyn_prubot7_{v}.fmu", SETTINGS, fmi_version=v)
     return out
 
