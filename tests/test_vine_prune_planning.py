@@ -27,7 +27,9 @@ def test_segment_distance_matches_dense_sampling():
     a1, b1, a2, b2 = rng.normal(size=(4, 300, 3))
     t = np.linspace(0, 1, 401)[:, None]
     P1, P2 = a1[:, None] + t * (b1 - a1)[:, None], a2[:, None] + t * (b2 - a2)[:, None]
-    brute = np.linalg.norm(P1[:, :, None] - P2[:, None], axis=-1).min((1, 2))
+    # every sample pair's distance, coordinate by coordinate (the same sums as a norm over the last
+    # axis, without its 300 x 401 x 401 x 3 difference array: 0.4 instead of 5 CPU-s)
+    brute = np.sqrt(sum((P1[:, :, None, k] - P2[:, None, :, k]) ** 2 for k in range(3)).min((1, 2)))
     d = segment_distance(a1, b1, a2, b2)
     assert np.all(d <= brute + 1e-12) and np.all(brute - d < 5e-3)
     # parallel segments
