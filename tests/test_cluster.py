@@ -71,8 +71,10 @@ def _snakemake(args: list[str], cwd: Path, env: dict | None = None, timeout: int
     return subprocess.run(SNAKEMAKE + args, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
 
 
+# slurm: `slow`, as .ci/run's real-Slurm step runs part of the smoke DAG through profiles/slurm
+# with the workflow profile (tests/slurm/run_smoke.sh); nothing in CI's fast job uses generic.
 @pytest.mark.parametrize("profile", [
-    pytest.param("slurm", marks=needs_slurm), pytest.param("generic", marks=needs_generic)])
+    pytest.param("slurm", marks=[needs_slurm, pytest.mark.slow]), pytest.param("generic", marks=needs_generic)])
 def test_cluster_profile_dry_run_parses(profile):
     r = _snakemake(["--profile", f"profiles/{profile}", "-n", "--forceall", "--quiet", "rules"], ROOT)
     assert r.returncode == 0, r.stderr[-3000:]
