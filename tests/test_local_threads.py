@@ -1,10 +1,14 @@
 """Threads of the multi-threaded rules on a local run (pipeline/workflow/threads.py, bin/run)."""
 import os
+import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 
 from pipeline.workflow.threads import ALL_CORES, PROFILE, local_threads, parse_cores
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _profile(tmp_path, text):
@@ -28,10 +32,21 @@ def test_the_shipped_profile_keeps_the_engine_timing_on_every_core():
     assert "ik_engine" in PROFILE.read_text()
 
 
-def test_bin_run_passes_the_caps_and_ends_their_list_before_the_targets():
+def _copy_workflow(dest: Path) -> Path:
+    """The workflow's files (its .venv linked) without results or Snakemake state: bin/run refuses to
+    start while another Snakemake runs in its folder, as the other tests' dry runs in the checkout may."""
+    shutil.copytree(ROOT, dest, ignore=shutil.ignore_patterns(
+        "results", ".venv", ".snakemake", ".git", "__pycache__", ".pytest_cache", "*.egg-info"))
+    (dest / ".venv").symlink_to(ROOT / ".venv")
+    (dest / "bin/setup").write_text("#!/usr/bin/env bash\nexit 0\n")  # the set-up is not under test (shared .venv)
+    return dest
+
+
+def test_bin_run_passes_the_caps_and_ends_their_list_before_the_targets(tmp_path):
     """A dry run of a target through bin/run: the target is not taken as a --set-threads value."""
+    wf = _copy_workflow(tmp_path / "wf")
     out = subprocess.run(["bash", "bin/run", "smoke", "-n", "results/smoke/ik/summary.json"], capture_output=True,
-                         text=True, timeout=300)
+                         text=True, timeout=300, cwd=wf)
     assert out.returncode == 0, out.stderr[-2000:]
     assert "--set-threads" in out.stdout and "codesign_optimise=1" in out.stdout
     assert "rule ik_benchmark" in out.stdout and "rule ik_engine" in out.stdout
