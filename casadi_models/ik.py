@@ -470,7 +470,11 @@ def _seed_free(kin: Kinematics, target: Target, Q: np.ndarray, p: np.ndarray, C:
     return (slo + shi) / 2
 
 
-MIN_TARGETS_PER_THREAD = 128  # below this, waking OpenMP threads costs more than it saves
+# Target starts per OpenMP thread, below which a batch stays on fewer threads. A failing start
+# costs ~40 LM iterations of ~1 us, so 16 starts are ~0.5 ms of work, well above a thread's
+# wake-up; the co-design loop's small escalation calls (~90 a generation) gain: 128 -> 16 took
+# benchmarks/codesign.py's default from a median 78.6 to 85.5 designs/s (random designs, idle).
+MIN_TARGETS_PER_THREAD = 16
 
 
 def env_threads() -> int | None:
