@@ -100,8 +100,11 @@ def test_a_dry_run_prints_the_cost_estimate(dry_run):
 
 
 def _derived_inputs(tree: dict[str, str]) -> dict[str, str]:
-    """The design sweeps' derived task and arm files of a tree (pipeline/workflow/sweeps.py)."""
-    return {k: v for k, v in tree.items() if k.startswith(("_build/tasks", "_build/arms")) or k == "_build"}
+    """The design sweeps' derived task and arm files of a tree (pipeline/workflow/sweeps.py) and
+    the rule scripts' import lists (pipeline/core/provenance.py): the content-keyed build cache
+    that every Snakemake start reads."""
+    return {k: v for k, v in tree.items()
+            if k.startswith(("_build/tasks", "_build/arms", "_build/imports")) or k == "_build"}
 
 
 def test_a_failing_dry_run_exits_with_snakemakes_status_and_writes_nothing(workflow):
