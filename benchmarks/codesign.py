@@ -18,7 +18,10 @@ Prints each rate, its ratio to today's loop, and the agreement of the per-target
 (reached or not) against the cold solve beside the IK's own noise floor. All of these are
 kinematic (``reach.collision.check`` off); last, the codesign default with the collision check
 on (the task file's obstacles and self-collision, further postures for the colliding targets,
-:mod:`pipeline.toolkit.collision_reach`) beside it without, in the same run.
+:mod:`pipeline.toolkit.collision_reach`) beside it without, in the same run. Each co-design
+evaluation is timed ``--repeat`` times with fresh evaluators (same results: seeded); the best
+time is reported (timeit's estimator of the code's cost: on this shared 2-core VM single timings
+of the same code varied by +-20 %), the median beside it. The cold solves are timed once.
 
     .venv/bin/python benchmarks/codesign.py                     # pop 40 x 4 generations
     .venv/bin/python benchmarks/codesign.py --pop 20 --gens 3
@@ -141,6 +144,8 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=40, help="NSGA-II population of the design sequence")
     ap.add_argument("--gens", type=int, default=4, help="generations of the design sequence")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="times each co-design evaluation is timed (fresh evaluators); the best is reported, the median beside it")
     ap.add_argument("--max-starts", type=int, default=None,
                     help="escalation budget of extra IK starts per target (default: the case's)")
     args = ap.parse_args()
@@ -190,18 +195,32 @@ def main() -> None:
                        codesign_ik_options(case, args.threads), sampled.task.sets[0].spec["unsolved_deviation"])
     s_loop = seed_from(seed, *case.namespace, "ik")
 
-    def timed(ev, batched: bool):
-        t0 = time.perf_counter()
-        out = [r for b in batches for r in ev.batch(b)] if batched else [ev(d) for d in designs]
-        return out, time.perf_counter() - t0
+    medians: dict[int, float] = {}  # id of a result list -> its median time
 
-    old, t_old = timed(today_loop(kin, T, spec, s_loop, kin.arm.design_names, case.reach.prefilter), False)
+    def timed(make, batched: bool):
+        """The evaluation of ``designs`` by a fresh evaluator ``make()``, ``--repeat`` times: the
+        results (the same every time: seeded) and the best time (timeit's estimator of what the
+        code costs on an idle machine; the median is kept beside it)."""
+        times = []
+        for _ in range(args.repeat):
+            ev = make()
+            t0 = time.perf_counter()
+            out = [r for b in batches for r in ev.batch(b)] if batched else [ev(d) for d in designs]
+            times.append(time.perf_counter() - t0)
+        medians[id(out)] = float(np.median(times))
+        return out, min(times)
+
+    def rate(out, t) -> str:
+        return (f"{n / t:8.1f} designs/s  ({t:.2f} s, best of {args.repeat}; median "
+                f"{n / medians[id(out)]:.1f} designs/s)")
+
+    old, t_old = timed(lambda: today_loop(kin, T, spec, s_loop, kin.arm.design_names, case.reach.prefilter), False)
     flat = case_settings(section_with_defaults({"cases": [dict(c, reach=dict(c["reach"], escalation={"max_starts": 0},
                                                                             batch=False))]})["cases"][0], 0)
-    flat_r, t_flat = timed(evaluator(flat, kin, sampled, seed, args.threads), False)
+    flat_r, t_flat = timed(lambda: evaluator(flat, kin, sampled, seed, args.threads), False)
     same_flat = all(np.array_equal(a.phi, b.phi, equal_nan=True) for a, b in zip(old, flat_r))
-    seq, t_seq = timed(evaluator(case, kin, sampled, seed, args.threads), False)
-    new, t_new = timed(evaluator(case, kin, sampled, seed, args.threads), True)
+    seq, t_seq = timed(lambda: evaluator(case, kin, sampled, seed, args.threads), False)
+    new, t_new = timed(lambda: evaluator(case, kin, sampled, seed, args.threads), True)
 
     # the IK's own noise floor: today's cold evaluation with another restart seed, every 4th design
     other = [(a, today_evaluate(kin, T, d, st.picking, s_ik + 1, args.threads)) for d, a in cold[::4]]
@@ -212,8 +231,8 @@ def main() -> None:
     print(f"cold, today's evaluate_design:  {n / t_cold:8.1f} designs/s  ({t_cold:.2f} s)")
     print(f"cold, after the move:           {n / t_moved:8.1f} designs/s  ({t_moved:.2f} s); "
           f"same free angles as today: {identical}")
-    print(f"today's loop (warm + early exit, no escalation, one by one): {n / t_old:8.1f} designs/s  ({t_old:.2f} s)")
-    print(f"  the same settings on today's code: {n / t_flat:8.1f} designs/s ({t_old / t_flat:.2f}x); "
+    print(f"today's loop (warm + early exit, no escalation, one by one): {rate(old, t_old)}")
+    print(f"  the same settings on today's code: {rate(flat_r, t_flat)} ({t_old / t_flat:.2f}x); "
           f"identical free angles: {same_flat}")
     esc = case.reach.escalation.max_starts
     for label, rs, t in ((f"escalation (max_starts {esc}), one by one", seq, t_seq),
@@ -222,7 +241,7 @@ def main() -> None:
         same = np.mean([np.array_equal(a.reachable, b.reachable) for (_, a), b in zip(cold, rs)])
         d_reach = max(abs(a.reachability - b.reachability) for (_, a), b in zip(cold, rs))
         d_sigma = max(abs(a.sigma_deg - b.sigma_deg) for (_, a), b in zip(cold, rs))
-        print(f"{label}: {n / t:8.1f} designs/s  ({t:.2f} s); ratio to today's loop {t_old / t:.2f}x; "
+        print(f"{label}: {rate(rs, t)}; ratio to today's loop {t_old / t:.2f}x; "
               f"against today's cold solve {t_cold / t:.2f}x")
         print(f"    verdict agreement with the cold solve (reached or not, per target): {100 * agree:.3f} %; "
               f"designs with identical verdicts: {100 * same:.1f} %; largest |reachability difference| "
@@ -234,8 +253,8 @@ def main() -> None:
     col = case_settings(section_with_defaults({"cases": [dict(c, reach=dict(c["reach"], collision={"check": True}))]})
                         ["cases"][0], 0)
     evaluator(col, kin, sampled, seed, args.threads)(kin.arm.p0)  # compile the collision check before timing
-    with_col, t_col = timed(evaluator(col, kin, sampled, seed, args.threads), True)
-    print(f"codesign default with collisions: {n / t_col:8.1f} designs/s ({t_col:.2f} s) beside {n / t_new:.1f} "
+    with_col, t_col = timed(lambda: evaluator(col, kin, sampled, seed, args.threads), True)
+    print(f"codesign default with collisions: {rate(with_col, t_col)} beside {n / t_new:.1f} "
           f"without ({t_col / t_new:.2f}x the time); mean reachability {100 * np.mean([r.reachability for r in with_col]):.2f} %, "
           f"collision-free {100 * np.mean([r.collision_free_reachability for r in with_col]):.2f} %")
     agree_old = np.mean([np.mean(a.reachable == b.reachable) for (_, a), b in zip(cold, old)])
